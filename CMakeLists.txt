@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(micpdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O3 without -march=native and without -ffast-math: the same binary gives the same bits on any
+# x86-64 machine, and no FMA contraction changes results between builds.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+
+# The revision recorded in summary.json.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE MICPDEM_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT MICPDEM_GIT_REVISION)
+  set(MICPDEM_GIT_REVISION "unknown")
+endif()
+configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp @ONLY)
+
+file(GLOB_RECURSE MICPDEM_CORE_SOURCES CONFIGURE_DEPENDS
+     src/core/*.cpp src/particles/*.cpp src/materials/*.cpp src/walls/*.cpp src/neighbor/*.cpp
+     src/contact/*.cpp src/integrate/*.cpp src/sim/*.cpp src/io/*.cpp)
+add_library(micpdem_core STATIC ${MICPDEM_CORE_SOURCES})
+target_include_directories(micpdem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(micpdem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus
+                                          nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_options(micpdem_core PRIVATE -Wall -Wextra -Wpedantic)
+
+file(GLOB MICPDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
+add_executable(micpdem ${MICPDEM_APP_SOURCES})
+target_link_libraries(micpdem PRIVATE micpdem_core CLI11::CLI11)
+target_compile_options(micpdem PRIVATE -Wall -Wextra -Wpedantic)
+# The program sits at build/micpdem, where the README and the scripts expect it.
+set_target_properties(micpdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

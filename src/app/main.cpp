@@ -1,0 +1,38 @@
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "app/run_command.hpp"
+#include "micpdem/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "micpdem: discrete element simulation of sand cemented by microbially induced calcite "
+      "precipitation.\nScenario files are TOML (see docs/scenario-format.md); all quantities SI."};
+  app.set_version_flag("--version", fmt::format("micpdem {} ({})", micpdem::kVersion,
+                                                 micpdem::kGitRevision));
+  app.require_subcommand(1);
+
+  micpdem::RunOptions run;
+  std::uint64_t max_steps = 0;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run",
+      "Run a scenario. Writes to --out: summary.json (parameters, timings, state hash), "
+      "history.csv (energy, unbalanced force, contacts, wall forces vs time) and ParaView files "
+      "(particles.pvd, contacts.pvd with .vtu snapshots). A bad scenario gives a one-line error "
+      "and exit code 2 before anything is written.");
+  run_cmd->add_option("scenario", run.scenario, "Scenario file (.toml)")->required();
+  run_cmd->add_option("--out,-o", run.out, "Folder for the results (created if missing)")
+      ->required();
+  run_cmd->add_option("--threads,-j", run.threads,
+                      "OpenMP threads (results are bit-identical for any count)")
+      ->default_val(1);
+  run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps");
+  run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line");
+
+  CLI11_PARSE(app, argc, argv);
+  if (run_cmd->parsed()) {
+    if (run_cmd->count("--max-steps")) run.max_steps = max_steps;
+    return micpdem::run_command(run);
+  }
+  return 0;
+}

@@ -1,0 +1,239 @@
+#include "app/run_command.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "app/progress.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "io/build.hpp"
+#include "io/output.hpp"
+#include "micpdem/version.hpp"
+
+namespace micpdem {
+
+namespace {
+
+using json = nlohmann::json;
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+const char* shape_name(WallShape s) {
+  switch (s) {
+    case WallShape::kPlane: return "plane";
+    case WallShape::kPlate: return "plate";
+    case WallShape::kCylinder: return "cylinder";
+  }
+  return "?";
+}
+
+json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
+  const Simulation& sim = *b.simulation;
+  json p;
+  p["simulation"] = {{"time_step", sim.time_step()},
+                     {"time_step_source", b.time_step_from_user ? "user" : "safety x critical"},
+                     {"time_step_safety", s.time_step_safety},
+                     {"critical_time_step", b.critical.value},
+                     {"critical_time_step_translational", finite_or_null(b.critical.translational)},
+                     {"critical_time_step_rotational", finite_or_null(b.critical.rotational)},
+                     {"allow_time_step_above_critical", s.allow_time_step_above_critical},
+                     {"gravity", vec(sim.settings().gravity)},
+                     {"local_damping", sim.settings().local_damping},
+                     {"verlet_skin", sim.settings().skin},
+                     {"sort_interval", sim.settings().sort_interval}};
+  json materials = json::array();
+  for (const Material& m : sim.materials().materials()) {
+    materials.push_back({{"name", m.name},
+                         {"density", m.density},
+                         {"contact_modulus", m.contact_modulus},
+                         {"stiffness_ratio", m.stiffness_ratio},
+                         {"friction_angle_deg", m.friction_angle * 180.0 / M_PI},
+                         {"rolling_stiffness_coefficient", m.rolling_stiffness_coefficient},
+                         {"rolling_friction_coefficient", finite_or_null(m.rolling_friction_coefficient)},
+                         {"twist_stiffness_coefficient", m.twist_stiffness_coefficient},
+                         {"twist_friction_coefficient", finite_or_null(m.twist_friction_coefficient)},
+                         {"normal_restitution", m.normal_restitution}});
+  }
+  p["materials"] = materials;
+  json walls = json::array();
+  for (const Wall& w : sim.walls()) {
+    json j = {{"name", w.name},
+              {"type", shape_name(w.shape)},
+              {"material", sim.materials()[w.material].name},
+              {"velocity", vec(w.velocity)},
+              {"removal_time", finite_or_null(w.removal_time)}};
+    walls.push_back(j);
+  }
+  p["walls"] = walls;
+  p["stop"] = {{"max_steps", s.stop.max_steps},
+               {"max_time", finite_or_null(s.stop.max_time)},
+               {"kinetic_energy_below", s.stop.kinetic_energy_below > 0 ? json(s.stop.kinetic_energy_below) : json(nullptr)},
+               {"unbalanced_force_below", s.stop.unbalanced_force_below > 0 ? json(s.stop.unbalanced_force_below) : json(nullptr)},
+               {"check_interval", s.stop.check_interval},
+               {"min_steps", s.stop.min_steps}};
+  p["output"] = {{"history_interval", s.output.history_interval},
+                 {"snapshot_interval", s.output.snapshot_interval},
+                 {"particles_vtk", s.output.particles_vtk},
+                 {"contacts_vtk", s.output.contacts_vtk}};
+  return p;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+  Scenario scenario;
+  BuiltScenario built;
+  try {
+    scenario = load_scenario(options.scenario);
+    if (options.max_steps) scenario.stop.max_steps = *options.max_steps;
+    built = build_simulation(scenario);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  if (options.threads < 1) {
+    fmt::print(stderr, "error: --threads {}: must be an integer >= 1\n", options.threads);
+    return 2;
+  }
+  omp_set_num_threads(options.threads);
+  Simulation& sim = *built.simulation;
+
+  fmt::print("micpdem {} ({}): scenario '{}'\n", kVersion, kGitRevision, scenario.name);
+  fmt::print("  {} particles, {} walls, {} materials, {} thread(s)\n", sim.particles().size(),
+             sim.walls().size(), sim.materials().size(), options.threads);
+  fmt::print("  critical time step {:.4g} s (translational {:.4g} s, rotational {:.4g} s)\n",
+             built.critical.value, built.critical.translational, built.critical.rotational);
+  fmt::print("  time step {:.4g} s ({}; {:.3f} x critical)\n", sim.time_step(),
+             built.time_step_from_user ? "from the scenario" : "safety x critical",
+             sim.time_step() / built.critical.value);
+  if (sim.time_step() > built.critical.value) {
+    fmt::print(stderr, "warning: time step {:.4g} s is above the critical {:.4g} s (allowed by "
+                       "allow_time_step_above_critical)\n",
+               sim.time_step(), built.critical.value);
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(options.out, ec);
+  if (ec) {
+    fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
+               ec.message());
+    return 2;
+  }
+
+  const StopConfig& stop = scenario.stop;
+  const OutputConfig& out = scenario.output;
+  HistoryWriter history(sim);
+  VtkWriter vtk(options.out, out.particles_vtk, out.contacts_vtk);
+  Progress progress(!options.quiet, stop.max_steps, stop.max_time);
+  std::string stop_reason;
+  std::string error;
+  double output_seconds = 0;
+  const auto clock = std::chrono::steady_clock::now;
+  auto timed = [&](auto&& work) {
+    const auto t0 = clock();
+    work();
+    output_seconds += std::chrono::duration<double>(clock() - t0).count();
+  };
+  const std::uint64_t first_step = sim.step_count();
+  const auto loop_start = clock();
+  try {
+    timed([&] {
+      history.record(sim);
+      vtk.snapshot(sim);
+    });
+    while (stop_reason.empty()) {
+      sim.step();
+      const std::uint64_t step = sim.step_count();
+      if (step % out.history_interval == 0) timed([&] { history.record(sim); });
+      if (out.snapshot_interval > 0 && step % out.snapshot_interval == 0) {
+        timed([&] {
+          vtk.snapshot(sim);
+          history.write(options.out / "history.csv");
+        });
+      }
+      if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
+      if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
+      if (step % stop.check_interval == 0) {
+        progress.update(step, sim.time());
+        if (stop_reason.empty() && step >= stop.min_steps) {
+          if (stop.kinetic_energy_below > 0 && sim.kinetic_energy() < stop.kinetic_energy_below) {
+            stop_reason = "kinetic_energy_below";
+          }
+          const double ratio = sim.unbalanced_force_ratio();
+          if (stop.unbalanced_force_below > 0 && ratio == ratio &&
+              ratio < stop.unbalanced_force_below) {
+            stop_reason = "unbalanced_force_below";
+          }
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    error = e.what();
+    stop_reason = "error";
+  }
+  const double loop_seconds = std::chrono::duration<double>(clock() - loop_start).count();
+  progress.finish(sim.step_count(), sim.time());
+  const std::uint64_t steps = sim.step_count() - first_step;
+  const double stepping_seconds = loop_seconds - output_seconds;
+
+  try {
+    if (error.empty()) {
+      if (sim.step_count() % out.history_interval != 0) history.record(sim);
+      vtk.snapshot(sim);
+    }
+    history.write(options.out / "history.csv");
+    const ContactStatistics contacts = sim.contact_statistics();
+    json summary;
+    summary["program"] = "micpdem";
+    summary["version"] = kVersion;
+    summary["git_revision"] = kGitRevision;
+    summary["scenario"] = options.scenario.string();
+    summary["name"] = scenario.name;
+    summary["status"] = error.empty() ? "completed" : "failed";
+    if (!error.empty()) summary["error"] = error;
+    summary["stop_reason"] = stop_reason;
+    summary["seed"] = scenario.seed;
+    summary["threads"] = options.threads;
+    summary["steps"] = steps;
+    summary["simulated_time"] = sim.time();
+    summary["particles"] = sim.particles().size();
+    summary["wall_seconds"] = loop_seconds;
+    summary["stepping_seconds"] = stepping_seconds;
+    summary["output_seconds"] = output_seconds;
+    summary["particle_steps_per_second"] =
+        stepping_seconds > 0 ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds
+                             : 0.0;
+    summary["neighbor_list_builds"] = sim.neighbors().build_count();
+    summary["state_hash"] = sim.state_hash();
+    summary["state_hash_algorithm"] =
+        "FNV-1a 64 over the IEEE-754 bytes of position, velocity, angular velocity (x,y,z each) "
+        "in particle-id order";
+    summary["final"] = {{"kinetic_energy", sim.kinetic_energy()},
+                        {"unbalanced_force_ratio", finite_or_null(sim.unbalanced_force_ratio())},
+                        {"contact_count", contacts.contact_count},
+                        {"wall_contact_count", contacts.wall_contact_count},
+                        {"mean_contact_force", contacts.mean_contact_force}};
+    summary["parameters"] = resolved_parameters(scenario, built);
+    write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: writing results to {}: {}\n", options.out.string(), e.what());
+    return 1;
+  }
+  if (!error.empty()) {
+    fmt::print(stderr, "error: the run stopped at step {}: {}\n", sim.step_count(), error);
+    return 1;
+  }
+  fmt::print("  stopped by {} after {} steps, t = {:.6g} s; {:.3g} particle-steps/s\n", stop_reason,
+             steps, sim.time(),
+             stepping_seconds > 0 ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds : 0.0);
+  fmt::print("results: {} (summary.json, history.csv{})\n", options.out.string(),
+             vtk.count() ? ", particles.pvd, contacts.pvd for ParaView" : "");
+  return 0;
+}
+
+}  // namespace micpdem

@@ -1,0 +1,19 @@
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+namespace micpdem {
+
+struct RunOptions {
+  std::filesystem::path scenario;
+  std::filesystem::path out;
+  int threads = 1;
+  std::optional<std::uint64_t> max_steps;  // overrides [stop] max_steps
+  bool quiet = false;
+};
+
+// `micpdem run`: returns the process exit code (0 ok, 1 failed during the run, 2 bad input).
+int run_command(const RunOptions& options);
+
+}  // namespace micpdem

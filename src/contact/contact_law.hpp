@@ -1,0 +1,118 @@
+#pragma once
+#include <cmath>
+
+#include "core/types.hpp"
+#include "materials/material.hpp"
+
+namespace micpdem {
+
+// Parameters of one contact, fixed when the contact is created (YADE's "phys"): stiffnesses from the
+// two materials and radii, so every contact may carry its own values.
+struct ContactParameters {
+  double normal_stiffness = 0;      // k_n, N/m
+  double shear_stiffness = 0;       // k_s, N/m
+  double normal_damping = 0;        // c_n, N s/m (0 = no viscous damping)
+  double friction_coefficient = 0;  // tan(phi)
+  double rolling_stiffness = 0;     // k_r, N m/rad (0 = no rolling moment)
+  double twist_stiffness = 0;       // k_tw, N m/rad (0 = no twisting moment)
+  double rolling_limit_length = 0;  // |M_r| <= this * |F_n|; +inf = elastic
+  double twist_limit_length = 0;    // |M_tw| <= this * |F_n|; +inf = elastic
+};
+
+// Per-contact state carried from step to step. Global-frame vectors; forces and moments act on
+// body 2 (body 1 receives the opposite), as in YADE.
+struct ContactHistory {
+  Vec3 normal = Vec3::Zero();          // unit normal of the previous step (zero: fresh contact)
+  Vec3 shear_force = Vec3::Zero();     // elastic-plastic tangential force
+  Vec3 rolling_moment = Vec3::Zero();  // incremental bending moment
+  Vec3 twist_moment = Vec3::Zero();    // incremental twisting moment (along the normal)
+  double normal_force = 0;             // scalar F_n of the last evaluation, compression positive
+};
+
+// Kinematics of one contact at time t (positions at t, velocities at t - dt/2), produced by a
+// geometry adapter (sphere-sphere or sphere-wall) so that one law serves both.
+struct ContactKinematics {
+  Vec3 normal;             // unit, from body 1 to body 2
+  double penetration;      // overlap u_n > 0
+  Vec3 relative_velocity;  // velocity of body 2 relative to body 1 at the contact point
+  Vec3 angular_velocity_1;
+  Vec3 angular_velocity_2;
+};
+
+struct ContactForce {
+  Vec3 force;   // on body 2: F_n * n + F_s
+  Vec3 moment;  // on body 2 (rolling + twist); body 1 receives -moment
+};
+
+// Combines two materials and two radii into contact parameters with YADE 2023.02a
+// Ip2_CohFrictMat_CohFrictMat_CohFrictPhys rules (harmonic means, min friction angle, min eta*R).
+// `effective_mass` is m1*m2/(m1+m2), or the sphere mass against a wall.
+ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1, double radius_2,
+                                          double effective_mass);
+
+// The frictional contact law: linear normal spring (+ viscous dashpot, repulsive only), incremental
+// tangential spring rotated with the contact and capped by Coulomb, incremental elastic-perfectly
+// plastic rolling and twisting moments (YADE Law2_ScGeom6D_CohFrictPhys_CohesionMoment with
+// useIncrementalForm = true, for unbonded contacts). Pure apart from the history it updates.
+inline ContactForce evaluate_contact(const ContactParameters& p, const ContactKinematics& k,
+                                     ContactHistory& h, double dt) {
+  const Vec3& n = k.normal;
+  const double normal_speed = n.dot(k.relative_velocity);  // > 0 when separating
+  double fn = p.normal_stiffness * k.penetration - p.normal_damping * normal_speed;
+  if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls
+
+  Vec3 fs = h.shear_force;
+  const bool fresh = h.normal.isZero(0.0);
+  Vec3 rotation_axis = Vec3::Zero();
+  Vec3 twist_axis = Vec3::Zero();
+  if (!fresh) {
+    // Objective, first-order rotation of the stored shear force with the contact plane, then about
+    // the normal (YADE ScGeom::rotate): no renormalisation, as in the reference.
+    rotation_axis = h.normal.cross(n);
+    twist_axis = (0.5 * dt * h.normal.dot(k.angular_velocity_1 + k.angular_velocity_2)) * h.normal;
+    fs -= fs.cross(rotation_axis);
+    fs -= fs.cross(twist_axis);
+  }
+  const Vec3 tangential_velocity = k.relative_velocity - normal_speed * n;
+  fs -= (p.shear_stiffness * dt) * tangential_velocity;
+  const double fs_max = p.friction_coefficient * fn;
+  const double fs_squared = fs.squaredNorm();
+  if (fs_squared > fs_max * fs_max) fs *= fs_max / std::sqrt(fs_squared);
+  h.shear_force = fs;
+  h.normal = n;
+  h.normal_force = fn;
+
+  ContactForce out{fn * n + fs, Vec3::Zero()};
+  if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
+    const Vec3 relative_spin = k.angular_velocity_2 - k.angular_velocity_1;
+    const Vec3 spin_normal = n.dot(relative_spin) * n;
+    const Vec3 spin_bending = relative_spin - spin_normal;
+    Vec3 mb = h.rolling_moment;
+    Vec3 mt = h.twist_moment;
+    if (!fresh) {
+      mb -= mb.cross(rotation_axis);
+      mb -= mb.cross(twist_axis);
+      mt -= mt.cross(rotation_axis);
+      mt -= mt.cross(twist_axis);
+    }
+    mb -= (p.rolling_stiffness * dt) * spin_bending;
+    mt -= (p.twist_stiffness * dt) * spin_normal;
+    // Plastic limits on |F_n| (YADE 2023.02a uses the absolute normal force).
+    const double mb_max = p.rolling_limit_length * fn;
+    const double mt_max = p.twist_limit_length * fn;
+    if (std::isfinite(mb_max)) {
+      const double m2 = mb.squaredNorm();
+      if (m2 > mb_max * mb_max) mb *= mb_max / std::sqrt(m2);
+    }
+    if (std::isfinite(mt_max)) {
+      const double m2 = mt.squaredNorm();
+      if (m2 > mt_max * mt_max) mt *= mt_max / std::sqrt(m2);
+    }
+    h.rolling_moment = mb;
+    h.twist_moment = mt;
+    out.moment = mb + mt;
+  }
+  return out;
+}
+
+}  // namespace micpdem

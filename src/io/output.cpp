@@ -1,0 +1,191 @@
+#include "io/output.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/atomic_file.hpp"
+
+namespace micpdem {
+
+namespace {
+// Shortest text that reads back to the same double.
+std::string num(double v) { return fmt::format("{}", v); }
+}  // namespace
+
+HistoryWriter::HistoryWriter(const Simulation& sim) {
+  text_ =
+      "step,time [s],kinetic_energy [J],unbalanced_force_ratio [-],contact_count [-],"
+      "wall_contact_count [-],mean_contact_force [N]";
+  for (const Wall& w : sim.walls()) {
+    text_ += fmt::format(",{0}_force_x [N],{0}_force_y [N],{0}_force_z [N]", w.name);
+    if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}_radial_force [N]", w.name);
+  }
+  text_ += '\n';
+}
+
+void HistoryWriter::record(const Simulation& sim) {
+  const ContactStatistics c = sim.contact_statistics();
+  const double ratio = sim.unbalanced_force_ratio();
+  text_ += fmt::format("{},{},{},{},{},{},{}", sim.step_count(), num(sim.time()),
+                       num(sim.kinetic_energy()), std::isnan(ratio) ? std::string("nan") : num(ratio),
+                       c.contact_count, c.wall_contact_count, num(c.mean_contact_force));
+  for (const Wall& w : sim.walls()) {
+    text_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
+    if (w.shape == WallShape::kCylinder) text_ += "," + num(w.radial_force);
+  }
+  text_ += '\n';
+  ++rows_;
+}
+
+void HistoryWriter::write(const std::filesystem::path& file) const {
+  write_file_atomically(file, text_);
+}
+
+namespace {
+
+void append_vector_array(std::string& out, const char* name, const std::vector<Vec3>& values) {
+  out += fmt::format(
+      "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+      name);
+  for (const Vec3& v : values) out += fmt::format("{} {} {}\n", v.x(), v.y(), v.z());
+  out += "        </DataArray>\n";
+}
+template <typename T>
+void append_scalar_array(std::string& out, const char* type, const char* name,
+                         const std::vector<T>& values) {
+  out += fmt::format("        <DataArray type=\"{}\" Name=\"{}\" format=\"ascii\">\n", type, name);
+  for (const T& v : values) out += fmt::format("{}\n", v);
+  out += "        </DataArray>\n";
+}
+
+// Points plus one cell per point (vertices) or per pair of points (lines).
+void append_cells(std::string& out, std::size_t cells, int points_per_cell, int vtk_type) {
+  out += "      <Cells>\n";
+  out += "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t c = 0; c < cells * points_per_cell; ++c) out += fmt::format("{}\n", c);
+  out += "        </DataArray>\n";
+  out += "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t c = 1; c <= cells; ++c) out += fmt::format("{}\n", c * points_per_cell);
+  out += "        </DataArray>\n";
+  out += "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (std::size_t c = 0; c < cells; ++c) out += fmt::format("{}\n", vtk_type);
+  out += "        </DataArray>\n";
+  out += "      </Cells>\n";
+}
+
+std::string vtu_header(std::size_t points, std::size_t cells) {
+  return fmt::format(
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n  <UnstructuredGrid>\n"
+      "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n",
+      points, cells);
+}
+const char* kVtuFooter = "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+
+}  // namespace
+
+std::string particles_vtu(const Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  const std::size_t n = p.size();
+  // Written in id order, so that snapshots line up row by row in ParaView's spreadsheet.
+  std::vector<Vec3> x(n), v(n), w(n);
+  std::vector<ParticleId> ids(n);
+  std::vector<double> r(n);
+  std::vector<int> material(n);
+  for (std::size_t pid = 0; pid < n; ++pid) {
+    const std::uint32_t i = p.index_of(static_cast<ParticleId>(pid));
+    x[pid] = p.position[i];
+    v[pid] = p.velocity[i];
+    w[pid] = p.angular_velocity[i];
+    ids[pid] = p.id[i];
+    r[pid] = p.radius[i];
+    material[pid] = p.material[i];
+  }
+  std::string out = vtu_header(n, n);
+  out += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+  append_scalar_array(out, "UInt32", "id", ids);
+  append_scalar_array(out, "Float64", "radius", r);
+  append_vector_array(out, "velocity", v);
+  append_vector_array(out, "angular_velocity", w);
+  append_scalar_array(out, "Int32", "material", material);
+  out += "      </PointData>\n      <Points>\n";
+  append_vector_array(out, "position", x);
+  out += "      </Points>\n";
+  append_cells(out, n, 1, 1);  // VTK_VERTEX
+  out += kVtuFooter;
+  return out;
+}
+
+std::string contacts_vtu(const Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  const NeighborList& nl = sim.neighbors();
+  const ContactSlots& pairs = sim.pair_contacts();
+  const ContactSlots& walls = sim.wall_contacts();
+  std::vector<Vec3> points, normal_force, shear_force;
+  std::vector<double> normal_magnitude;
+  std::vector<int> is_wall;
+  auto add = [&](const Vec3& a, const Vec3& b, const ContactHistory& h, bool wall) {
+    points.push_back(a);
+    points.push_back(b);
+    normal_force.push_back(h.normal_force * h.normal);
+    shear_force.push_back(h.shear_force);
+    normal_magnitude.push_back(h.normal_force);
+    is_wall.push_back(wall ? 1 : 0);
+  };
+  for (std::size_t i = 0; i < p.size() && nl.build_count() > 0; ++i) {
+    for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+      if (pairs.active[e]) add(p.position[i], p.position[nl.pair_partner[e]], pairs.history[e], false);
+    }
+    for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+      if (!walls.active[e]) continue;
+      const ContactHistory& h = walls.history[e];
+      // A line from the sphere centre to its contact point on the wall.
+      add(p.position[i], p.position[i] - p.radius[i] * h.normal, h, true);
+    }
+  }
+  const std::size_t cells = normal_force.size();
+  std::string out = vtu_header(points.size(), cells);
+  out += "      <CellData Vectors=\"normal_force\">\n";
+  append_vector_array(out, "normal_force", normal_force);
+  append_vector_array(out, "shear_force", shear_force);
+  append_scalar_array(out, "Float64", "normal_force_magnitude", normal_magnitude);
+  append_scalar_array(out, "Int32", "wall_contact", is_wall);
+  out += "      </CellData>\n      <Points>\n";
+  append_vector_array(out, "position", points);
+  out += "      </Points>\n";
+  append_cells(out, cells, 2, 3);  // VTK_LINE
+  out += kVtuFooter;
+  return out;
+}
+
+VtkWriter::VtkWriter(std::filesystem::path folder, bool particles, bool contacts)
+    : folder_(std::move(folder)), particles_(particles), contacts_(contacts) {}
+
+void VtkWriter::snapshot(const Simulation& sim) {
+  if (!particles_ && !contacts_) return;
+  const std::string suffix = fmt::format("{:09d}", sim.step_count());
+  if (!times_.empty() && times_.back().second == suffix) return;
+  times_.emplace_back(sim.time(), suffix);
+  if (particles_) {
+    write_file_atomically(folder_ / ("particles_" + suffix + ".vtu"), particles_vtu(sim));
+    write_collection("particles");
+  }
+  if (contacts_) {
+    write_file_atomically(folder_ / ("contacts_" + suffix + ".vtu"), contacts_vtu(sim));
+    write_collection("contacts");
+  }
+}
+
+void VtkWriter::write_collection(const std::string& prefix) const {
+  std::string out =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n";
+  for (const auto& [time, suffix] : times_) {
+    out += fmt::format("    <DataSet timestep=\"{}\" file=\"{}_{}.vtu\"/>\n", time, prefix, suffix);
+  }
+  out += "  </Collection>\n</VTKFile>\n";
+  write_file_atomically(folder_ / (prefix + ".pvd"), out);
+}
+
+}  // namespace micpdem

@@ -1,0 +1,41 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/simulation.hpp"
+
+namespace micpdem {
+
+// history.csv: one row per record, the unit of every column in its header.
+class HistoryWriter {
+ public:
+  explicit HistoryWriter(const Simulation& sim);
+  void record(const Simulation& sim);
+  // Rewrites the whole file atomically (histories are small; readers never see half a file).
+  void write(const std::filesystem::path& file) const;
+  std::size_t rows() const { return rows_; }
+
+ private:
+  std::string text_;
+  std::size_t rows_ = 0;
+};
+
+// ParaView output: particles_NNNNNN.vtu and contacts_NNNNNN.vtu snapshots plus .pvd collections.
+class VtkWriter {
+ public:
+  VtkWriter(std::filesystem::path folder, bool particles, bool contacts);
+  void snapshot(const Simulation& sim);
+  std::size_t count() const { return times_.size(); }
+
+ private:
+  void write_collection(const std::string& prefix) const;
+  std::filesystem::path folder_;
+  bool particles_, contacts_;
+  std::vector<std::pair<double, std::string>> times_;  // time, file suffix
+};
+
+std::string particles_vtu(const Simulation& sim);
+std::string contacts_vtu(const Simulation& sim);
+
+}  // namespace micpdem

@@ -1,0 +1,444 @@
+#include "io/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <set>
+#include <toml++/toml.h>
+
+#include "core/error.hpp"
+
+namespace micpdem {
+
+namespace {
+
+std::string describe(const toml::node& node) {
+  std::ostringstream out;
+  if (node.is_string()) {
+    out << '"' << node.as_string()->get() << '"';
+  } else if (node.is_table()) {
+    out << "a table";
+  } else if (node.is_array_of_tables()) {
+    out << "an array of tables";
+  } else {
+    node.visit([&](auto&& n) { out << n; });
+  }
+  std::string s = out.str();
+  for (char& c : s) {
+    if (c == '\n') c = ' ';
+  }
+  return s;
+}
+
+// Reads one TOML table; every key read is remembered so that finish() can reject the unknown ones.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string file, std::string where)
+      : table_(table), file_(std::move(file)), where_(std::move(where)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& value,
+                         const std::string& valid) const {
+    throw InputError(fmt::format("{}: {} key '{}' = {}: {}", file_, where_, key, value, valid));
+  }
+  [[noreturn]] void fail_missing(const std::string& key, const std::string& valid) const {
+    throw InputError(fmt::format("{}: {} is missing key '{}': {}", file_, where_, key, valid));
+  }
+
+  const toml::node* get(const std::string& key) {
+    known_.insert(key);
+    return table_.get(key);
+  }
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return table_.contains(key);
+  }
+
+  // A number (integer or float) satisfying `ok`; `valid` says what is accepted.
+  template <typename Ok>
+  double number(const std::string& key, double fallback, Ok ok, const std::string& valid) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return fallback;
+    return number_of(key, *node, ok, valid);
+  }
+  template <typename Ok>
+  double required_number(const std::string& key, Ok ok, const std::string& valid) {
+    const toml::node* node = get(key);
+    if (node == nullptr) fail_missing(key, valid);
+    return number_of(key, *node, ok, valid);
+  }
+  template <typename Ok>
+  double number_of(const std::string& key, const toml::node& node, Ok ok, const std::string& valid) {
+    double value;
+    if (auto f = node.as_floating_point()) {
+      value = f->get();
+    } else if (auto i = node.as_integer()) {
+      value = static_cast<double>(i->get());
+    } else {
+      fail(key, describe(node), valid);
+    }
+    if (!std::isfinite(value) || !ok(value)) fail(key, describe(node), valid);
+    return value;
+  }
+
+  std::uint64_t count(const std::string& key, std::uint64_t fallback, const std::string& valid) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return fallback;
+    auto i = node->as_integer();
+    if (!i || i->get() < 0) fail(key, describe(*node), valid);
+    return static_cast<std::uint64_t>(i->get());
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return fallback;
+    auto b = node->as_boolean();
+    if (!b) fail(key, describe(*node), "must be true or false");
+    return b->get();
+  }
+
+  std::string string(const std::string& key, const std::string& fallback, const std::string& valid) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return fallback;
+    auto s = node->as_string();
+    if (!s || s->get().empty()) fail(key, describe(*node), valid);
+    return s->get();
+  }
+  std::string required_string(const std::string& key, const std::string& valid) {
+    if (!has(key)) fail_missing(key, valid);
+    return string(key, "", valid);
+  }
+
+  Vec3 vec3(const std::string& key, const Vec3& fallback, const std::string& unit) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return fallback;
+    return vec3_of(key, *node, unit);
+  }
+  Vec3 required_vec3(const std::string& key, const std::string& unit) {
+    const toml::node* node = get(key);
+    if (node == nullptr) fail_missing(key, "an array of 3 numbers (" + unit + ")");
+    return vec3_of(key, *node, unit);
+  }
+  Vec3 vec3_of(const std::string& key, const toml::node& node, const std::string& unit) {
+    const std::string valid = "must be an array of 3 finite numbers (" + unit + ")";
+    auto array = node.as_array();
+    if (!array || array->size() != 3) fail(key, describe(node), valid);
+    Vec3 v;
+    for (int c = 0; c < 3; ++c) {
+      const toml::node& e = *array->get(static_cast<std::size_t>(c));
+      if (auto f = e.as_floating_point()) {
+        v[c] = f->get();
+      } else if (auto i = e.as_integer()) {
+        v[c] = static_cast<double>(i->get());
+      } else {
+        fail(key, describe(node), valid);
+      }
+      if (!std::isfinite(v[c])) fail(key, describe(node), valid);
+    }
+    return v;
+  }
+  Vec3 unit_vec3(const std::string& key, const Vec3& fallback) {
+    const toml::node* node = get(key);
+    if (node == nullptr) return fallback;
+    const Vec3 v = vec3_of(key, *node, "direction");
+    if (v.norm() == 0.0) fail(key, describe(*node), "must be a non-zero direction");
+    return v.normalized();
+  }
+
+  // Rejects keys that were never asked for, listing the valid ones.
+  void finish() const {
+    for (const auto& [key, node] : table_) {
+      const std::string k(key.str());
+      if (known_.count(k)) continue;
+      std::string valid;
+      for (const std::string& name : known_) valid += (valid.empty() ? "" : ", ") + name;
+      throw InputError(fmt::format("{}: {} has unknown key '{}' = {}: valid keys are {}", file_,
+                                   where_, k, describe(node), valid));
+    }
+  }
+
+  const std::string& file() const { return file_; }
+  const std::string& where() const { return where_; }
+
+ private:
+  const toml::table& table_;
+  std::string file_;
+  std::string where_;
+  std::set<std::string> known_;
+};
+
+const auto positive = [](double v) { return v > 0.0; };
+const auto non_negative = [](double v) { return v >= 0.0; };
+const auto any_value = [](double) { return true; };
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+Material read_material(TableReader& r) {
+  Material m;
+  m.name = r.required_string("name", "must be a non-empty string naming the material");
+  m.density = r.required_number("density", positive, "must be a number > 0 (kg/m^3)");
+  m.contact_modulus =
+      r.required_number("contact_modulus", positive, "must be a number > 0 (Pa; k_n = E_c R)");
+  m.stiffness_ratio =
+      r.number("stiffness_ratio", 0.25, non_negative, "must be a number >= 0 (k_s/k_n)");
+  m.friction_angle = kDegree * r.number(
+                                   "friction_angle_deg", 0.5 / kDegree,
+                                   [](double v) { return v >= 0.0 && v < 90.0; },
+                                   "must be a number in [0, 90) (degrees)");
+  m.rolling_stiffness_coefficient =
+      r.number("rolling_stiffness_coefficient", 0.0, non_negative,
+               "must be a number >= 0 (k_r = coeff * k_s * R1 * R2; 0: no rolling moment)");
+  m.rolling_friction_coefficient = r.number(
+      "rolling_friction_coefficient", std::numeric_limits<double>::infinity(), non_negative,
+      "must be a number >= 0 (|M_r| <= coeff * R * |F_n|; omit the key for an elastic moment)");
+  m.twist_stiffness_coefficient =
+      r.number("twist_stiffness_coefficient", 0.0, non_negative,
+               "must be a number >= 0 (k_tw = coeff * k_s * R1 * R2; 0: no twisting moment)");
+  m.twist_friction_coefficient = r.number(
+      "twist_friction_coefficient", std::numeric_limits<double>::infinity(), non_negative,
+      "must be a number >= 0 (|M_tw| <= coeff * R * |F_n|; omit the key for an elastic moment)");
+  m.normal_restitution = r.number(
+      "normal_restitution", 1.0, [](double v) { return v > 0.0 && v <= 1.0; },
+      "must be a number in (0, 1] (1: no viscous damping)");
+  r.finish();
+  return m;
+}
+
+ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path& folder) {
+  ParticleSourceConfig s;
+  const std::string type =
+      r.string("type", "file", "must be \"file\", \"sphere\" or \"lattice\"");
+  s.material = r.required_string("material", "must name a [[material]]");
+  s.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
+  s.angular_velocity = r.vec3("angular_velocity", Vec3::Zero(), "rad/s");
+  if (type == "file") {
+    s.kind = ParticleSourceConfig::Kind::kFile;
+    const std::string file =
+        r.required_string("file", "must be a path to a text file of 'x y z r' lines (m)");
+    s.file = folder / file;
+  } else if (type == "sphere") {
+    s.kind = ParticleSourceConfig::Kind::kSphere;
+    s.center = r.required_vec3("center", "m");
+    s.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
+    s.fixed = r.boolean("fixed", false);
+  } else if (type == "lattice") {
+    s.kind = ParticleSourceConfig::Kind::kLattice;
+    s.lower = r.required_vec3("lower", "m");
+    s.upper = r.required_vec3("upper", "m");
+    s.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
+    s.spacing = r.required_number("spacing", positive, "must be a number > 0 (m)");
+    s.jitter = r.number("jitter", 0.0, non_negative, "must be a number >= 0 (m)");
+    if (s.spacing < 2.0 * (s.radius + s.jitter)) {
+      r.fail("spacing", fmt::format("{}", s.spacing),
+             fmt::format("must be >= 2 * (radius + jitter) = {} so that spheres do not overlap",
+                         2.0 * (s.radius + s.jitter)));
+    }
+    for (int c = 0; c < 3; ++c) {
+      if (s.upper[c] < s.lower[c]) {
+        r.fail("upper", fmt::format("[{}, {}, {}]", s.upper.x(), s.upper.y(), s.upper.z()),
+               "must be >= 'lower' on every axis");
+      }
+    }
+  } else {
+    r.fail("type", "\"" + type + "\"", "must be \"file\", \"sphere\" or \"lattice\"");
+  }
+  r.finish();
+  return s;
+}
+
+WallConfig read_wall(TableReader& r, std::size_t index) {
+  WallConfig c;
+  Wall& w = c.wall;
+  w.name = r.string("name", fmt::format("wall{}", index), "must be a non-empty string");
+  c.material = r.required_string("material", "must name a [[material]]");
+  const std::string type =
+      r.required_string("type", "must be \"plane\", \"plate\" or \"cylinder\"");
+  if (type == "plane") {
+    w.shape = WallShape::kPlane;
+    w.origin = r.required_vec3("point", "m");
+    w.normal = r.unit_vec3("normal", Vec3::UnitZ());
+  } else if (type == "plate") {
+    w.shape = WallShape::kPlate;
+    w.origin = r.required_vec3("center", "m");
+    w.normal = r.unit_vec3("normal", Vec3::UnitZ());
+    Vec3 u = r.unit_vec3("axis_u", std::abs(w.normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY());
+    u -= u.dot(w.normal) * w.normal;  // make it in-plane
+    if (u.norm() < 1e-9) r.fail("axis_u", "parallel to normal", "must not be parallel to 'normal'");
+    w.axis_u = u.normalized();
+    w.axis_v = w.normal.cross(w.axis_u);
+    const Vec3 size = r.required_vec3("half_size", "m; [half extent along axis_u, along v, 0]");
+    if (size.x() <= 0 || size.y() <= 0) {
+      r.fail("half_size", fmt::format("[{}, {}, {}]", size.x(), size.y(), size.z()),
+             "must have positive first two entries (m)");
+    }
+    w.half_extent_u = size.x();
+    w.half_extent_v = size.y();
+  } else if (type == "cylinder") {
+    w.shape = WallShape::kCylinder;
+    w.origin = r.required_vec3("base_center", "m");
+    w.normal = r.unit_vec3("axis", Vec3::UnitZ());
+    w.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
+    w.height = r.required_number("height", positive, "must be a number > 0 (m)");
+  } else {
+    r.fail("type", "\"" + type + "\"", "must be \"plane\", \"plate\" or \"cylinder\"");
+  }
+  w.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
+  w.removal_time = r.number("removal_time", std::numeric_limits<double>::infinity(), non_negative,
+                            "must be a number >= 0 (s)");
+  r.finish();
+  return c;
+}
+
+const toml::table* subtable(const toml::table& root, const std::string& key, const std::string& file) {
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return nullptr;
+  if (!node->is_table()) {
+    throw InputError(fmt::format("{}: key '{}' = {}: must be a table [{}]", file, key,
+                                 describe(*node), key));
+  }
+  return node->as_table();
+}
+
+std::vector<const toml::table*> table_array(const toml::table& root, const std::string& key,
+                                            const std::string& file) {
+  std::vector<const toml::table*> out;
+  const toml::node* node = root.get(key);
+  if (node == nullptr) return out;
+  if (!node->is_array_of_tables()) {
+    throw InputError(fmt::format("{}: key '{}' = {}: must be an array of tables [[{}]]", file, key,
+                                 describe(*node), key));
+  }
+  for (const toml::node& e : *node->as_array()) out.push_back(e.as_table());
+  return out;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(fmt::format("{}: scenario file not found (give the path to a .toml file)", file));
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
+                                 e.source().begin.column, std::string(e.description())));
+  }
+  Scenario s;
+  s.file = path;
+  const std::filesystem::path folder = path.parent_path();
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    static const std::set<std::string> top = {"simulation", "stop", "output", "material",
+                                              "particles", "wall"};
+    if (!top.count(k)) {
+      throw InputError(fmt::format(
+          "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
+          "[[particles]], [[wall]]",
+          file, k));
+    }
+  }
+
+  toml::table empty;
+  {
+    const toml::table* t = subtable(root, "simulation", file);
+    TableReader r(t ? *t : empty, file, "[simulation]");
+    s.name = r.string("name", path.stem().string(), "must be a non-empty string");
+    s.seed = r.count("seed", 1, "must be an integer >= 0");
+    if (r.has("time_step")) {
+      s.time_step = r.number("time_step", 0.0, positive, "must be a number > 0 (s)");
+    }
+    s.time_step_safety = r.number(
+        "time_step_safety", 0.3, [](double v) { return v > 0.0 && v <= 1.0; },
+        "must be a number in (0, 1] (fraction of the critical time step)");
+    s.allow_time_step_above_critical = r.boolean("allow_time_step_above_critical", false);
+    s.gravity = r.vec3("gravity", Vec3(0, 0, -9.81), "m/s^2");
+    s.local_damping = r.number(
+        "local_damping", 0.0, [](double v) { return v >= 0.0 && v < 1.0; },
+        "must be a number in [0, 1) (Cundall local damping coefficient)");
+    s.verlet_skin = r.number("verlet_skin", 0.0, non_negative,
+                             "must be a number >= 0 (m; 0 or omitted: 0.3 x mean radius)");
+    s.sort_interval = static_cast<int>(
+        r.count("sort_interval", 20, "must be an integer >= 0 (neighbour-list builds; 0: never)"));
+    r.finish();
+  }
+  {
+    const toml::table* t = subtable(root, "stop", file);
+    TableReader r(t ? *t : empty, file, "[stop]");
+    s.stop.max_steps = r.count("max_steps", 0, "must be an integer >= 0 (0: no limit)");
+    s.stop.max_time = r.number("max_time", std::numeric_limits<double>::infinity(), positive,
+                               "must be a number > 0 (s)");
+    s.stop.kinetic_energy_below =
+        r.number("kinetic_energy_below", -1.0, positive, "must be a number > 0 (J)");
+    s.stop.unbalanced_force_below =
+        r.number("unbalanced_force_below", -1.0, positive, "must be a number > 0 (-)");
+    s.stop.check_interval = r.count("check_interval", 100, "must be an integer >= 1 (steps)");
+    if (s.stop.check_interval == 0) r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
+    s.stop.min_steps = r.count("min_steps", 0, "must be an integer >= 0 (steps)");
+    r.finish();
+    if (s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) && s.stop.kinetic_energy_below < 0 &&
+        s.stop.unbalanced_force_below < 0) {
+      throw InputError(fmt::format(
+          "{}: [stop] has no stop condition: set max_steps, max_time, kinetic_energy_below or "
+          "unbalanced_force_below",
+          file));
+    }
+  }
+  {
+    const toml::table* t = subtable(root, "output", file);
+    TableReader r(t ? *t : empty, file, "[output]");
+    s.output.history_interval =
+        r.count("history_interval", 100, "must be an integer >= 1 (steps)");
+    if (s.output.history_interval == 0) {
+      r.fail("history_interval", "0", "must be an integer >= 1 (steps)");
+    }
+    s.output.snapshot_interval =
+        r.count("snapshot_interval", 0, "must be an integer >= 0 (steps; 0: first and last only)");
+    s.output.particles_vtk = r.boolean("particles_vtk", true);
+    s.output.contacts_vtk = r.boolean("contacts_vtk", true);
+    r.finish();
+  }
+  const auto materials = table_array(root, "material", file);
+  if (materials.empty()) {
+    throw InputError(fmt::format("{}: no [[material]] table: define at least one material", file));
+  }
+  std::set<std::string> material_names;
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    TableReader r(*materials[i], file, fmt::format("[[material]] #{}", i + 1));
+    Material m = read_material(r);
+    if (!material_names.insert(m.name).second) {
+      r.fail("name", "\"" + m.name + "\"", "must be unique among materials");
+    }
+    s.materials.push_back(m);
+  }
+  auto check_material = [&](TableReader& r, const std::string& name) {
+    if (!material_names.count(name)) {
+      std::string valid;
+      for (const auto& n : material_names) valid += (valid.empty() ? "" : ", ") + n;
+      r.fail("material", "\"" + name + "\"", "must name a [[material]]: one of " + valid);
+    }
+  };
+  const auto particle_tables = table_array(root, "particles", file);
+  if (particle_tables.empty()) {
+    throw InputError(fmt::format("{}: no [[particles]] table: add at least one particle source", file));
+  }
+  for (std::size_t i = 0; i < particle_tables.size(); ++i) {
+    TableReader r(*particle_tables[i], file, fmt::format("[[particles]] #{}", i + 1));
+    ParticleSourceConfig source = read_particles(r, folder);
+    check_material(r, source.material);
+    s.particles.push_back(source);
+  }
+  const auto wall_tables = table_array(root, "wall", file);
+  for (std::size_t i = 0; i < wall_tables.size(); ++i) {
+    TableReader r(*wall_tables[i], file, fmt::format("[[wall]] #{}", i + 1));
+    WallConfig w = read_wall(r, i + 1);
+    check_material(r, w.material);
+    s.walls.push_back(w);
+  }
+  return s;
+}
+
+}  // namespace micpdem

@@ -1,0 +1,77 @@
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "materials/material.hpp"
+#include "walls/wall.hpp"
+
+namespace micpdem {
+
+// Plain configuration structs, filled from a scenario TOML file and validated there. The engine
+// never sees TOML: build_simulation() turns these into engine objects. Keys are documented in
+// docs/scenario-format.md.
+
+struct ParticleSourceConfig {
+  enum class Kind { kFile, kSphere, kLattice };
+  Kind kind = Kind::kFile;
+  std::string material;
+  std::filesystem::path file;  // kFile: "x y z r" per line, resolved against the scenario folder
+  Vec3 center = Vec3::Zero();  // kSphere
+  double radius = 0;           // kSphere, kLattice
+  bool fixed = false;          // kSphere
+  Vec3 lower = Vec3::Zero(), upper = Vec3::Zero();  // kLattice: box of the centres
+  double spacing = 0;                                 // kLattice
+  double jitter = 0;                                  // kLattice: uniform +- jitter per axis, m
+  Vec3 velocity = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();
+};
+
+struct WallConfig {
+  Wall wall;  // geometry, motion and removal
+  std::string material;
+};
+
+struct StopConfig {
+  std::uint64_t max_steps = 0;  // 0: no step limit
+  double max_time = std::numeric_limits<double>::infinity();
+  double kinetic_energy_below = -1;    // J; < 0: not used
+  double unbalanced_force_below = -1;  // -; < 0: not used
+  std::uint64_t check_interval = 100;
+  std::uint64_t min_steps = 0;  // quiescence is not tested before this many steps
+};
+
+struct OutputConfig {
+  std::uint64_t history_interval = 100;  // steps between history.csv rows
+  std::uint64_t snapshot_interval = 0;   // steps between ParaView snapshots; 0: first and last
+  bool particles_vtk = true;
+  bool contacts_vtk = true;
+};
+
+struct Scenario {
+  std::filesystem::path file;
+  std::string name = "scenario";
+  std::uint64_t seed = 1;
+  std::optional<double> time_step;  // s; absent: time_step_safety * critical
+  double time_step_safety = 0.3;
+  bool allow_time_step_above_critical = false;
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  double local_damping = 0.0;
+  double verlet_skin = 0.0;  // m; 0: 0.3 * mean radius
+  int sort_interval = 20;
+  std::vector<Material> materials;
+  std::vector<ParticleSourceConfig> particles;
+  std::vector<WallConfig> walls;
+  StopConfig stop;
+  OutputConfig output;
+};
+
+// Reads and validates a scenario. Throws InputError with a one-line message naming the file, the
+// key, the value and what would be valid.
+Scenario load_scenario(const std::filesystem::path& file);
+
+}  // namespace micpdem

@@ -1,0 +1,380 @@
+#include "sim/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/state_hash.hpp"
+#include "integrate/leapfrog.hpp"
+
+namespace micpdem {
+
+Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::vector<Wall> walls,
+                       SimulationSettings settings)
+    : materials_(std::move(materials)),
+      particles_(std::move(particles)),
+      walls_(std::move(walls)),
+      settings_(settings) {
+  if (settings_.skin <= 0.0) {
+    double mean_radius = 0;
+    for (double r : particles_.radius) mean_radius += r;
+    mean_radius = particles_.size() ? mean_radius / static_cast<double>(particles_.size()) : 1e-3;
+    settings_.skin = 0.3 * mean_radius;
+  }
+}
+
+namespace {
+
+// Merges the history of entries that survive a rebuild. Old and new rows of one sphere are both
+// sorted by key (partner id, or wall index), so one linear pass finds every match.
+template <typename OldKey, typename NewKey>
+void carry_row(const ContactSlots& old_slots, std::uint32_t old_begin, std::uint32_t old_end,
+               OldKey old_key, ContactSlots& new_slots, std::uint32_t new_begin,
+               std::uint32_t new_end, NewKey new_key) {
+  std::uint32_t o = old_begin;
+  for (std::uint32_t e = new_begin; e < new_end; ++e) {
+    new_slots.active[e] = 0;
+    const auto key = new_key(e);
+    while (o < old_end && old_key(o) < key) ++o;
+    if (o < old_end && old_key(o) == key && old_slots.active[o]) {
+      new_slots.active[e] = 1;
+      new_slots.history[e] = old_slots.history[o];
+      new_slots.parameters[e] = old_slots.parameters[o];
+    }
+  }
+}
+
+}  // namespace
+
+void Simulation::rebuild_neighbors() {
+  const bool first = neighbors_.build_count() == 0;
+  // Keep what the contacts need from the old lists; the rest is rebuilt.
+  std::vector<std::uint32_t> old_pair_start = std::move(neighbors_.pair_start);
+  std::vector<ParticleId> old_partner_id = std::move(neighbors_.pair_partner_id);
+  std::vector<std::uint32_t> old_wall_start = std::move(neighbors_.wall_start);
+  std::vector<std::uint16_t> old_wall_index = std::move(neighbors_.wall_index);
+  std::vector<std::uint32_t> old_row_of_id = std::move(neighbors_.row_of_id);
+  ContactSlots old_pairs = std::move(pair_contacts_);
+  ContactSlots old_walls = std::move(wall_contacts_);
+
+  if (settings_.sort_interval > 0 && (first || ++builds_since_sort_ >= static_cast<std::uint64_t>(
+                                                                         settings_.sort_interval))) {
+    double max_radius = 0;
+    for (double r : particles_.radius) max_radius = std::max(max_radius, r);
+    particles_.permute(NeighborList::spatial_order(particles_, 2.0 * max_radius + settings_.skin));
+    builds_since_sort_ = 0;
+  }
+  neighbors_.build(particles_, walls_, settings_.skin);
+
+  const std::size_t n = particles_.size();
+  auto prepare = [](ContactSlots& slots, std::size_t size) {
+    slots.active.assign(size, 0);
+    slots.history.resize(size);
+    slots.parameters.resize(size);
+  };
+  prepare(pair_contacts_, neighbors_.pair_count());
+  prepare(wall_contacts_, neighbors_.wall_entry_count());
+  if (first) return;
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t old_row = old_row_of_id[particles_.id[i]];
+    carry_row(
+        old_pairs, old_pair_start[old_row], old_pair_start[old_row + 1],
+        [&](std::uint32_t o) { return old_partner_id[o]; }, pair_contacts_,
+        neighbors_.pair_start[i], neighbors_.pair_start[i + 1],
+        [&](std::uint32_t e) { return neighbors_.pair_partner_id[e]; });
+    carry_row(
+        old_walls, old_wall_start[old_row], old_wall_start[old_row + 1],
+        [&](std::uint32_t o) { return old_wall_index[o]; }, wall_contacts_,
+        neighbors_.wall_start[i], neighbors_.wall_start[i + 1],
+        [&](std::uint32_t e) { return neighbors_.wall_index[e]; });
+  }
+}
+
+bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1,
+                               Vec3& torque_2) {
+  const std::uint32_t j = neighbors_.pair_partner[e];
+  const ParticleStore& p = particles_;
+  const Vec3 d = p.position[j] - p.position[i];
+  const double r1 = p.radius[i], r2 = p.radius[j];
+  const double sum = r1 + r2;
+  const double distance_sq = d.squaredNorm();
+  if (distance_sq >= sum * sum) {
+    pair_contacts_.active[e] = 0;
+    return false;
+  }
+  const double distance = std::sqrt(distance_sq);
+  ContactHistory& history = pair_contacts_.history[e];
+  ContactParameters& params = pair_contacts_.parameters[e];
+  if (!pair_contacts_.active[e]) {
+    // Contact creation: parameters from the two materials and radii (YADE Ip2 semantics).
+    const bool fixed_1 = p.fixed[i], fixed_2 = p.fixed[j];
+    const double m1 = p.mass[i], m2 = p.mass[j];
+    // A fixed body acts as an infinite mass (so a restitution coefficient holds against it too).
+    const double effective_mass = fixed_1 ? (fixed_2 ? 0.0 : m2) : (fixed_2 ? m1 : m1 * m2 / (m1 + m2));
+    params = make_contact_parameters(materials_.pair(p.material[i], p.material[j]), r1, r2,
+                                     effective_mass);
+    history = ContactHistory{};
+    pair_contacts_.active[e] = 1;
+  }
+  ContactKinematics k;
+  k.normal = d / distance;
+  k.penetration = sum - distance;
+  // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
+  // rotational part with the radii as lever arms.
+  const double alpha = sum / distance;
+  k.angular_velocity_1 = p.angular_velocity[i];
+  k.angular_velocity_2 = p.angular_velocity[j];
+  k.relative_velocity = alpha * (p.velocity[j] - p.velocity[i]) -
+                        (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
+  const ContactForce f = evaluate_contact(params, k, history, settings_.time_step);
+  // Torques about the centres, with lever arms to the middle of the overlap (r - u_n/2).
+  const Vec3 n_cross_f = k.normal.cross(f.force);
+  force = f.force;
+  torque_1 = -(r1 - 0.5 * k.penetration) * n_cross_f - f.moment;
+  torque_2 = -(r2 - 0.5 * k.penetration) * n_cross_f + f.moment;
+  return true;
+}
+
+bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& torque,
+                               double& normal_force) {
+  const Wall& wall = walls_[neighbors_.wall_index[e]];
+  const ParticleStore& p = particles_;
+  const double r = p.radius[i];
+  Vec3 normal;
+  double distance;
+  if (!wall.active || !wall.closest(p.position[i], r, normal, distance)) {
+    wall_contacts_.active[e] = 0;
+    return false;
+  }
+  ContactHistory& history = wall_contacts_.history[e];
+  ContactParameters& params = wall_contacts_.parameters[e];
+  if (!wall_contacts_.active[e]) {
+    // The wall takes the sphere's radius in the stiffness formulas (YADE Ig2_Wall_Sphere) and
+    // an infinite mass.
+    params = make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
+                                     p.fixed[i] ? 0.0 : p.mass[i]);
+    history = ContactHistory{};
+    wall_contacts_.active[e] = 1;
+  }
+  ContactKinematics k;
+  k.normal = normal;
+  k.penetration = r - distance;
+  k.angular_velocity_1 = Vec3::Zero();
+  k.angular_velocity_2 = p.angular_velocity[i];
+  k.relative_velocity = p.velocity[i] - wall.velocity - r * k.angular_velocity_2.cross(normal);
+  const ContactForce f = evaluate_contact(params, k, history, settings_.time_step);
+  force = f.force;
+  torque = -(r - 0.5 * k.penetration) * normal.cross(f.force) + f.moment;
+  normal_force = history.normal_force;
+  return true;
+}
+
+void Simulation::compute_forces() {
+  ParticleStore& p = particles_;
+  const std::size_t n = p.size();
+  const NeighborList& nl = neighbors_;
+  for (Wall& w : walls_) {
+    w.force.setZero();
+    w.radial_force = 0;
+  }
+
+  if (omp_get_max_threads() == 1) {
+    // Serial path: accumulate directly. For every particle the contributions arrive in increasing
+    // entry order, pairs before walls: exactly the order of the parallel gather below, so both
+    // paths give the same bits.
+    for (std::size_t i = 0; i < n; ++i) {
+      p.force[i].setZero();
+      p.torque[i].setZero();
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+        Vec3 f, t1, t2;
+        if (!evaluate_pair(i, e, f, t1, t2)) continue;
+        const std::uint32_t j = nl.pair_partner[e];
+        p.force[i] += -f;
+        p.torque[i] += t1;
+        p.force[j] += f;
+        p.torque[j] += t2;
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+        Vec3 f, t;
+        double fn;
+        if (!evaluate_wall(i, e, f, t, fn)) continue;
+        p.force[i] += f;
+        p.torque[i] += t;
+        Wall& w = walls_[nl.wall_index[e]];
+        w.force += -f;
+        w.radial_force += fn;
+      }
+    }
+    return;
+  }
+
+  // Parallel path: every entry computes its forces independently, then every particle gathers its
+  // entries in increasing order (a fixed order, whatever the thread count).
+  pair_results_.resize(nl.pair_count());
+  wall_results_.resize(nl.wall_entry_count());
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+        PairResult& r = pair_results_[e];
+        evaluate_pair(i, e, r.force, r.torque_1, r.torque_2);
+      }
+      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+        WallResult& r = wall_results_[e];
+        evaluate_wall(i, e, r.force, r.torque, r.normal_force);
+      }
+    }
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      std::uint32_t own = nl.pair_start[i];
+      const std::uint32_t own_end = nl.pair_start[i + 1];
+      std::uint32_t in = nl.incoming_start[i];
+      const std::uint32_t in_end = nl.incoming_start[i + 1];
+      while (own < own_end || in < in_end) {
+        if (in >= in_end || (own < own_end && own < nl.incoming_pair[in])) {
+          const std::uint32_t e = own++;
+          if (!pair_contacts_.active[e]) continue;
+          f += -pair_results_[e].force;
+          t += pair_results_[e].torque_1;
+        } else {
+          const std::uint32_t e = nl.incoming_pair[in++];
+          if (!pair_contacts_.active[e]) continue;
+          f += pair_results_[e].force;
+          t += pair_results_[e].torque_2;
+        }
+      }
+      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+        if (!wall_contacts_.active[e]) continue;
+        f += wall_results_[e].force;
+        t += wall_results_[e].torque;
+      }
+      p.force[i] = f;
+      p.torque[i] = t;
+    }
+  }
+  for (std::size_t e = 0; e < nl.wall_entry_count(); ++e) {
+    if (!wall_contacts_.active[e]) continue;
+    Wall& w = walls_[nl.wall_index[e]];
+    w.force += -wall_results_[e].force;
+    w.radial_force += wall_results_[e].normal_force;
+  }
+}
+
+void Simulation::integrate() {
+  integrate_leapfrog(particles_, settings_.time_step, settings_.gravity, settings_.local_damping);
+}
+
+void Simulation::advance_walls() {
+  const double dt = settings_.time_step;
+  for (Wall& w : walls_) {
+    if (!w.active) continue;
+    const Vec3 step = dt * w.velocity;
+    w.origin += step;
+    w.displacement += step;
+  }
+}
+
+void Simulation::step() {
+  for (Wall& w : walls_) {
+    if (w.active && time_ >= w.removal_time) w.active = false;
+  }
+  if (neighbors_.build_count() == 0 || neighbors_.needs_rebuild(particles_, walls_)) {
+    rebuild_neighbors();
+  }
+  compute_forces();
+  integrate();
+  advance_walls();
+  ++step_count_;
+  time_ = static_cast<double>(step_count_) * settings_.time_step;
+}
+
+double Simulation::kinetic_energy() const {
+  double e = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    e += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm() +
+         0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
+  }
+  return e;
+}
+
+namespace {
+double slot_elastic_energy(const ContactSlots& slots) {
+  double e = 0;
+  for (std::size_t k = 0; k < slots.active.size(); ++k) {
+    if (!slots.active[k]) continue;
+    const ContactParameters& p = slots.parameters[k];
+    const ContactHistory& h = slots.history[k];
+    if (p.normal_stiffness > 0) e += 0.5 * h.normal_force * h.normal_force / p.normal_stiffness;
+    if (p.shear_stiffness > 0) e += 0.5 * h.shear_force.squaredNorm() / p.shear_stiffness;
+    if (p.rolling_stiffness > 0) e += 0.5 * h.rolling_moment.squaredNorm() / p.rolling_stiffness;
+    if (p.twist_stiffness > 0) e += 0.5 * h.twist_moment.squaredNorm() / p.twist_stiffness;
+  }
+  return e;
+}
+}  // namespace
+
+double Simulation::elastic_energy() const {
+  return slot_elastic_energy(pair_contacts_) + slot_elastic_energy(wall_contacts_);
+}
+
+ContactStatistics Simulation::contact_statistics() const {
+  ContactStatistics s;
+  double total = 0;
+  auto visit = [&](const ContactSlots& slots, std::size_t& count) {
+    for (std::size_t k = 0; k < slots.active.size(); ++k) {
+      if (!slots.active[k]) continue;
+      ++count;
+      const ContactHistory& h = slots.history[k];
+      total += (h.normal_force * h.normal + h.shear_force).norm();
+    }
+  };
+  std::size_t pair_count = 0;
+  visit(pair_contacts_, pair_count);
+  visit(wall_contacts_, s.wall_contact_count);
+  s.contact_count = pair_count + s.wall_contact_count;
+  s.mean_contact_force = s.contact_count ? total / static_cast<double>(s.contact_count) : 0.0;
+  return s;
+}
+
+double Simulation::unbalanced_force_ratio() const {
+  const ContactStatistics s = contact_statistics();
+  if (s.contact_count == 0 || s.mean_contact_force == 0.0) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.fixed[i]) continue;
+    sum += (particles_.force[i] + particles_.mass[i] * settings_.gravity).norm();
+    ++count;
+  }
+  if (count == 0) return std::numeric_limits<double>::quiet_NaN();
+  return (sum / static_cast<double>(count)) / s.mean_contact_force;
+}
+
+std::string Simulation::state_hash() const {
+  StateHash hash;
+  const std::size_t n = particles_.size();
+  for (std::size_t pid = 0; pid < n; ++pid) {
+    const std::uint32_t i = particles_.index_of(static_cast<ParticleId>(pid));
+    for (const Vec3* v : {&particles_.position[i], &particles_.velocity[i],
+                          &particles_.angular_velocity[i]}) {
+      hash.add_double(v->x());
+      hash.add_double(v->y());
+      hash.add_double(v->z());
+    }
+  }
+  return hash.hex();
+}
+
+}  // namespace micpdem

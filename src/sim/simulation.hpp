@@ -1,0 +1,109 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "contact/contact_law.hpp"
+#include "core/types.hpp"
+#include "materials/material.hpp"
+#include "neighbor/neighbor_list.hpp"
+#include "particles/particle_store.hpp"
+#include "walls/wall.hpp"
+
+namespace micpdem {
+
+struct SimulationSettings {
+  double time_step = 1e-6;                // s
+  Vec3 gravity = Vec3(0, 0, -9.81);       // m/s^2
+  double local_damping = 0.0;             // Cundall non-viscous coefficient lambda, [0, 1)
+  double skin = 0.0;                      // Verlet skin, m (0: 0.1 * mean radius... set by builder)
+  int sort_interval = 20;                 // neighbour-list builds between spatial re-sorts; 0 never
+};
+
+// Per-entry contact data that lives alongside a neighbour list (pairs or sphere-wall entries).
+struct ContactSlots {
+  std::vector<ContactHistory> history;
+  std::vector<ContactParameters> parameters;
+  std::vector<std::uint8_t> active;  // 1 while the bodies overlap (parameters valid)
+  void resize(std::size_t n) {
+    history.assign(n, ContactHistory{});
+    parameters.assign(n, ContactParameters{});
+    active.assign(n, 0);
+  }
+};
+
+// Summary of the contact network after a step.
+struct ContactStatistics {
+  std::size_t contact_count = 0;      // sphere-sphere + sphere-wall contacts in touch
+  std::size_t wall_contact_count = 0;
+  double mean_contact_force = 0;      // N, mean |F_n n + F_s| over contacts
+};
+
+// One DEM scene: particles, walls, materials and the stepping loop. No global state: several
+// simulations can live in one process. Order of operations in step(): see docs/time-step.md.
+class Simulation {
+ public:
+  Simulation(MaterialTable materials, ParticleStore particles, std::vector<Wall> walls,
+             SimulationSettings settings);
+
+  void step();
+  void run_steps(std::uint64_t steps) {
+    for (std::uint64_t s = 0; s < steps; ++s) step();
+  }
+
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_count_; }
+  double time_step() const { return settings_.time_step; }
+  const SimulationSettings& settings() const { return settings_; }
+  const MaterialTable& materials() const { return materials_; }
+  ParticleStore& particles() { return particles_; }
+  const ParticleStore& particles() const { return particles_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  const ContactSlots& pair_contacts() const { return pair_contacts_; }
+  const ContactSlots& wall_contacts() const { return wall_contacts_; }
+
+  // Diagnostics of the state after the last step (half-step velocities for kinetic energy).
+  double kinetic_energy() const;
+  // Elastic energy stored in the contact springs (normal, shear, rolling, twist).
+  double elastic_energy() const;
+  // YADE's unbalanced-force ratio: mean |F_contact + m g| over free particles divided by the mean
+  // contact force. NaN without contacts.
+  double unbalanced_force_ratio() const;
+  ContactStatistics contact_statistics() const;
+  // Hash of positions, velocities and angular velocities in id order (see summary.json).
+  std::string state_hash() const;
+
+ private:
+  void rebuild_neighbors();
+  void compute_forces();
+  void integrate();
+  void advance_walls();
+  // Evaluates pair entry e (row of sphere i); false if the bodies do not touch.
+  bool evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1, Vec3& torque_2);
+  bool evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& torque, double& normal_force);
+
+  MaterialTable materials_;
+  ParticleStore particles_;
+  std::vector<Wall> walls_;
+  SimulationSettings settings_;
+  NeighborList neighbors_;
+  ContactSlots pair_contacts_;
+  ContactSlots wall_contacts_;
+  // Multi-thread path: per-entry results, gathered per particle in a fixed order.
+  struct PairResult {
+    Vec3 force, torque_1, torque_2;
+  };
+  struct WallResult {
+    Vec3 force, torque;
+    double normal_force;
+  };
+  std::vector<PairResult> pair_results_;
+  std::vector<WallResult> wall_results_;
+  double time_ = 0;
+  std::uint64_t step_count_ = 0;
+  std::uint64_t builds_since_sort_ = 0;
+};
+
+}  // namespace micpdem

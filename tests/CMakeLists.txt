@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(micpdem_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE micpdem_core GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+micpdem_test(unit_tests unit ${UNIT_TESTS})
+file(GLOB VERIFICATION_TESTS CONFIGURE_DEPENDS verification/*.cpp)
+micpdem_test(verification_tests verification ${VERIFICATION_TESTS})
