@@ -11,3 +11,6 @@ file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 micpdem_test(unit_tests unit ${UNIT_TESTS})
 file(GLOB VERIFICATION_TESTS CONFIGURE_DEPENDS verification/*.cpp)
 micpdem_test(verification_tests verification ${VERIFICATION_TESTS})
+
+add_test(NAME cli_bad_scenario COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenario_test.sh $<TARGET_FILE:micpdem>)
+set_tests_properties(cli_bad_scenario PROPERTIES LABELS unit)

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <set>
+#include <vector>
 #include <toml++/toml.h>
 
 #include "core/error.hpp"
@@ -43,7 +45,29 @@ class TableReader {
     throw InputError(fmt::format("{}: {} key '{}' = {}: {}", file_, where_, key, value, valid));
   }
   [[noreturn]] void fail_missing(const std::string& key, const std::string& valid) const {
-    throw InputError(fmt::format("{}: {} is missing key '{}': {}", file_, where_, key, valid));
+    // A missing key is most often a misspelt one: point at the unknown key that looks like it.
+    std::string hint;
+    for (const auto& [present, node] : table_) {
+      const std::string k(present.str());
+      if (!known_.count(k) && edit_distance(k, key) <= 2) {
+        hint = fmt::format(" (found unknown key '{}': misspelt?)", k);
+      }
+    }
+    throw InputError(fmt::format("{}: {} is missing key '{}': {}{}", file_, where_, key, valid, hint));
+  }
+  static std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
   }
 
   const toml::node* get(const std::string& key) {
@@ -214,9 +238,12 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
   s.angular_velocity = r.vec3("angular_velocity", Vec3::Zero(), "rad/s");
   if (type == "file") {
     s.kind = ParticleSourceConfig::Kind::kFile;
-    const std::string file =
-        r.required_string("file", "must be a path to a text file of 'x y z r' lines (m)");
+    const std::string valid = "must be a path to a text file of 'x y z r' lines (m)";
+    const std::string file = r.required_string("file", valid);
     s.file = folder / file;
+    if (!std::filesystem::is_regular_file(s.file)) {
+      r.fail("file", "\"" + file + "\"", "file not found at " + s.file.string() + "; " + valid);
+    }
   } else if (type == "sphere") {
     s.kind = ParticleSourceConfig::Kind::kSphere;
     s.center = r.required_vec3("center", "m");

@@ -1,0 +1,198 @@
+// Scenario parsing and validation: good files load, bad ones fail with one line naming the file,
+// the key, the value and what is valid.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/build.hpp"
+#include "io/scenario.hpp"
+
+using namespace micpdem;
+
+namespace {
+
+class ScenarioFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = std::filesystem::temp_directory_path() /
+              ("micpdem_scenario_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+               "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(folder_);
+  }
+  void TearDown() override { std::filesystem::remove_all(folder_); }
+
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    const auto path = folder_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  // Expects load + build to fail with a one-line message containing every fragment.
+  void expect_error(const std::string& toml, std::initializer_list<std::string> fragments,
+                    bool names_scenario = true) {
+    const auto path = write("s.toml", toml);
+    try {
+      build_simulation(load_scenario(path));
+      FAIL() << "expected an InputError for:\n" << toml;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      if (names_scenario) EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+      for (const std::string& f : fragments) EXPECT_NE(message.find(f), std::string::npos) << message;
+    }
+  }
+
+  std::filesystem::path folder_;
+};
+
+const std::string kMaterial = R"(
+[[material]]
+name = "sand"
+density = 2650.0
+contact_modulus = 1e7
+stiffness_ratio = 0.3
+friction_angle_deg = 30
+)";
+
+const std::string kValid = R"(
+[simulation]
+time_step = 1e-6
+[stop]
+max_steps = 10
+)" + kMaterial + R"(
+[[particles]]
+type = "sphere"
+center = [0, 0, 0.002]
+radius = 0.001
+material = "sand"
+[[wall]]
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 2]
+material = "sand"
+)";
+
+}  // namespace
+
+TEST_F(ScenarioFiles, ValidScenarioLoadsWithDefaultsAndUnits) {
+  const Scenario s = load_scenario(write("ok.toml", kValid));
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_NEAR(s.materials[0].friction_angle, M_PI / 6, 1e-15);  // degrees in, radians inside
+  EXPECT_EQ(s.stop.max_steps, 10u);
+  EXPECT_EQ(s.walls[0].wall.normal, Vec3(0, 0, 1));  // normalised
+  const BuiltScenario b = build_simulation(s);
+  EXPECT_EQ(b.simulation->particles().size(), 1u);
+  EXPECT_DOUBLE_EQ(b.simulation->time_step(), 1e-6);
+}
+
+TEST_F(ScenarioFiles, UnknownKeyNamesTheKeyAndTheValidOnes) {
+  std::string toml = kValid;
+  toml.replace(toml.find("density"), 7, "densty");
+  expect_error(toml, {"[[material]] #1", "missing key 'density'", "unknown key 'densty'"});
+}
+
+TEST_F(ScenarioFiles, UnknownTopLevelTable) {
+  expect_error(kValid + "\n[simulaton]\nx = 1\n", {"unknown top-level key 'simulaton'"});
+}
+
+TEST_F(ScenarioFiles, WrongType) {
+  std::string toml = kValid;
+  toml.replace(toml.find("density = 2650.0"), 16, "density = \"heavy\"");
+  expect_error(toml, {"'density'", "\"heavy\"", "> 0"});
+}
+
+TEST_F(ScenarioFiles, NegativeRadius) {
+  std::string toml = kValid;
+  toml.replace(toml.find("radius = 0.001"), 14, "radius = -0.001");
+  expect_error(toml, {"[[particles]] #1", "'radius'", "-0.001", "> 0"});
+}
+
+TEST_F(ScenarioFiles, TimeStepAboveCritical) {
+  std::string toml = kValid;
+  toml.replace(toml.find("time_step = 1e-6"), 16, "time_step = 1e-3");
+  expect_error(toml, {"'time_step'", "critical", "allow_time_step_above_critical"});
+  // ... and the explicit override lets it through.
+  toml.replace(toml.find("time_step = 1e-3"), 16,
+               "time_step = 1e-3\nallow_time_step_above_critical = true");
+  EXPECT_NO_THROW(build_simulation(load_scenario(write("override.toml", toml))));
+}
+
+TEST_F(ScenarioFiles, UnknownMaterialListsTheKnownOnes) {
+  std::string toml = kValid;
+  toml.replace(toml.find("material = \"sand\"\n[[wall]]"), 17, "material = \"clay\"");
+  expect_error(toml, {"'material'", "\"clay\"", "sand"});
+}
+
+TEST_F(ScenarioFiles, MissingParticleFile) {
+  const std::string toml = R"(
+[stop]
+max_steps = 1
+)" + kMaterial + R"(
+[[particles]]
+file = "nowhere.txt"
+material = "sand"
+)";
+  expect_error(toml, {"[[particles]] #1", "'file'", "nowhere.txt", "not found"});
+}
+
+TEST_F(ScenarioFiles, BadParticleFileLine) {
+  write("grains.txt", "# x y z r\n0 0 0 0.001\n0.01 0 0\n");
+  const std::string toml = R"(
+[stop]
+max_steps = 1
+)" + kMaterial + R"(
+[[particles]]
+file = "grains.txt"
+material = "sand"
+)";
+  // The message names the particle file and line, where the fault is.
+  expect_error(toml, {"grains.txt:3", "expected 4"}, false);
+}
+
+TEST_F(ScenarioFiles, ParticleFileIsReadRelativeToTheScenario) {
+  write("grains.txt", "# x y z r\n0 0 0 0.001   # first\n\n0.01 0 0 2e-3\n");
+  const std::string toml = R"(
+[stop]
+max_steps = 1
+)" + kMaterial + R"(
+[[particles]]
+file = "grains.txt"
+material = "sand"
+)";
+  const BuiltScenario b = build_simulation(load_scenario(write("s.toml", toml)));
+  ASSERT_EQ(b.simulation->particles().size(), 2u);
+  EXPECT_DOUBLE_EQ(b.simulation->particles().radius[1], 2e-3);
+  // No time step given: safety x critical.
+  EXPECT_NEAR(b.simulation->time_step(), 0.3 * b.critical.value, 1e-18);
+}
+
+TEST_F(ScenarioFiles, NoStopCondition) {
+  std::string toml = kValid;
+  toml.replace(toml.find("max_steps = 10"), 14, "check_interval = 10");
+  expect_error(toml, {"no stop condition"});
+}
+
+TEST_F(ScenarioFiles, InvalidToml) {
+  expect_error("[simulation\n", {"not valid TOML"});
+}
+
+TEST_F(ScenarioFiles, MissingScenarioFile) {
+  EXPECT_THROW(load_scenario(folder_ / "absent.toml"), InputError);
+}
+
+TEST_F(ScenarioFiles, LatticeRejectsOverlaps) {
+  const std::string toml = R"(
+[stop]
+max_steps = 1
+)" + kMaterial + R"(
+[[particles]]
+type = "lattice"
+lower = [0, 0, 0]
+upper = [0.01, 0.01, 0.01]
+radius = 0.001
+spacing = 0.0015
+material = "sand"
+)";
+  expect_error(toml, {"'spacing'", "overlap"});
+}

@@ -1,0 +1,66 @@
+// Closest-point queries of the three wall shapes.
+#include <gtest/gtest.h>
+
+#include "walls/wall.hpp"
+
+using namespace micpdem;
+
+TEST(WallGeometry, PlaneIsOneSidedAndSigned) {
+  Wall w;
+  w.shape = WallShape::kPlane;
+  w.origin = Vec3(0, 0, 1);
+  w.normal = Vec3(0, 0, 1);
+  Vec3 n;
+  double d;
+  ASSERT_TRUE(w.closest(Vec3(5, -3, 1.5), 1.0, n, d));
+  EXPECT_DOUBLE_EQ(d, 0.5);
+  EXPECT_EQ(n, Vec3(0, 0, 1));
+  ASSERT_TRUE(w.closest(Vec3(0, 0, 0.9), 1.0, n, d));  // centre behind: pushed back out
+  EXPECT_NEAR(d, -0.1, 1e-15);
+  EXPECT_FALSE(w.closest(Vec3(0, 0, 2.5), 1.0, n, d));
+}
+
+TEST(WallGeometry, PlateFaceEdgeAndBack) {
+  Wall w;
+  w.shape = WallShape::kPlate;
+  w.origin = Vec3::Zero();
+  w.normal = Vec3::UnitZ();
+  w.axis_u = Vec3::UnitX();
+  w.axis_v = Vec3::UnitY();
+  w.half_extent_u = 1.0;
+  w.half_extent_v = 2.0;
+  Vec3 n;
+  double d;
+  ASSERT_TRUE(w.closest(Vec3(0.5, 1.5, 0.3), 0.5, n, d));  // over the face
+  EXPECT_NEAR(d, 0.3, 1e-15);
+  EXPECT_EQ(n, Vec3::UnitZ());
+  ASSERT_TRUE(w.closest(Vec3(1.3, 0, 0.4), 0.6, n, d));  // beside the edge: distance to the rim
+  EXPECT_NEAR(d, 0.5, 1e-15);
+  EXPECT_NEAR(n.x(), 0.6, 1e-15);
+  EXPECT_NEAR(n.z(), 0.8, 1e-15);
+  EXPECT_FALSE(w.closest(Vec3(1.3, 0, 0.7), 0.6, n, d));  // out of reach of the rim
+  EXPECT_FALSE(w.closest(Vec3(1.3, 0, -0.1), 0.6, n, d)); // behind and outside the face
+  ASSERT_TRUE(w.closest(Vec3(0, 0, -0.1), 0.6, n, d));    // behind, over the face: pushed out
+  EXPECT_NEAR(d, -0.1, 1e-15);
+}
+
+TEST(WallGeometry, CylinderInsideAndRim) {
+  Wall w;
+  w.shape = WallShape::kCylinder;
+  w.origin = Vec3(1, 1, 0);
+  w.normal = Vec3::UnitZ();  // axis
+  w.radius = 2.0;
+  w.height = 3.0;
+  Vec3 n;
+  double d;
+  ASSERT_TRUE(w.closest(Vec3(2.5, 1, 1), 1.0, n, d));  // 1.5 from the axis, 0.5 from the wall
+  EXPECT_NEAR(d, 0.5, 1e-15);
+  EXPECT_NEAR(n.x(), -1.0, 1e-15);  // towards the axis
+  EXPECT_FALSE(w.closest(Vec3(1.5, 1, 1), 1.0, n, d));
+  EXPECT_FALSE(w.closest(Vec3(3.5, 1, 1), 1.0, n, d));  // outside the mould: not touched
+  // Below the open bottom end, next to the rim: contact with the rim circle.
+  ASSERT_TRUE(w.closest(Vec3(2.7, 1, -0.4), 1.0, n, d));
+  EXPECT_NEAR(d, 0.5, 1e-12);
+  EXPECT_NEAR(n.x(), -0.6, 1e-12);
+  EXPECT_NEAR(n.z(), -0.8, 1e-12);
+}
