@@ -222,7 +222,7 @@ void Simulation::compute_forces() {
   wall_results_.resize(nl.wall_entry_count());
 #pragma omp parallel
   {
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 256)
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
         PairResult& r = pair_results_[e];

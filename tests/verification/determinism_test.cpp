@@ -1,0 +1,82 @@
+// (j) Bit-identical results for any OpenMP thread count.
+//
+// The same 2000-sphere scene (a polydisperse lattice falling into a box, friction, rolling
+// resistance, local damping: pair, wall, rolling and sorting code paths all exercised) is run for
+// 2000 steps with 1 thread (the engine's serial force path) and with 2 and 3 threads (the
+// parallel per-entry / gather path). The state hashes (positions, velocities, angular velocities
+// in id order) must be equal: no tolerance, the engine promises the same bits.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "sim/time_step.hpp"
+#include "verification_support.hpp"
+
+namespace micpdem::verification {
+namespace {
+
+struct RunSummary {
+  std::string hash;
+  std::size_t contacts = 0;
+  std::uint64_t neighbor_builds = 0;
+};
+
+RunSummary run_scene(int threads) {
+  const int previous = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  const double r0 = 0.005, density = 2500.0;
+  const int nx = 16, ny = 12, nz = 11;  // 2112 sites, the first 2000 used
+  const double spacing = 2.3 * r0;
+  Material mat = make_material(5e6, 0.25, 0.5, 0.7, density);
+  mat.rolling_stiffness_coefficient = 0.5;
+  mat.rolling_friction_coefficient = 0.1;
+  MaterialTable materials({mat});
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  ParticleStore p;
+  for (int k = 0; k < nz && p.size() < 2000; ++k) {
+    for (int j = 0; j < ny && p.size() < 2000; ++j) {
+      for (int i = 0; i < nx && p.size() < 2000; ++i) {
+        const double r = r0 * (1.0 + 0.1 * unit(rng));
+        const Vec3 x = spacing * Vec3(i + 0.5, j + 0.5, k + 0.5) +
+                       0.05 * r0 * Vec3(unit(rng), unit(rng), unit(rng));
+        p.add(x, r, density, 0, 0.2 * Vec3(unit(rng), unit(rng), unit(rng)),
+              10.0 * Vec3(unit(rng), unit(rng), unit(rng)));
+      }
+    }
+  }
+  const double lx = nx * spacing, ly = ny * spacing;
+  std::vector<Wall> walls = {plane_wall(Vec3::Zero(), Vec3::UnitZ()),
+                             plane_wall(Vec3::Zero(), Vec3::UnitX()),
+                             plane_wall(Vec3(lx, 0, 0), -Vec3::UnitX()),
+                             plane_wall(Vec3::Zero(), Vec3::UnitY()),
+                             plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
+  const double dt = 0.2 * estimate_critical_time_step(p, materials, walls).value;
+  Simulation sim(materials, p, walls, make_settings(dt, Vec3(0, 0, -9.81), 0.3));
+  sim.run_steps(2000);
+  RunSummary out{sim.state_hash(), sim.contact_statistics().contact_count,
+                 sim.neighbors().build_count()};
+  omp_set_num_threads(previous);
+  return out;
+}
+
+TEST(Determinism, SameStateHashForOneTwoAndThreeThreads) {
+  const RunSummary one = run_scene(1);
+  const RunSummary two = run_scene(2);
+  const RunSummary three = run_scene(3);
+  std::printf("  determinism: hash %s (1 thread), %s (2), %s (3); %zu contacts, %llu neighbour "
+              "builds\n",
+              one.hash.c_str(), two.hash.c_str(), three.hash.c_str(), one.contacts,
+              static_cast<unsigned long long>(one.neighbor_builds));
+  // The scene must actually exercise contacts and list rebuilds (with re-sorting).
+  EXPECT_GT(one.contacts, 1000u);
+  EXPECT_GT(one.neighbor_builds, 2u);
+  EXPECT_EQ(one.hash, two.hash);
+  EXPECT_EQ(one.hash, three.hash);
+}
+
+}  // namespace
+}  // namespace micpdem::verification
