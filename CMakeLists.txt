@@ -9,9 +9,11 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 # -O3 without -march=native and without -ffast-math: the same binary gives the same bits on any
-# x86-64 machine, and no FMA contraction changes results between builds.
+# x86-64 machine; -ffp-contract=off keeps compilers and targets with FMA from fusing
+# multiply-adds differently between builds.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O3 -g -DNDEBUG")
+add_compile_options(-ffp-contract=off)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -39,8 +39,8 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
                      {"time_step_source", b.time_step_from_user ? "user" : "safety x critical"},
                      {"time_step_safety", s.time_step_safety},
                      {"critical_time_step", b.critical.value},
-                     {"critical_time_step_translational", finite_or_null(b.critical.translational)},
-                     {"critical_time_step_rotational", finite_or_null(b.critical.rotational)},
+                     {"critical_time_step_normal", finite_or_null(b.critical.normal)},
+                     {"critical_time_step_tangential", finite_or_null(b.critical.tangential)},
                      {"allow_time_step_above_critical", s.allow_time_step_above_critical},
                      {"gravity", vec(sim.settings().gravity)},
                      {"local_damping", sim.settings().local_damping},
@@ -106,8 +106,8 @@ int run_command(const RunOptions& options) {
   fmt::print("micpdem {} ({}): scenario '{}'\n", kVersion, kGitRevision, scenario.name);
   fmt::print("  {} particles, {} walls, {} materials, {} thread(s)\n", sim.particles().size(),
              sim.walls().size(), sim.materials().size(), options.threads);
-  fmt::print("  critical time step {:.4g} s (translational {:.4g} s, rotational {:.4g} s)\n",
-             built.critical.value, built.critical.translational, built.critical.rotational);
+  fmt::print("  critical time step {:.4g} s (normal {:.4g} s, tangential {:.4g} s)\n",
+             built.critical.value, built.critical.normal, built.critical.tangential);
   fmt::print("  time step {:.4g} s ({}; {:.3f} x critical)\n", sim.time_step(),
              built.time_step_from_user ? "from the scenario" : "safety x critical",
              sim.time_step() / built.critical.value);

@@ -26,7 +26,8 @@ struct ContactHistory {
   Vec3 shear_force = Vec3::Zero();     // elastic-plastic tangential force
   Vec3 rolling_moment = Vec3::Zero();  // incremental bending moment
   Vec3 twist_moment = Vec3::Zero();    // incremental twisting moment (along the normal)
-  double normal_force = 0;             // scalar F_n of the last evaluation, compression positive
+  double normal_force = 0;             // scalar F_n of the last evaluation (dashpot included)
+  double penetration = 0;              // overlap u_n of the last evaluation, m
 };
 
 // Kinematics of one contact at time t (positions at t, velocities at t - dt/2), produced by a
@@ -35,6 +36,7 @@ struct ContactKinematics {
   Vec3 normal;             // unit, from body 1 to body 2
   double penetration;      // overlap u_n > 0
   Vec3 relative_velocity;  // velocity of body 2 relative to body 1 at the contact point
+  double normal_velocity;  // (v2 - v1) . n, > 0 when separating (feeds the dashpot)
   Vec3 angular_velocity_1;
   Vec3 angular_velocity_2;
 };
@@ -57,8 +59,7 @@ ContactParameters make_contact_parameters(const MaterialPair& pair, double radiu
 inline ContactForce evaluate_contact(const ContactParameters& p, const ContactKinematics& k,
                                      ContactHistory& h, double dt) {
   const Vec3& n = k.normal;
-  const double normal_speed = n.dot(k.relative_velocity);  // > 0 when separating
-  double fn = p.normal_stiffness * k.penetration - p.normal_damping * normal_speed;
+  double fn = p.normal_stiffness * k.penetration - p.normal_damping * k.normal_velocity;
   if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls
 
   Vec3 fs = h.shear_force;
@@ -73,14 +74,17 @@ inline ContactForce evaluate_contact(const ContactParameters& p, const ContactKi
     fs -= fs.cross(rotation_axis);
     fs -= fs.cross(twist_axis);
   }
-  const Vec3 tangential_velocity = k.relative_velocity - normal_speed * n;
+  const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
   fs -= (p.shear_stiffness * dt) * tangential_velocity;
+  // The Coulomb cap uses the total normal force, dashpot included (as LAMMPS/LIGGGHTS do; YADE's
+  // frictional law has no dashpot).
   const double fs_max = p.friction_coefficient * fn;
   const double fs_squared = fs.squaredNorm();
   if (fs_squared > fs_max * fs_max) fs *= fs_max / std::sqrt(fs_squared);
   h.shear_force = fs;
   h.normal = n;
   h.normal_force = fn;
+  h.penetration = k.penetration;
 
   ContactForce out{fn * n + fs, Vec3::Zero()};
   if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
@@ -98,13 +102,13 @@ inline ContactForce evaluate_contact(const ContactParameters& p, const ContactKi
     mb -= (p.rolling_stiffness * dt) * spin_bending;
     mt -= (p.twist_stiffness * dt) * spin_normal;
     // Plastic limits on |F_n| (YADE 2023.02a uses the absolute normal force).
-    const double mb_max = p.rolling_limit_length * fn;
-    const double mt_max = p.twist_limit_length * fn;
-    if (std::isfinite(mb_max)) {
+    if (std::isfinite(p.rolling_limit_length)) {
+      const double mb_max = p.rolling_limit_length * fn;
       const double m2 = mb.squaredNorm();
       if (m2 > mb_max * mb_max) mb *= mb_max / std::sqrt(m2);
     }
-    if (std::isfinite(mt_max)) {
+    if (std::isfinite(p.twist_limit_length)) {
+      const double mt_max = p.twist_limit_length * fn;
       const double m2 = mt.squaredNorm();
       if (m2 > mt_max * mt_max) mt *= mt_max / std::sqrt(m2);
     }

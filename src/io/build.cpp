@@ -111,17 +111,17 @@ BuiltScenario build_simulation(const Scenario& s) {
   }
 
   BuiltScenario built;
-  built.critical = estimate_critical_time_step(particles, materials, walls);
+  built.critical = estimate_critical_time_step(particles, materials, walls, s.local_damping);
   if (s.time_step) {
     built.time_step = *s.time_step;
     built.time_step_from_user = true;
     if (built.time_step > built.critical.value && !s.allow_time_step_above_critical) {
       throw InputError(fmt::format(
           "{}: [simulation] key 'time_step' = {:g}: must be <= the critical time step {:.4g} s "
-          "(translational {:.4g} s, rotational {:.4g} s); lower it, or set "
+          "(normal {:.4g} s, tangential {:.4g} s); lower it, or set "
           "allow_time_step_above_critical = true",
-          file, built.time_step, built.critical.value, built.critical.translational,
-          built.critical.rotational));
+          file, built.time_step, built.critical.value, built.critical.normal,
+          built.critical.tangential));
     }
   } else {
     if (!std::isfinite(built.critical.value)) {

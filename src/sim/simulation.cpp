@@ -106,7 +106,9 @@ bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& 
     pair_contacts_.active[e] = 0;
     return false;
   }
-  const double distance = std::sqrt(distance_sq);
+  // Coincident centres (a duplicated input line) have no normal; push them apart along z rather
+  // than produce NaN.
+  const double distance = std::max(std::sqrt(distance_sq), 1e-12 * sum);
   ContactHistory& history = pair_contacts_.history[e];
   ContactParameters& params = pair_contacts_.parameters[e];
   if (!pair_contacts_.active[e]) {
@@ -121,15 +123,17 @@ bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& 
     pair_contacts_.active[e] = 1;
   }
   ContactKinematics k;
-  k.normal = d / distance;
+  k.normal = distance_sq > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
   k.penetration = sum - distance;
   // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
   // rotational part with the radii as lever arms.
   const double alpha = sum / distance;
   k.angular_velocity_1 = p.angular_velocity[i];
   k.angular_velocity_2 = p.angular_velocity[j];
-  k.relative_velocity = alpha * (p.velocity[j] - p.velocity[i]) -
-                        (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
+  const Vec3 dv = p.velocity[j] - p.velocity[i];
+  k.normal_velocity = dv.dot(k.normal);
+  k.relative_velocity =
+      alpha * dv - (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
   const ContactForce f = evaluate_contact(params, k, history, settings_.time_step);
   // Torques about the centres, with lever arms to the middle of the overlap (r - u_n/2).
   const Vec3 n_cross_f = k.normal.cross(f.force);
@@ -165,7 +169,9 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   k.penetration = r - distance;
   k.angular_velocity_1 = Vec3::Zero();
   k.angular_velocity_2 = p.angular_velocity[i];
-  k.relative_velocity = p.velocity[i] - wall.velocity - r * k.angular_velocity_2.cross(normal);
+  const Vec3 dv = p.velocity[i] - wall.velocity;
+  k.normal_velocity = dv.dot(normal);
+  k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
   const ContactForce f = evaluate_contact(params, k, history, settings_.time_step);
   force = f.force;
   torque = -(r - 0.5 * k.penetration) * normal.cross(f.force) + f.moment;
@@ -314,7 +320,7 @@ double slot_elastic_energy(const ContactSlots& slots) {
     if (!slots.active[k]) continue;
     const ContactParameters& p = slots.parameters[k];
     const ContactHistory& h = slots.history[k];
-    if (p.normal_stiffness > 0) e += 0.5 * h.normal_force * h.normal_force / p.normal_stiffness;
+    e += 0.5 * p.normal_stiffness * h.penetration * h.penetration;
     if (p.shear_stiffness > 0) e += 0.5 * h.shear_force.squaredNorm() / p.shear_stiffness;
     if (p.rolling_stiffness > 0) e += 0.5 * h.rolling_moment.squaredNorm() / p.rolling_stiffness;
     if (p.twist_stiffness > 0) e += 0.5 * h.twist_moment.squaredNorm() / p.twist_stiffness;

@@ -10,9 +10,9 @@
 namespace micpdem {
 
 CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const MaterialTable& materials,
-                                             const std::vector<Wall>& walls) {
+                                             const std::vector<Wall>& walls, double local_damping) {
   CriticalTimeStep out;
-  out.translational = out.rotational = std::numeric_limits<double>::infinity();
+  out.normal = out.tangential = std::numeric_limits<double>::infinity();
   double r_max = 0;
   std::set<MaterialIndex> sphere_materials;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -21,23 +21,32 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const Mater
   }
   std::set<MaterialIndex> wall_materials;
   for (const Wall& w : walls) wall_materials.insert(w.material);
+  // Cundall damping amplifies a decelerating force by (1 + lambda).
+  const double cundall_factor = 1.0 / std::sqrt(1.0 + local_damping);
 
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.fixed[i]) continue;
-    const double r = p.radius[i];
-    double kn = 0, krot = 0;
+    const double r = p.radius[i], m = p.mass[i], inertia = p.inertia[i];
     auto consider = [&](MaterialIndex other, double other_radius) {
+      // Against an infinite mass: the stiffest case for this particle's own motion.
       const ContactParameters c =
-          make_contact_parameters(materials.pair(p.material[i], other), r, other_radius, p.mass[i]);
-      kn = std::max(kn, c.normal_stiffness);
-      krot = std::max(krot, c.shear_stiffness * r * r + c.rolling_stiffness + c.twist_stiffness);
+          make_contact_parameters(materials.pair(p.material[i], other), r, other_radius, m);
+      if (c.normal_stiffness > 0) {
+        const double zeta = c.normal_damping / (2.0 * std::sqrt(c.normal_stiffness * m));
+        const double dt = std::sqrt(m / c.normal_stiffness) *
+                          (std::sqrt(1.0 + zeta * zeta) - zeta) * cundall_factor;
+        out.normal = std::min(out.normal, dt);
+      }
+      const double omega_t_sq = c.shear_stiffness * (1.0 / m + r * r / inertia) +
+                                (c.rolling_stiffness + c.twist_stiffness) / inertia;
+      if (omega_t_sq > 0) {
+        out.tangential = std::min(out.tangential, cundall_factor / std::sqrt(omega_t_sq));
+      }
     };
-    for (MaterialIndex m : sphere_materials) consider(m, r_max);
-    for (MaterialIndex m : wall_materials) consider(m, r);
-    if (kn > 0) out.translational = std::min(out.translational, std::sqrt(p.mass[i] / kn));
-    if (krot > 0) out.rotational = std::min(out.rotational, std::sqrt(p.inertia[i] / krot));
+    for (MaterialIndex mat : sphere_materials) consider(mat, r_max);
+    for (MaterialIndex mat : wall_materials) consider(mat, r);
   }
-  out.value = std::min(out.translational, out.rotational);
+  out.value = std::min(out.normal, out.tangential);
   return out;
 }
 

@@ -18,8 +18,10 @@ struct Wall {
   WallShape shape = WallShape::kPlane;
   MaterialIndex material = 0;
   // Plane: a point on it and the unit normal pointing into the domain (one-sided).
-  // Plate: centre, unit normal of its front face, in-plane unit axes and half extents.
-  // Cylinder: centre of the bottom circle, unit axis, radius and height; grains live inside.
+  // Plate: centre, unit normal of its front face, in-plane unit axes and half extents; a thin
+  //        two-sided sheet.
+  // Cylinder: centre of the bottom circle, unit axis (stored in `normal`), radius and height; a
+  //        thin two-sided shell with open ends (grains normally live inside).
   Vec3 origin = Vec3::Zero();
   Vec3 normal = Vec3::UnitZ();
   Vec3 axis_u = Vec3::UnitX();

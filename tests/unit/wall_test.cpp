@@ -18,6 +18,7 @@ TEST(WallGeometry, PlaneIsOneSidedAndSigned) {
   ASSERT_TRUE(w.closest(Vec3(0, 0, 0.9), 1.0, n, d));  // centre behind: pushed back out
   EXPECT_NEAR(d, -0.1, 1e-15);
   EXPECT_FALSE(w.closest(Vec3(0, 0, 2.5), 1.0, n, d));
+  EXPECT_FALSE(w.closest(Vec3(0, 0, -0.5), 1.0, n, d));  // more than a radius behind: not ours
 }
 
 TEST(WallGeometry, PlateFaceEdgeAndBack) {
@@ -39,9 +40,17 @@ TEST(WallGeometry, PlateFaceEdgeAndBack) {
   EXPECT_NEAR(n.x(), 0.6, 1e-15);
   EXPECT_NEAR(n.z(), 0.8, 1e-15);
   EXPECT_FALSE(w.closest(Vec3(1.3, 0, 0.7), 0.6, n, d));  // out of reach of the rim
-  EXPECT_FALSE(w.closest(Vec3(1.3, 0, -0.1), 0.6, n, d)); // behind and outside the face
-  ASSERT_TRUE(w.closest(Vec3(0, 0, -0.1), 0.6, n, d));    // behind, over the face: pushed out
-  EXPECT_NEAR(d, -0.1, 1e-15);
+  // A thin two-sided sheet: from behind, the back face and the rim, continuous round the edge.
+  ASSERT_TRUE(w.closest(Vec3(0, 0, -0.1), 0.6, n, d));
+  EXPECT_NEAR(d, 0.1, 1e-15);
+  EXPECT_EQ(n, -Vec3::UnitZ());
+  ASSERT_TRUE(w.closest(Vec3(1.3, 0, -0.4), 0.6, n, d));
+  EXPECT_NEAR(d, 0.5, 1e-15);
+  EXPECT_NEAR(n.z(), -0.8, 1e-15);
+  double d_above, d_below;
+  ASSERT_TRUE(w.closest(Vec3(1.2, 0, 1e-9), 0.6, n, d_above));
+  ASSERT_TRUE(w.closest(Vec3(1.2, 0, -1e-9), 0.6, n, d_below));
+  EXPECT_NEAR(d_above, d_below, 1e-12);
 }
 
 TEST(WallGeometry, CylinderInsideAndRim) {
@@ -57,10 +66,19 @@ TEST(WallGeometry, CylinderInsideAndRim) {
   EXPECT_NEAR(d, 0.5, 1e-15);
   EXPECT_NEAR(n.x(), -1.0, 1e-15);  // towards the axis
   EXPECT_FALSE(w.closest(Vec3(1.5, 1, 1), 1.0, n, d));
-  EXPECT_FALSE(w.closest(Vec3(3.5, 1, 1), 1.0, n, d));  // outside the mould: not touched
+  // A thin shell: a grain outside touches its outer face.
+  ASSERT_TRUE(w.closest(Vec3(3.5, 1, 1), 1.0, n, d));
+  EXPECT_NEAR(d, 0.5, 1e-15);
+  EXPECT_NEAR(n.x(), 1.0, 1e-15);
+  EXPECT_FALSE(w.closest(Vec3(1, 1, 1), 1.0, n, d));  // on the axis
   // Below the open bottom end, next to the rim: contact with the rim circle.
   ASSERT_TRUE(w.closest(Vec3(2.7, 1, -0.4), 1.0, n, d));
   EXPECT_NEAR(d, 0.5, 1e-12);
   EXPECT_NEAR(n.x(), -0.6, 1e-12);
   EXPECT_NEAR(n.z(), -0.8, 1e-12);
+  // Just inside and just outside the radius, below the end: the same rim distance (no jump).
+  double d_in, d_out;
+  ASSERT_TRUE(w.closest(Vec3(3 - 1e-9, 1, -0.3), 1.0, n, d_in));
+  ASSERT_TRUE(w.closest(Vec3(3 + 1e-9, 1, -0.3), 1.0, n, d_out));
+  EXPECT_NEAR(d_in, d_out, 1e-8);
 }
