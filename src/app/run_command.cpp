@@ -187,6 +187,9 @@ int run_command(const RunOptions& options) {
       vtk.snapshot(sim);
     }
     history.write(options.out / "history.csv");
+    write_file_atomically(options.out / "final_particles.txt",
+                          particles_text(sim, "micpdem final state of scenario '" + scenario.name +
+                                                  "' (" + options.scenario.string() + ")"));
     const ContactStatistics contacts = sim.contact_statistics();
     json summary;
     summary["program"] = "micpdem";
@@ -231,7 +234,7 @@ int run_command(const RunOptions& options) {
   fmt::print("  stopped by {} after {} steps, t = {:.6g} s; {:.3g} particle-steps/s\n", stop_reason,
              steps, sim.time(),
              stepping_seconds > 0 ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds : 0.0);
-  fmt::print("results: {} (summary.json, history.csv{})\n", options.out.string(),
+  fmt::print("results: {} (summary.json, history.csv, final_particles.txt{})\n", options.out.string(),
              vtk.count() ? ", particles.pvd, contacts.pvd for ParaView" : "");
   return 0;
 }

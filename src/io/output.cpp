@@ -118,6 +118,19 @@ std::string particles_vtu(const Simulation& sim) {
   return out;
 }
 
+std::string particles_text(const Simulation& sim, const std::string& comment) {
+  const ParticleStore& p = sim.particles();
+  std::string out = "# " + comment + "\n";
+  out += fmt::format("# step {} time {} s, {} spheres; columns: x y z r (m)\n", sim.step_count(),
+                     num(sim.time()), p.size());
+  for (std::size_t pid = 0; pid < p.size(); ++pid) {
+    const std::uint32_t i = p.index_of(static_cast<ParticleId>(pid));
+    const Vec3& x = p.position[i];
+    out += fmt::format("{} {} {} {}\n", num(x.x()), num(x.y()), num(x.z()), num(p.radius[i]));
+  }
+  return out;
+}
+
 std::string contacts_vtu(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   const NeighborList& nl = sim.neighbors();

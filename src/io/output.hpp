@@ -36,6 +36,9 @@ class VtkWriter {
 };
 
 std::string particles_vtu(const Simulation& sim);
+// The final sphere positions as a particle file ("x y z r" per line, id order) that a scenario
+// can read back with [[particles]] type = "file"; metadata in '#' comment lines.
+std::string particles_text(const Simulation& sim, const std::string& comment);
 std::string contacts_vtu(const Simulation& sim);
 
 }  // namespace micpdem

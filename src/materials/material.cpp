@@ -12,11 +12,28 @@ double harmonic_mean_or_zero(double a, double b) {
 }
 }  // namespace
 
+double clipped_dashpot_restitution(double zeta) {
+  if (zeta <= 0.0) return 1.0;
+  if (zeta < 1.0) {
+    const double s = std::sqrt(1.0 - zeta * zeta);
+    return std::exp(-zeta * (std::numbers::pi - 2.0 * std::asin(zeta)) / s);
+  }
+  if (zeta == 1.0) return std::exp(-2.0);
+  // Over-damped: the same expression continued analytically (asin -> acosh).
+  const double s = std::sqrt(zeta * zeta - 1.0);
+  return std::exp(-2.0 * zeta * std::acosh(zeta) / s);
+}
+
 double damping_ratio_from_restitution(double restitution) {
   if (restitution >= 1.0) return 0.0;
-  if (restitution <= 0.0) return 1.0;  // critically damped: the limit e -> 0
-  const double log_e = std::log(restitution);
-  return -log_e / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e);
+  // The restitution falls monotonically from 1 (zeta = 0) towards 0 (zeta -> infinity): bisect.
+  // 200 halvings of [0, 1e12] reach the double resolution of zeta.
+  double low = 0.0, high = 1e12;
+  for (int i = 0; i < 200 && high - low > 1e-15 * high; ++i) {
+    const double mid = 0.5 * (low + high);
+    (clipped_dashpot_restitution(mid) > restitution ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
 }
 
 MaterialTable::MaterialTable(std::vector<Material> materials) : materials_(std::move(materials)) {

@@ -55,8 +55,12 @@ class MaterialTable {
   std::vector<MaterialPair> pairs_;
 };
 
-// Damping ratio zeta of a linear spring-dashpot whose free two-body normal impact has restitution e:
-// e = exp(-zeta*pi/sqrt(1-zeta^2)).
+// Restitution of a free two-body normal impact on a linear spring-dashpot of damping ratio zeta
+// whose force is clipped at zero (the contact releases when k x + c x' = 0, before the overlap
+// closes): e = exp(-zeta (pi - 2 asin zeta) / sqrt(1 - zeta^2)), continued for zeta >= 1.
+// This is also YADE ViscElMat's definition of `en` (collision ends when the force returns to 0).
+double clipped_dashpot_restitution(double zeta);
+// Its inverse: the damping ratio that gives restitution e in (0, 1]; e >= 1 gives 0.
 double damping_ratio_from_restitution(double restitution);
 
 }  // namespace micpdem

@@ -222,50 +222,90 @@ void Simulation::compute_forces() {
     return;
   }
 
-  // Parallel path: every entry computes its forces independently, then every particle gathers its
-  // entries in increasing order (a fixed order, whatever the thread count).
+  // Parallel path. Each thread owns a contiguous range of rows (particles) and so a contiguous
+  // block of pair entries. An entry whose two spheres are both in the thread's range ("internal")
+  // is evaluated and accumulated directly, as in the serial path. An entry whose partner is in
+  // another range ("cross") is evaluated first and stored. Each particle then receives, in this
+  // order: stored cross contributions from earlier blocks, the contributions of its own block in
+  // entry order, stored cross contributions from later blocks, its walls. That is increasing
+  // entry order, the serial path's order, so the bits do not depend on the thread count.
   pair_results_.resize(nl.pair_count());
   wall_results_.resize(nl.wall_entry_count());
-#pragma omp parallel
+  const int threads = omp_get_max_threads();
+  if (range_start_.size() != static_cast<std::size_t>(threads) + 1 ||
+      range_build_ != neighbors_.build_count()) {
+    // Balance the ranges by work: pair entries plus a share for each particle's own update.
+    range_start_.assign(static_cast<std::size_t>(threads) + 1, static_cast<std::uint32_t>(n));
+    range_start_[0] = 0;
+    const double total = static_cast<double>(nl.pair_count()) + 2.0 * static_cast<double>(n);
+    std::size_t i = 0;
+    for (int t = 1; t < threads; ++t) {
+      const double target = total * t / threads;
+      while (i < n && static_cast<double>(nl.pair_start[i]) + 2.0 * static_cast<double>(i) < target) ++i;
+      range_start_[t] = static_cast<std::uint32_t>(i);
+    }
+    range_build_ = neighbors_.build_count();
+  }
+#pragma omp parallel num_threads(threads)
   {
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < n; ++i) {
+    const int t = omp_get_thread_num();
+    const std::uint32_t first = range_start_[t], last = range_start_[t + 1];
+    const std::uint32_t block_first = nl.pair_start[first], block_last = nl.pair_start[last];
+    auto internal = [&](std::uint32_t j) { return j >= first && j < last; };
+    // Phase 1: cross entries of this block.
+    for (std::uint32_t i = first; i < last; ++i) {
       for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+        if (internal(nl.pair_partner[e])) continue;
         PairResult& r = pair_results_[e];
         evaluate_pair(i, e, r.force, r.torque_1, r.torque_2);
       }
-      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
-        WallResult& r = wall_results_[e];
-        evaluate_wall(i, e, r.force, r.torque, r.normal_force);
-      }
     }
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-      std::uint32_t own = nl.pair_start[i];
-      const std::uint32_t own_end = nl.pair_start[i + 1];
-      std::uint32_t in = nl.incoming_start[i];
-      const std::uint32_t in_end = nl.incoming_start[i + 1];
-      while (own < own_end || in < in_end) {
-        if (in >= in_end || (own < own_end && own < nl.incoming_pair[in])) {
-          const std::uint32_t e = own++;
-          if (!pair_contacts_.active[e]) continue;
-          f += -pair_results_[e].force;
-          t += pair_results_[e].torque_1;
-        } else {
-          const std::uint32_t e = nl.incoming_pair[in++];
-          if (!pair_contacts_.active[e]) continue;
-          f += pair_results_[e].force;
-          t += pair_results_[e].torque_2;
-        }
-      }
-      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
-        if (!wall_contacts_.active[e]) continue;
-        f += wall_results_[e].force;
-        t += wall_results_[e].torque;
+#pragma omp barrier
+    // Phase 2a: contributions from earlier blocks (a prefix of each incoming list).
+    for (std::uint32_t i = first; i < last; ++i) {
+      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+      for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
+        const std::uint32_t e = nl.incoming_pair[k];
+        if (e >= block_first) break;
+        if (!pair_contacts_.active[e]) continue;
+        f += pair_results_[e].force;
+        tq += pair_results_[e].torque_2;
       }
       p.force[i] = f;
-      p.torque[i] = t;
+      p.torque[i] = tq;
+    }
+    // Phase 2b: this block in entry order.
+    for (std::uint32_t i = first; i < last; ++i) {
+      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+        const std::uint32_t j = nl.pair_partner[e];
+        if (internal(j)) {
+          Vec3 f, t1, t2;
+          if (!evaluate_pair(i, e, f, t1, t2)) continue;
+          p.force[i] += -f;
+          p.torque[i] += t1;
+          p.force[j] += f;
+          p.torque[j] += t2;
+        } else {
+          if (!pair_contacts_.active[e]) continue;
+          p.force[i] += -pair_results_[e].force;
+          p.torque[i] += pair_results_[e].torque_1;
+        }
+      }
+    }
+    // Phase 2c: contributions from later blocks, then walls.
+    for (std::uint32_t i = first; i < last; ++i) {
+      for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
+        const std::uint32_t e = nl.incoming_pair[k];
+        if (e < block_last || !pair_contacts_.active[e]) continue;
+        p.force[i] += pair_results_[e].force;
+        p.torque[i] += pair_results_[e].torque_2;
+      }
+      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+        WallResult& r = wall_results_[e];
+        if (!evaluate_wall(i, e, r.force, r.torque, r.normal_force)) continue;
+        p.force[i] += r.force;
+        p.torque[i] += r.torque;
+      }
     }
   }
   for (std::size_t e = 0; e < nl.wall_entry_count(); ++e) {

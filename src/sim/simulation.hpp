@@ -91,7 +91,7 @@ class Simulation {
   NeighborList neighbors_;
   ContactSlots pair_contacts_;
   ContactSlots wall_contacts_;
-  // Multi-thread path: per-entry results, gathered per particle in a fixed order.
+  // Multi-thread path: results of entries that cross thread ranges, and of wall entries.
   struct PairResult {
     Vec3 force, torque_1, torque_2;
   };
@@ -99,8 +99,10 @@ class Simulation {
     Vec3 force, torque;
     double normal_force;
   };
-  std::vector<PairResult> pair_results_;
+  std::vector<PairResult> pair_results_;  // cross-range entries only
   std::vector<WallResult> wall_results_;
+  std::vector<std::uint32_t> range_start_;  // particle range of each thread (size threads + 1)
+  std::uint64_t range_build_ = 0;           // neighbour-list build the ranges were made for
   double time_ = 0;
   std::uint64_t step_count_ = 0;
   std::uint64_t builds_since_sort_ = 0;

@@ -61,17 +61,22 @@ TEST(ContactParameters, ZeroRatioOrCoefficientDisablesTheSpring) {
 }
 
 TEST(ContactParameters, DampingFromRestitution) {
-  // Linear oscillator: e = exp(-zeta pi / sqrt(1 - zeta^2)).
-  for (double e : {0.1, 0.5, 0.9}) {
+  // Force-clipped oscillator: e = exp(-zeta (pi - 2 asin zeta) / sqrt(1 - zeta^2)); YADE ViscElMat
+  // gives zeta = 0.25528 for en = 0.5 by the same definition.
+  for (double e : {0.01, 0.1, 0.5, 0.9}) {
     const double zeta = damping_ratio_from_restitution(e);
-    EXPECT_NEAR(std::exp(-zeta * M_PI / std::sqrt(1 - zeta * zeta)), e, 1e-12);
+    EXPECT_NEAR(clipped_dashpot_restitution(zeta), e, 1e-12) << e;
   }
+  EXPECT_NEAR(damping_ratio_from_restitution(0.5), 0.25528, 1e-5);
+  EXPECT_GT(damping_ratio_from_restitution(0.1), 1.0);  // over-damped branch
+  EXPECT_NEAR(clipped_dashpot_restitution(1.0 - 1e-9), std::exp(-2.0), 1e-6);  // continuous at 1
+  EXPECT_NEAR(clipped_dashpot_restitution(1.0 + 1e-9), std::exp(-2.0), 1e-6);
   EXPECT_EQ(damping_ratio_from_restitution(1.0), 0.0);
   Material m = make(5e6, 0.5, 0.46, 0, 0, INFINITY, INFINITY);
   m.normal_restitution = 0.5;
   MaterialTable table({m});
-  // The shared settle benchmark's c_n = 0.0696 N s/m for two 1 mm, 2500 kg/m^3 spheres.
+  // c_n = 2 zeta sqrt(k_n m_eff) for two 1 mm, 2500 kg/m^3 spheres, k_n = 5000 N/m.
   const double mass = 2500.0 * 4.0 / 3.0 * M_PI * 1e-9;
   const ContactParameters p = make_contact_parameters(table.pair(0, 0), 1e-3, 1e-3, mass / 2);
-  EXPECT_NEAR(p.normal_damping, 0.0696, 0.0005);
+  EXPECT_NEAR(p.normal_damping, 2 * damping_ratio_from_restitution(0.5) * std::sqrt(5000 * mass / 2), 1e-15);
 }

@@ -2,8 +2,9 @@
 //
 // The same 2000-sphere scene (a polydisperse lattice falling into a box, friction, rolling
 // resistance, local damping: pair, wall, rolling and sorting code paths all exercised) is run for
-// 2000 steps with 1 thread (the engine's serial force path) and with 2 and 3 threads (the
-// parallel per-entry / gather path). The state hashes (positions, velocities, angular velocities
+// 2000 steps with 1 thread (the engine's serial force path) and with 2, 3 and 4 threads (the
+// parallel path, whose work split depends on the thread count; 3 and 4 oversubscribe a 2-core
+// machine, which only costs time). The state hashes (positions, velocities, angular velocities
 // in id order) must be equal: no tolerance, the engine promises the same bits.
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -20,7 +21,7 @@ namespace {
 
 struct RunSummary {
   std::string hash;
-  std::size_t contacts = 0;
+  std::size_t contacts = 0, wall_contacts = 0;
   std::uint64_t neighbor_builds = 0;
 };
 
@@ -29,7 +30,7 @@ RunSummary run_scene(int threads) {
   omp_set_num_threads(threads);
   const double r0 = 0.005, density = 2500.0;
   const int nx = 16, ny = 12, nz = 11;  // 2112 sites, the first 2000 used
-  const double spacing = 2.3 * r0;
+  const double spacing = 2.15 * r0;
   Material mat = make_material(5e6, 0.25, 0.5, 0.7, density);
   mat.rolling_stiffness_coefficient = 0.5;
   mat.rolling_friction_coefficient = 0.1;
@@ -40,10 +41,10 @@ RunSummary run_scene(int threads) {
   for (int k = 0; k < nz && p.size() < 2000; ++k) {
     for (int j = 0; j < ny && p.size() < 2000; ++j) {
       for (int i = 0; i < nx && p.size() < 2000; ++i) {
-        const double r = r0 * (1.0 + 0.1 * unit(rng));
+        const double r = r0 * (1.0 + 0.05 * unit(rng));
         const Vec3 x = spacing * Vec3(i + 0.5, j + 0.5, k + 0.5) +
-                       0.05 * r0 * Vec3(unit(rng), unit(rng), unit(rng));
-        p.add(x, r, density, 0, 0.2 * Vec3(unit(rng), unit(rng), unit(rng)),
+                       0.02 * r0 * Vec3(unit(rng), unit(rng), unit(rng));
+        p.add(x, r, density, 0, 0.5 * Vec3(unit(rng), unit(rng), unit(rng)),
               10.0 * Vec3(unit(rng), unit(rng), unit(rng)));
       }
     }
@@ -54,28 +55,34 @@ RunSummary run_scene(int threads) {
                              plane_wall(Vec3(lx, 0, 0), -Vec3::UnitX()),
                              plane_wall(Vec3::Zero(), Vec3::UnitY()),
                              plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
-  const double dt = 0.2 * estimate_critical_time_step(p, materials, walls).value;
+  const double dt = 0.2 * estimate_critical_time_step(p, materials, walls, 0.3).value;
   Simulation sim(materials, p, walls, make_settings(dt, Vec3(0, 0, -9.81), 0.3));
   sim.run_steps(2000);
-  RunSummary out{sim.state_hash(), sim.contact_statistics().contact_count,
+  const ContactStatistics cs = sim.contact_statistics();
+  RunSummary out{sim.state_hash(), cs.contact_count, cs.wall_contact_count,
                  sim.neighbors().build_count()};
   omp_set_num_threads(previous);
   return out;
 }
 
-TEST(Determinism, SameStateHashForOneTwoAndThreeThreads) {
+TEST(Determinism, SameStateHashForOneToFourThreads) {
   const RunSummary one = run_scene(1);
   const RunSummary two = run_scene(2);
   const RunSummary three = run_scene(3);
-  std::printf("  determinism: hash %s (1 thread), %s (2), %s (3); %zu contacts, %llu neighbour "
-              "builds\n",
-              one.hash.c_str(), two.hash.c_str(), three.hash.c_str(), one.contacts,
+  const RunSummary four = run_scene(4);
+  std::printf("  determinism: hash %s (1 thread), %s (2), %s (3), %s (4); %zu contacts (%zu on "
+              "walls), %llu neighbour builds\n",
+              one.hash.c_str(), two.hash.c_str(), three.hash.c_str(), four.hash.c_str(),
+              one.contacts, one.wall_contacts,
               static_cast<unsigned long long>(one.neighbor_builds));
-  // The scene must actually exercise contacts and list rebuilds (with re-sorting).
-  EXPECT_GT(one.contacts, 1000u);
-  EXPECT_GT(one.neighbor_builds, 2u);
+  // The scene must actually exercise pair and wall contacts and list rebuilds (re-sorting every
+  // 20 builds by default).
+  EXPECT_GT(one.contacts - one.wall_contacts, 500u);
+  EXPECT_GT(one.wall_contacts, 100u);
+  EXPECT_GT(one.neighbor_builds, 20u);
   EXPECT_EQ(one.hash, two.hash);
   EXPECT_EQ(one.hash, three.hash);
+  EXPECT_EQ(one.hash, four.hash);
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // Linear spring k_n, no dashpot, no gravity: the overlap is a half sine of the oscillator
 // sqrt(k_n / m_eff), so the contact lasts t_c = pi sqrt(m_eff / k_n) and the restitution is 1.
 //
-// Discretisation: dt = t_c / 200. The contact is counted in whole steps (steps whose force
+// Discretisation: dt = t_c / 203.7 (a non-integer ratio, so that the step count is not trivially
+// exact). The contact is counted in whole steps (steps whose force
 // evaluation sees an overlap), so the measured duration n*dt differs from t_c by less than one
 // step (0.5 %) plus the leapfrog frequency error (omega dt)^2 / 24 ~ 1e-5. Tolerance: 2 steps (1 %).
 // The leapfrog scheme is symplectic; the only energy error comes from the two instants where the
@@ -28,7 +29,7 @@ void check_sphere_sphere(double r1, double r2, double approach_speed) {
   const double m_eff = m1 * m2 / (m1 + m2);
   const double kn = 2.0 * kModulus * r1 * r2 / (r1 + r2);
   const double t_c = kPi * std::sqrt(m_eff / kn);
-  const double dt = t_c / 200.0;
+  const double dt = t_c / 203.7;
 
   // Momentum-free approach: v1 = +u m2/(m1+m2), v2 = -u m1/(m1+m2) along x; a small gap.
   const double v1 = approach_speed * m2 / (m1 + m2);
@@ -68,7 +69,7 @@ TEST(ElasticNormalImpact, SphereWall) {
   const double m = sphere_mass(r, kDensity);
   const double kn = kModulus * r;  // the wall takes the sphere radius on both sides
   const double t_c = kPi * std::sqrt(m / kn);  // a wall is an infinite mass
-  const double dt = t_c / 200.0;
+  const double dt = t_c / 203.7;
   ParticleStore p;
   p.add(Vec3(0, 0, r + 20.5 * v0 * dt), r, kDensity, 0, Vec3(0, 0, -v0));
   Simulation sim(materials, p, {plane_wall(Vec3::Zero(), Vec3::UnitZ())}, make_settings(dt));

@@ -141,8 +141,12 @@ TEST(ObliqueImpact, StickingRegime) {
               e, v_t, slip_after, slip_after / v_t, r.v.x(), 3.0 / 7.0 * v_t, r.w.y(),
               10.0 / 7.0 * v_t / kRadius, r.max_ratio_loaded, r.steps_on_cap, r.contact_steps);
   EXPECT_NEAR(e, 1.0, 1e-3);
-  // No slip while the contact is loaded; the designed ratio is 0.5.
-  EXPECT_LT(r.max_ratio_loaded, 0.5 * 1.01);
+  // No slip while the contact is loaded; the designed ratio is 0.5. It drifts as F_n -> 0 (here:
+  // down to 5 % of the peak, omega t = pi - 0.05) because the tangential oscillator is detuned by
+  // eps ~ 1e-4 (lever arm R - u_n/2): ratio ~ 0.5 (1 + pi eps / 0.05) ~ 0.5 (1 + 0.006); the first
+  // step adds 0.1 % (u_n = 0.999 v_n dt). Tolerance 2 %. Only the very last step(s), where
+  // F_n -> 0, may reach the cap.
+  EXPECT_LT(r.max_ratio_loaded, 0.5 * 1.02);
   EXPECT_LT(r.max_ratio_loaded, 1.0);
   EXPECT_NEAR(slip_after, -v_t, 5e-3 * v_t);
   EXPECT_NEAR(r.v.x(), 3.0 / 7.0 * v_t, 5e-3 * (3.0 / 7.0 * v_t));
@@ -165,6 +169,70 @@ TEST(ObliqueImpact, AngularMomentumAboutContactPointSliding) {
   const double l1 = angular_momentum_about_contact(r, r.v, r.w);
   const double j_t = r.m * std::abs(r.v.x() - v_t);
   EXPECT_NEAR(l1, l0, 0.5 * 1.01 * (v_n / r.omega) * j_t);
+}
+
+
+// The pair path (body 1 / body 2 orientation, torques on both spheres) in the sliding regime: two
+// equal free spheres, sphere 2 above sphere 1, relative velocity (-u_t, 0, -u_n). Normal impulse
+// J_n = m_eff (1 + e) u_n = m u_n (e = 1, m_eff = m/2), tangential impulse mu J_n on each sphere,
+// both spheres spin the same way about -y with w = mu J_n (R - <u_n/2>) / I
+// = (5/2) mu u_n / R (1 - pi delta / (8 R)), delta = u_n sqrt(m_eff / k_n) the peak overlap.
+// Unlike a plane, the line of centres turns while the spheres slide past each other (by
+// ~ u_t t_c / (2R)), so the tangential motion feeds the normal one by ~ u_t^2 t_c / (2 R u_n)
+// relative; the velocities are chosen so that this is 4e-4 (at u_n = 0.02, u_t = 0.5 it would be
+// 0.45 and e would read 0.59: geometry, not an error of the law). Tolerance 1e-3.
+TEST(ObliqueImpact, SlidingRegimeSphereSphere) {
+  MaterialTable materials({make_material(kModulus, kRatio, kMu, 1.0, kDensity)});
+  const double m = sphere_mass(kRadius, kDensity), inertia = 0.4 * m * kRadius * kRadius;
+  const double omega = std::sqrt(kModulus * kRadius / (0.5 * m));
+  const double dt = (kPi / omega) / 1000.0;
+  const double u_n = 1e-4, u_t = 1e-3;  // slip stays > 0: it drops by 7 mu u_n = 2.1 u_n only
+  ParticleStore p;
+  p.add(Vec3(0, 0, 0), kRadius, kDensity, 0, Vec3(0.5 * u_t, 0, 0.5 * u_n));
+  p.add(Vec3(0, 0, 2 * kRadius + 4.001 * u_n * dt), kRadius, kDensity, 0,
+        Vec3(-0.5 * u_t, 0, -0.5 * u_n));
+  Simulation sim(materials, p, {}, make_settings(dt));
+  int contact_steps = 0, on_cap = 0;
+  bool seen = false;
+  int after = 0;
+  for (int s = 0; s < 20000 && after < 10; ++s) {
+    sim.step();
+    const ContactSlots& c = sim.pair_contacts();
+    bool touching = false;
+    for (std::size_t k = 0; k < c.active.size(); ++k) {
+      if (!c.active[k]) continue;
+      touching = true;
+      ++contact_steps;
+      if (c.history[k].shear_force.norm() >= (1.0 - 1e-12) * kMu * c.history[k].normal_force) ++on_cap;
+    }
+    if (touching) {
+      seen = true;
+    } else if (seen) {
+      ++after;
+    }
+  }
+  ASSERT_TRUE(seen && after >= 10);
+  const auto& q = sim.particles();
+  const Vec3 v1 = q.velocity[q.index_of(0)], v2 = q.velocity[q.index_of(1)];
+  const Vec3 w1 = q.angular_velocity[q.index_of(0)], w2 = q.angular_velocity[q.index_of(1)];
+  const double e = (v2.z() - v1.z()) / u_n;
+  const double j_n = m * (v2.z() + 0.5 * u_n);  // impulse on sphere 2 along +z
+  const double delta = u_n / omega;
+  const double w_expected = -2.5 * kMu * u_n / kRadius * (1.0 - kPi * delta / (8.0 * kRadius));
+  std::printf("  sphere-sphere sliding: e %.7f, v2x' %.7f vs %.7f, w1y %.6f, w2y %.6f vs %.6f, on "
+              "cap %d/%d\n",
+              e, v2.x(), -0.5 * u_t + kMu * u_n, w1.y(), w2.y(), w_expected, on_cap, contact_steps);
+  EXPECT_NEAR(e, 1.0, 1e-3);
+  EXPECT_EQ(on_cap, contact_steps);
+  // Tangential impulse = mu * normal impulse (every step on the cap), up to the mixing of the x and
+  // z components as the line of centres turns (angle ~ u_t t_c / (4R) ~ 1e-5, divided by mu).
+  EXPECT_NEAR(m * (v2.x() + 0.5 * u_t), kMu * j_n, 1e-3 * kMu * j_n);
+  EXPECT_NEAR(v2.x(), -0.5 * u_t + kMu * u_n, 1e-3 * kMu * u_n);
+  EXPECT_NEAR(v1.x(), 0.5 * u_t - kMu * u_n, 1e-3 * kMu * u_n);
+  EXPECT_NEAR(w1.y(), w_expected, 1e-3 * std::abs(w_expected));
+  EXPECT_NEAR(w2.y(), w_expected, 1e-3 * std::abs(w_expected));
+  // Momentum conserved.
+  EXPECT_NEAR((v1 + v2).norm(), 0.0, 1e-12);
 }
 
 }  // namespace

@@ -1,22 +1,17 @@
 // (b) Viscous normal damping set from normal_restitution (Chung & Ooi 2011, test 2).
 //
-// The engine maps the requested restitution e_req to the damping ratio of the *linear*
-// spring-dashpot, zeta = -ln e / sqrt(pi^2 + ln^2 e), c_n = 2 zeta sqrt(k_n m_eff), and clips the
-// normal force at zero (repulsive only). The clipped contact releases the bodies when
-// k x + c x' = 0, before the overlap closes and before the (unclipped) dashpot would pull them back,
-// so the measured restitution is larger than e_req:
-//   e_clip = exp(-zeta (pi - 2 asin zeta) / sqrt(1 - zeta^2))     (see verification_support.hpp)
-// which is 0.5503 for e_req = 0.5 (+10.1 %) and 0.8081 for e_req = 0.8 (+1.01 %).
+// The normal force k x + c x' is clipped at zero (repulsive only), so the contact releases the
+// bodies when k x + c x' = 0, before the overlap closes. The restitution of that model is
+//   e(zeta) = exp(-zeta (pi - 2 asin zeta) / sqrt(1 - zeta^2))   (continued for zeta >= 1)
+// (YADE ViscElMat's definition of en as well). The engine inverts it numerically to find the
+// damping ratio for the requested restitution; the closed form here is written independently.
 //
-// What is asserted: the measured restitution matches e_clip, and the overlap duration matches
-// t* + 2 zeta / omega. Discretisation: dt = t_c / 1000. The dashpot force jumps to c v0 at first
+// What is asserted: the measured restitution is the requested one, and the overlap duration is
+// t* + 2 zeta / omega. Discretisation: dt = t_c / 4000. The dashpot force jumps to c v0 at first
 // touch, so the first step carries an impulse error of up to c v0 dt / 2, i.e. a relative error in
-// e of about zeta omega dt / (1 + e) < 4e-4; the objective velocity factor (r1+r2)/l on the
-// sphere-sphere dashpot adds < u_n / (2 r) ~ 1e-3 to zeta, i.e. < 1e-3 * |ln e| in e. Tolerance
-// on e: 0.3 %. The duration is counted in whole steps: tolerance 2 steps (0.2 %).
-//
-// The test that e_req itself is reproduced within 1 % (the contract in the brief and in
-// material.hpp) is kept, disabled, at the bottom: it fails (e = 0.550 for 0.5); see the report.
+// e of about zeta omega dt / (1 + e) < 1e-3 (e = 0.1, zeta ~ 1.3; < 2e-4 for 0.5). The peak
+// overlap is ~2e-3 R, and the engine feeds the dashpot the plain (v2 - v1).n.
+// Tolerance on e: 0.3 %. The duration is counted in whole steps: tolerance 2 steps (0.05 %).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -45,9 +40,9 @@ Measured measure(double requested, bool against_wall) {
   const double m_eff = against_wall ? m : 0.5 * m;
   const double kn = kModulus * r;
   const double omega = std::sqrt(kn / m_eff);
-  const double dt = (kPi / omega) / 1000.0;
-  const double zeta = linear_damping_ratio(requested);
-  EXPECT_NEAR(damping_ratio_from_restitution(requested), zeta, 1e-15);
+  const double dt = (kPi / omega) / 4000.0;
+  const double zeta = damping_ratio_from_restitution(requested);
+  EXPECT_NEAR(clipped_dashpot_impact(zeta, omega).restitution, requested, 1e-12 * requested);
 
   ParticleStore p;
   std::vector<Wall> walls;
@@ -59,7 +54,7 @@ Measured measure(double requested, bool against_wall) {
     p.add(Vec3(2 * r + 20.5 * u * dt, 0, 0), r, kDensity, 0, Vec3(-0.5 * u, 0, 0));
   }
   Simulation sim(materials, p, walls, make_settings(dt));
-  const ImpactRecord rec = run_through_impact(sim, 10000);
+  const ImpactRecord rec = run_through_impact(sim, 40000);
   EXPECT_TRUE(rec.separated);
   EXPECT_EQ(rec.last_step - rec.first_step + 1, rec.contact_steps);
   const auto& q = sim.particles();
@@ -71,7 +66,7 @@ Measured measure(double requested, bool against_wall) {
 
 class ViscousRestitution : public ::testing::TestWithParam<std::tuple<double, bool>> {};
 
-TEST_P(ViscousRestitution, MatchesClippedDashpotClosedForm) {
+TEST_P(ViscousRestitution, ReproducesRequestedRestitution) {
   const auto [requested, wall] = GetParam();
   const Measured m = measure(requested, wall);
   std::printf("  %s e_req=%.2f: e measured %.6f, clipped closed form %.6f (%.4f %%), requested "
@@ -80,26 +75,12 @@ TEST_P(ViscousRestitution, MatchesClippedDashpotClosedForm) {
               m.expected.restitution, 100.0 * (m.restitution / m.expected.restitution - 1.0),
               100.0 * (m.restitution / requested - 1.0), m.overlap_duration,
               m.expected.overlap_duration);
-  EXPECT_NEAR(m.restitution, m.expected.restitution, 3e-3 * m.expected.restitution);
+  EXPECT_NEAR(m.restitution, requested, 3e-3 * requested);
   EXPECT_NEAR(m.overlap_duration, m.expected.overlap_duration, 2.0 * m.dt);
 }
 
 INSTANTIATE_TEST_SUITE_P(RestitutionAndBody, ViscousRestitution,
-                         ::testing::Combine(::testing::Values(0.5, 0.8), ::testing::Bool()));
-
-// The contract "normal_restitution is the restitution of a two-body normal impact" within 1 %.
-// Disabled because the engine does not meet it (measured 0.5503 / 0.8081 for 0.5 / 0.8): the
-// clipped dashpot needs zeta from the clipped relation above, not from the linear one. Enable it
-// when src/materials/material.cpp (damping_ratio_from_restitution) accounts for the clipping.
-TEST(ViscousRestitutionContract, DISABLED_RequestedRestitutionWithinOnePercent) {
-  for (double requested : {0.5, 0.8}) {
-    for (bool wall : {false, true}) {
-      const Measured m = measure(requested, wall);
-      EXPECT_NEAR(m.restitution, requested, 0.01 * requested)
-          << (wall ? "sphere-wall" : "sphere-sphere") << " e_req = " << requested;
-    }
-  }
-}
+                         ::testing::Combine(::testing::Values(0.1, 0.5, 0.8), ::testing::Bool()));
 
 }  // namespace
 }  // namespace micpdem::verification

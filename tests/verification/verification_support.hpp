@@ -94,18 +94,21 @@ struct ClippedDashpotImpact {
   double overlap_duration;  // t* + 2 zeta / omega
 };
 
-// Damping ratio whose *unclipped* linear oscillator has restitution e (what the engine uses).
-inline double linear_damping_ratio(double e) {
-  const double l = std::log(e);
-  return -l / std::sqrt(kPi * kPi + l * l);
-}
-
+// Closed form of the clipped linear spring-dashpot impact (written independently of the engine's
+// inverse, which solves the restitution relation numerically). theta/s continues analytically to
+// 2 acosh(zeta)/sqrt(zeta^2 - 1) in the over-damped case.
 inline ClippedDashpotImpact clipped_dashpot_impact(double zeta, double omega) {
-  const double s = std::sqrt(1.0 - zeta * zeta);
-  const double theta = kPi - 2.0 * std::asin(zeta);
+  double theta_over_s;
+  if (zeta < 1.0) {
+    theta_over_s = (kPi - 2.0 * std::asin(zeta)) / std::sqrt(1.0 - zeta * zeta);
+  } else if (zeta == 1.0) {
+    theta_over_s = 2.0;
+  } else {
+    theta_over_s = 2.0 * std::acosh(zeta) / std::sqrt(zeta * zeta - 1.0);
+  }
   ClippedDashpotImpact out;
-  out.restitution = std::exp(-zeta * theta / s);
-  out.force_duration = theta / (omega * s);
+  out.restitution = std::exp(-zeta * theta_over_s);
+  out.force_duration = theta_over_s / omega;
   out.overlap_duration = out.force_duration + 2.0 * zeta / omega;
   return out;
 }
