@@ -7,27 +7,34 @@
 namespace micpdem {
 
 // Parameters of one contact, fixed when the contact is created (YADE's "phys"): stiffnesses from the
-// two materials and radii, so every contact may carry its own values.
-struct ContactParameters {
+// two materials and radii, so every contact may carry its own values. Stored in two parts so that
+// the hot loop of a scene without moments touches 32 bytes of parameters per contact.
+struct NormalShearParameters {
   double normal_stiffness = 0;      // k_n, N/m
   double shear_stiffness = 0;       // k_s, N/m
   double normal_damping = 0;        // c_n, N s/m (0 = no viscous damping)
   double friction_coefficient = 0;  // tan(phi)
+};
+struct MomentParameters {
   double rolling_stiffness = 0;     // k_r, N m/rad (0 = no rolling moment)
   double twist_stiffness = 0;       // k_tw, N m/rad (0 = no twisting moment)
   double rolling_limit_length = 0;  // |M_r| <= this * |F_n|; +inf = elastic
   double twist_limit_length = 0;    // |M_tw| <= this * |F_n|; +inf = elastic
+  bool any() const { return rolling_stiffness > 0.0 || twist_stiffness > 0.0; }
 };
+struct ContactParameters : NormalShearParameters, MomentParameters {};
 
 // Per-contact state carried from step to step. Global-frame vectors; forces and moments act on
-// body 2 (body 1 receives the opposite), as in YADE.
+// body 2 (body 1 receives the opposite), as in YADE. 64 bytes: one cache line.
 struct ContactHistory {
-  Vec3 normal = Vec3::Zero();          // unit normal of the previous step (zero: fresh contact)
-  Vec3 shear_force = Vec3::Zero();     // elastic-plastic tangential force
+  Vec3 normal = Vec3::Zero();       // unit normal of the previous step (zero: fresh contact)
+  Vec3 shear_force = Vec3::Zero();  // elastic-plastic tangential force
+  double normal_force = 0;          // scalar F_n of the last evaluation (dashpot included)
+  double penetration = 0;           // overlap u_n of the last evaluation, m
+};
+struct MomentHistory {
   Vec3 rolling_moment = Vec3::Zero();  // incremental bending moment
   Vec3 twist_moment = Vec3::Zero();    // incremental twisting moment (along the normal)
-  double normal_force = 0;             // scalar F_n of the last evaluation (dashpot included)
-  double penetration = 0;              // overlap u_n of the last evaluation, m
 };
 
 // Kinematics of one contact at time t (positions at t, velocities at t - dt/2), produced by a
@@ -56,8 +63,10 @@ ContactParameters make_contact_parameters(const MaterialPair& pair, double radiu
 // tangential spring rotated with the contact and capped by Coulomb, incremental elastic-perfectly
 // plastic rolling and twisting moments (YADE Law2_ScGeom6D_CohFrictPhys_CohesionMoment with
 // useIncrementalForm = true, for unbonded contacts). Pure apart from the history it updates.
-inline ContactForce evaluate_contact(const ContactParameters& p, const ContactKinematics& k,
-                                     ContactHistory& h, double dt) {
+// `mp` and `mh` may be null: no rolling or twisting moment.
+[[gnu::always_inline]] inline ContactForce evaluate_contact(const NormalShearParameters& p, const MomentParameters* mp,
+                                     const ContactKinematics& k, ContactHistory& h,
+                                     MomentHistory* mh, double dt) {
   const Vec3& n = k.normal;
   double fn = p.normal_stiffness * k.penetration - p.normal_damping * k.normal_velocity;
   if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls
@@ -87,33 +96,34 @@ inline ContactForce evaluate_contact(const ContactParameters& p, const ContactKi
   h.penetration = k.penetration;
 
   ContactForce out{fn * n + fs, Vec3::Zero()};
-  if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
+  if (mp != nullptr && mp->any()) {
+    const MomentParameters& m = *mp;
     const Vec3 relative_spin = k.angular_velocity_2 - k.angular_velocity_1;
     const Vec3 spin_normal = n.dot(relative_spin) * n;
     const Vec3 spin_bending = relative_spin - spin_normal;
-    Vec3 mb = h.rolling_moment;
-    Vec3 mt = h.twist_moment;
+    Vec3 mb = mh->rolling_moment;
+    Vec3 mt = mh->twist_moment;
     if (!fresh) {
       mb -= mb.cross(rotation_axis);
       mb -= mb.cross(twist_axis);
       mt -= mt.cross(rotation_axis);
       mt -= mt.cross(twist_axis);
     }
-    mb -= (p.rolling_stiffness * dt) * spin_bending;
-    mt -= (p.twist_stiffness * dt) * spin_normal;
+    mb -= (m.rolling_stiffness * dt) * spin_bending;
+    mt -= (m.twist_stiffness * dt) * spin_normal;
     // Plastic limits on |F_n| (YADE 2023.02a uses the absolute normal force).
-    if (std::isfinite(p.rolling_limit_length)) {
-      const double mb_max = p.rolling_limit_length * fn;
+    if (std::isfinite(m.rolling_limit_length)) {
+      const double mb_max = m.rolling_limit_length * fn;
       const double m2 = mb.squaredNorm();
       if (m2 > mb_max * mb_max) mb *= mb_max / std::sqrt(m2);
     }
-    if (std::isfinite(p.twist_limit_length)) {
-      const double mt_max = p.twist_limit_length * fn;
+    if (std::isfinite(m.twist_limit_length)) {
+      const double mt_max = m.twist_limit_length * fn;
       const double m2 = mt.squaredNorm();
       if (m2 > mt_max * mt_max) mt *= mt_max / std::sqrt(m2);
     }
-    h.rolling_moment = mb;
-    h.twist_moment = mt;
+    mh->rolling_moment = mb;
+    mh->twist_moment = mt;
     out.moment = mb + mt;
   }
   return out;

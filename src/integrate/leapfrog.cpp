@@ -7,8 +7,8 @@ void integrate_leapfrog(ParticleStore& p, double dt, const Vec3& g, double lambd
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!p.fixed[i]) {
-      Vec3 a = p.force[i] / p.mass[i] + g;
-      Vec3 alpha = p.torque[i] / p.inertia[i];
+      Vec3 a = p.force[i] * p.inverse_mass[i] + g;
+      Vec3 alpha = p.torque[i] * p.inverse_inertia[i];
       Vec3& v = p.velocity[i];
       Vec3& w = p.angular_velocity[i];
       if (lambda != 0.0) {

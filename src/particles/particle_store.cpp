@@ -18,6 +18,8 @@ ParticleId ParticleStore::add(const Vec3& x, double r, double density, MaterialI
   const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
   mass.push_back(m);
   inertia.push_back(0.4 * m * r * r);
+  inverse_mass.push_back(1.0 / m);
+  inverse_inertia.push_back(1.0 / inertia.back());
   material.push_back(mat);
   fixed.push_back(is_fixed ? 1 : 0);
   return pid;
@@ -42,6 +44,8 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   apply_order(radius, order);
   apply_order(mass, order);
   apply_order(inertia, order);
+  apply_order(inverse_mass, order);
+  apply_order(inverse_inertia, order);
   apply_order(material, order);
   apply_order(fixed, order);
   for (std::size_t i = 0; i < id.size(); ++i) index_of_id_[id[i]] = static_cast<std::uint32_t>(i);

@@ -20,6 +20,8 @@ class ParticleStore {
   std::vector<double> radius;          // m
   std::vector<double> mass;            // kg
   std::vector<double> inertia;         // kg m^2 (2/5 m r^2 for a sphere)
+  std::vector<double> inverse_mass;    // 1/kg (the integrator multiplies rather than divides)
+  std::vector<double> inverse_inertia; // 1/(kg m^2)
   std::vector<MaterialIndex> material;
   // 1: the particle is not accelerated by forces but still moves with its (prescribed) velocity.
   std::vector<std::uint8_t> fixed;

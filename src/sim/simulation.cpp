@@ -23,6 +23,9 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
     mean_radius = particles_.size() ? mean_radius / static_cast<double>(particles_.size()) : 1e-3;
     settings_.skin = 0.3 * mean_radius;
   }
+  for (const Material& m : materials_.materials()) {
+    if (m.rolling_stiffness_coefficient > 0 || m.twist_stiffness_coefficient > 0) moments_ = true;
+  }
 }
 
 namespace {
@@ -42,6 +45,10 @@ void carry_row(const ContactSlots& old_slots, std::uint32_t old_begin, std::uint
       new_slots.active[e] = 1;
       new_slots.history[e] = old_slots.history[o];
       new_slots.parameters[e] = old_slots.parameters[o];
+      if (new_slots.has_moments()) {
+        new_slots.moment_history[e] = old_slots.moment_history[o];
+        new_slots.moment_parameters[e] = old_slots.moment_parameters[o];
+      }
     }
   }
 }
@@ -69,13 +76,8 @@ void Simulation::rebuild_neighbors() {
   neighbors_.build(particles_, walls_, settings_.skin);
 
   const std::size_t n = particles_.size();
-  auto prepare = [](ContactSlots& slots, std::size_t size) {
-    slots.active.assign(size, 0);
-    slots.history.resize(size);
-    slots.parameters.resize(size);
-  };
-  prepare(pair_contacts_, neighbors_.pair_count());
-  prepare(wall_contacts_, neighbors_.wall_entry_count());
+  pair_contacts_.prepare(neighbors_.pair_count(), moments_);
+  wall_contacts_.prepare(neighbors_.wall_entry_count(), moments_);
   if (first) return;
 
 #pragma omp parallel for schedule(static)
@@ -94,6 +96,25 @@ void Simulation::rebuild_neighbors() {
   }
 }
 
+void Simulation::start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params) {
+  slots.active[e] = 1;
+  slots.history[e] = ContactHistory{};
+  slots.parameters[e] = params;
+  if (slots.has_moments()) {
+    slots.moment_history[e] = MomentHistory{};
+    slots.moment_parameters[e] = params;
+  }
+}
+
+ContactForce Simulation::evaluate(ContactSlots& slots, std::size_t e, const ContactKinematics& k) {
+  if (slots.has_moments()) {
+    return evaluate_contact(slots.parameters[e], &slots.moment_parameters[e], k, slots.history[e],
+                            &slots.moment_history[e], settings_.time_step);
+  }
+  return evaluate_contact(slots.parameters[e], nullptr, k, slots.history[e], nullptr,
+                          settings_.time_step);
+}
+
 bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1,
                                Vec3& torque_2) {
   const std::uint32_t j = neighbors_.pair_partner[e];
@@ -109,32 +130,32 @@ bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   // Coincident centres (a duplicated input line) have no normal; push them apart along z rather
   // than produce NaN.
   const double distance = std::max(std::sqrt(distance_sq), 1e-12 * sum);
-  ContactHistory& history = pair_contacts_.history[e];
-  ContactParameters& params = pair_contacts_.parameters[e];
-  if (!pair_contacts_.active[e]) {
+  ContactSlots& slots = pair_contacts_;
+  ContactHistory& history = slots.history[e];
+  if (!slots.active[e]) {
     // Contact creation: parameters from the two materials and radii (YADE Ip2 semantics).
     const bool fixed_1 = p.fixed[i], fixed_2 = p.fixed[j];
     const double m1 = p.mass[i], m2 = p.mass[j];
     // A fixed body acts as an infinite mass (so a restitution coefficient holds against it too).
     const double effective_mass = fixed_1 ? (fixed_2 ? 0.0 : m2) : (fixed_2 ? m1 : m1 * m2 / (m1 + m2));
-    params = make_contact_parameters(materials_.pair(p.material[i], p.material[j]), r1, r2,
-                                     effective_mass);
-    history = ContactHistory{};
-    pair_contacts_.active[e] = 1;
+    start_contact(slots, e,
+                  make_contact_parameters(materials_.pair(p.material[i], p.material[j]), r1, r2,
+                                          effective_mass));
   }
   ContactKinematics k;
-  k.normal = distance_sq > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
+  const double inverse_distance = 1.0 / distance;
+  k.normal = distance_sq > 0.0 ? Vec3(d * inverse_distance) : Vec3::UnitZ();
   k.penetration = sum - distance;
   // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
   // rotational part with the radii as lever arms.
-  const double alpha = sum / distance;
+  const double alpha = sum * inverse_distance;
   k.angular_velocity_1 = p.angular_velocity[i];
   k.angular_velocity_2 = p.angular_velocity[j];
   const Vec3 dv = p.velocity[j] - p.velocity[i];
   k.normal_velocity = dv.dot(k.normal);
   k.relative_velocity =
       alpha * dv - (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
-  const ContactForce f = evaluate_contact(params, k, history, settings_.time_step);
+  const ContactForce f = evaluate(slots, e, k);
   // Torques about the centres, with lever arms to the middle of the overlap (r - u_n/2).
   const Vec3 n_cross_f = k.normal.cross(f.force);
   force = f.force;
@@ -154,15 +175,13 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
     wall_contacts_.active[e] = 0;
     return false;
   }
-  ContactHistory& history = wall_contacts_.history[e];
-  ContactParameters& params = wall_contacts_.parameters[e];
-  if (!wall_contacts_.active[e]) {
+  ContactSlots& slots = wall_contacts_;
+  if (!slots.active[e]) {
     // The wall takes the sphere's radius in the stiffness formulas (YADE Ig2_Wall_Sphere) and
     // an infinite mass.
-    params = make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
-                                     p.fixed[i] ? 0.0 : p.mass[i]);
-    history = ContactHistory{};
-    wall_contacts_.active[e] = 1;
+    start_contact(slots, e,
+                  make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
+                                          p.fixed[i] ? 0.0 : p.mass[i]));
   }
   ContactKinematics k;
   k.normal = normal;
@@ -172,10 +191,10 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   const Vec3 dv = p.velocity[i] - wall.velocity;
   k.normal_velocity = dv.dot(normal);
   k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
-  const ContactForce f = evaluate_contact(params, k, history, settings_.time_step);
+  const ContactForce f = evaluate(slots, e, k);
   force = f.force;
   torque = -(r - 0.5 * k.penetration) * normal.cross(f.force) + f.moment;
-  normal_force = history.normal_force;
+  normal_force = slots.history[e].normal_force;
   return true;
 }
 
@@ -358,12 +377,15 @@ double slot_elastic_energy(const ContactSlots& slots) {
   double e = 0;
   for (std::size_t k = 0; k < slots.active.size(); ++k) {
     if (!slots.active[k]) continue;
-    const ContactParameters& p = slots.parameters[k];
+    const NormalShearParameters& p = slots.parameters[k];
     const ContactHistory& h = slots.history[k];
     e += 0.5 * p.normal_stiffness * h.penetration * h.penetration;
     if (p.shear_stiffness > 0) e += 0.5 * h.shear_force.squaredNorm() / p.shear_stiffness;
-    if (p.rolling_stiffness > 0) e += 0.5 * h.rolling_moment.squaredNorm() / p.rolling_stiffness;
-    if (p.twist_stiffness > 0) e += 0.5 * h.twist_moment.squaredNorm() / p.twist_stiffness;
+    if (!slots.has_moments()) continue;
+    const MomentParameters& m = slots.moment_parameters[k];
+    const MomentHistory& mh = slots.moment_history[k];
+    if (m.rolling_stiffness > 0) e += 0.5 * mh.rolling_moment.squaredNorm() / m.rolling_stiffness;
+    if (m.twist_stiffness > 0) e += 0.5 * mh.twist_moment.squaredNorm() / m.twist_stiffness;
   }
   return e;
 }

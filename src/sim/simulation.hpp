@@ -20,16 +20,23 @@ struct SimulationSettings {
   int sort_interval = 20;                 // neighbour-list builds between spatial re-sorts; 0 never
 };
 
-// Per-entry contact data that lives alongside a neighbour list (pairs or sphere-wall entries).
+// Per-entry contact data that lives alongside a neighbour list (pairs or sphere-wall entries). The
+// moment arrays stay empty in a scene whose materials have no rolling or twisting stiffness.
 struct ContactSlots {
   std::vector<ContactHistory> history;
-  std::vector<ContactParameters> parameters;
+  std::vector<NormalShearParameters> parameters;
+  std::vector<MomentHistory> moment_history;
+  std::vector<MomentParameters> moment_parameters;
   std::vector<std::uint8_t> active;  // 1 while the bodies overlap (parameters valid)
-  void resize(std::size_t n) {
-    history.assign(n, ContactHistory{});
-    parameters.assign(n, ContactParameters{});
+  // Sizes for a new list; entries are initialised when a contact starts, so only `active` is set.
+  void prepare(std::size_t n, bool moments) {
     active.assign(n, 0);
+    history.resize(n);
+    parameters.resize(n);
+    moment_history.resize(moments ? n : 0);
+    moment_parameters.resize(moments ? n : 0);
   }
+  bool has_moments() const { return !moment_parameters.empty(); }
 };
 
 // Summary of the contact network after a step.
@@ -80,6 +87,8 @@ class Simulation {
   void compute_forces();
   void integrate();
   void advance_walls();
+  void start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params);
+  ContactForce evaluate(ContactSlots& slots, std::size_t e, const ContactKinematics& k);
   // Evaluates pair entry e (row of sphere i); false if the bodies do not touch.
   bool evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1, Vec3& torque_2);
   bool evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& torque, double& normal_force);
@@ -106,6 +115,7 @@ class Simulation {
   double time_ = 0;
   std::uint64_t step_count_ = 0;
   std::uint64_t builds_since_sort_ = 0;
+  bool moments_ = false;  // some material pair has rolling or twisting stiffness
 };
 
 }  // namespace micpdem
