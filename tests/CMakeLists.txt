@@ -4,7 +4,10 @@ include(GoogleTest)
 function(micpdem_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE micpdem_core GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # One OpenMP thread unless a test asks for more (ctest -j2 runs two tests at once); passive
+  # waiting so that a multi-threaded test does not spin against its neighbour.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 file(GLOB UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
