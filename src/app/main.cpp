@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", fmt::format("micpdem {} ({})", micpdem::kVersion,
                                                  micpdem::kGitRevision));
   app.require_subcommand(1);
+  app.footer("Run 'micpdem run --help' for the scenario run; docs/ holds the scenario format, the "
+             "time step, the verification results and the benchmark.");
 
   micpdem::RunOptions run;
   std::uint64_t max_steps = 0;
@@ -28,6 +30,13 @@ int main(int argc, char** argv) {
       ->default_val(1);
   run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line");
+  run_cmd->footer(
+      "Scenario tables: [simulation] (time step, gravity, damping, skin, seed), [stop] (max_steps, "
+      "max_time, kinetic_energy_below, unbalanced_force_below), [output] (intervals, ParaView "
+      "files), [[material]] (density, contact_modulus, stiffness_ratio, friction_angle_deg, "
+      "rolling/twist coefficients, normal_restitution), [[particles]] (file / sphere / lattice), "
+      "[[wall]] (plane / plate / cylinder, velocity, removal_time). Every key with units and "
+      "defaults: docs/scenario-format.md. Example: examples/pour/pour.toml.");
 
   CLI11_PARSE(app, argc, argv);
   if (run_cmd->parsed()) {

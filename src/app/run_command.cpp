@@ -141,12 +141,46 @@ int run_command(const RunOptions& options) {
   };
   const std::uint64_t first_step = sim.step_count();
   const auto loop_start = clock();
+  bool bonded = !built.bonds;
+  std::size_t bonds_created = 0;
+  auto create_bonds_when_due = [&] {
+      if (!bonded && sim.time() >= built.bond_time * (1 - 1e-12)) {
+        bonds_created = sim.create_bonds(built.bond_creation, built.bond_factory);
+        bonded = true;
+        fmt::print("  t = {:.6g} s: {} bonds created\n", sim.time(), bonds_created);
+        const double bond_dt = estimate_bond_critical_time_step(sim);
+        if (sim.time_step() > bond_dt) {
+          const std::string message = fmt::format(
+              "{}: [simulation] time step {:g} s is above the critical time step {:.4g} s of the "
+              "bonds (stiffer than the grain contacts); lower time_step{}",
+              options.scenario.string(), sim.time_step(), bond_dt,
+              scenario.allow_time_step_above_critical ? " (allowed by allow_time_step_above_critical)" : "");
+          if (!scenario.allow_time_step_above_critical) throw InputError(message);
+          fmt::print(stderr, "warning: {}\n", message);
+        }
+        double max_level = 0, min_level = 100;
+        for (const BondParameters& b : sim.bonds().parameters) {
+          max_level = std::max(max_level, b.level);
+          min_level = std::min(min_level, b.level);
+        }
+        if (bonds_created && (max_level > built.bond_table_range.second ||
+                              min_level < built.bond_table_range.first)) {
+          fmt::print(stderr,
+                     "warning: bond levels {}-{} % reach outside the table's {}-{} %: those bonds "
+                     "use the table's nearest row\n",
+                     min_level, max_level, built.bond_table_range.first,
+                     built.bond_table_range.second);
+        }
+      }
+  };
   try {
+    create_bonds_when_due();
     timed([&] {
       history.record(sim);
       vtk.snapshot(sim);
     });
     while (stop_reason.empty()) {
+      create_bonds_when_due();
       sim.step();
       const std::uint64_t step = sim.step_count();
       if (step % out.history_interval == 0) timed([&] { history.record(sim); });
@@ -154,6 +188,7 @@ int run_command(const RunOptions& options) {
         timed([&] {
           vtk.snapshot(sim);
           history.write(options.out / "history.csv");
+          if (built.bonds) write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
         });
       }
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
@@ -187,6 +222,10 @@ int run_command(const RunOptions& options) {
       vtk.snapshot(sim);
     }
     history.write(options.out / "history.csv");
+    if (built.bonds) {
+      write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
+      write_file_atomically(options.out / "cracks.vtu", cracks_vtu(sim));
+    }
     write_file_atomically(options.out / "final_particles.txt",
                           particles_text(sim, "micpdem final state of scenario '" + scenario.name +
                                                   "' (" + options.scenario.string() + ")"));
@@ -221,6 +260,17 @@ int run_command(const RunOptions& options) {
                         {"contact_count", contacts.contact_count},
                         {"wall_contact_count", contacts.wall_contact_count},
                         {"mean_contact_force", contacts.mean_contact_force}};
+    if (built.bonds) {
+      std::size_t by_mode[4] = {0, 0, 0, 0};
+      for (const CrackRecord& c : sim.cracks()) ++by_mode[static_cast<int>(c.mode)];
+      summary["bonds"] = {{"created", sim.bonds().size()},
+                          {"intact", sim.intact_bond_count()},
+                          {"broken", sim.cracks().size()},
+                          {"broken_in_tension", by_mode[1]},
+                          {"broken_in_shear", by_mode[2]},
+                          {"broken_by_moment", by_mode[3]},
+                          {"cementation", scenario.cementation.source}};
+    }
     summary["parameters"] = resolved_parameters(scenario, built);
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");
   } catch (const std::exception& e) {

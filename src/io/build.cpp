@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -62,6 +63,29 @@ namespace {
 // std::uniform_real_distribution whose algorithm is implementation-defined.
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 }  // namespace
+
+BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, double r2,
+                                        const BondConfig& config) {
+  BondParameters p;
+  const double r_min = std::min(r1, r2);
+  p.normal_stiffness = 2.0 * row.elastic_modulus * r1 * r2 / (r1 + r2);
+  p.shear_stiffness = row.stiffness_ratio * p.normal_stiffness;
+  p.rolling_stiffness = config.rolling_stiffness_coefficient * p.shear_stiffness * r1 * r2;
+  p.twist_stiffness = config.twist_stiffness_coefficient * p.shear_stiffness * r1 * r2;
+  p.normal_adhesion = row.normal_cohesion * r_min * r_min;
+  p.shear_adhesion = row.shear_cohesion * r_min * r_min;
+  p.friction_coefficient = config.friction_from_angle
+                               ? std::tan(row.friction_angle_deg * M_PI / 180.0)
+                               : row.sliding_friction_coeff;
+  p.rolling_limit_length = row.rolling_resistance * r_min;
+  p.twist_limit_length = row.rolling_resistance * r_min;
+  p.moment_breakage = config.moment_breakage;
+  // Later YADE's cohesive moment strengths: 0.25 C_n r^3 (bending) and 0.5 C_s r^3 (twist).
+  p.rolling_adhesion = 0.25 * row.normal_cohesion * r_min * r_min * r_min;
+  p.twist_adhesion = 0.5 * row.shear_cohesion * r_min * r_min * r_min;
+  p.level = row.level;
+  return p;
+}
 
 BuiltScenario build_simulation(const Scenario& s) {
   const std::string file = s.file.string();
@@ -138,8 +162,60 @@ BuiltScenario build_simulation(const Scenario& s) {
   settings.local_damping = s.local_damping;
   settings.skin = s.verlet_skin;
   settings.sort_interval = s.sort_interval;
+  const std::size_t grain_count = particles.size();
   built.simulation = std::make_unique<Simulation>(std::move(materials), std::move(particles),
                                                   std::move(walls), settings);
+  if (s.bonds.enabled) {
+    built.bonds = true;
+    built.bond_time = s.bonds.create_at_time;
+    built.bond_creation.distance_factor = s.bonds.distance_factor;
+    built.bond_creation.reference =
+        s.bonds.reference == "stress_free"
+            ? BondCreation::Reference::kStressFree
+            : (s.bonds.reference == "yade" ? BondCreation::Reference::kYade
+                                           : BondCreation::Reference::kKeepCompression);
+    const BondConfig config = s.bonds;
+    const Simulation* sim = built.simulation.get();
+    auto radius_of = [sim](ParticleId id) {
+      return sim->particles().radius[sim->particles().index_of(id)];
+    };
+    if (config.explicit_parameters) {
+      BondTableRow row;
+      row.level = 100.0;
+      row.normal_cohesion = config.normal_cohesion;
+      row.shear_cohesion = config.shear_cohesion;
+      row.elastic_modulus = config.contact_modulus;
+      row.stiffness_ratio = config.stiffness_ratio;
+      row.sliding_friction_coeff = std::tan(config.friction_angle);
+      row.rolling_resistance = config.rolling_friction_coefficient;
+      BondConfig c = config;
+      c.friction_from_angle = false;
+      built.bond_factory = [row, c, radius_of](ParticleId a, ParticleId b) {
+        return std::optional<BondParameters>(bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
+      };
+    } else {
+      const auto table = std::make_shared<BondTable>(BondTable::read_csv(config.table));
+      built.bond_table_range = {table->min_level(), table->max_level()};
+      std::vector<double> levels;
+      const CementationConfig& cem = s.cementation;
+      if (cem.model == CementationConfig::Model::kHomogeneous) {
+        levels.assign(grain_count, cem.level);
+      } else {
+        // A separate stream from the lattice jitter, so that changing one does not reshuffle the other.
+        levels = assign_grain_levels(grain_count, cem.groups, 0.0, s.seed ^ 0x9e3779b97f4a7c15ULL);
+      }
+      built.simulation->set_grain_levels(levels);
+      const auto shared_levels = std::make_shared<std::vector<double>>(std::move(levels));
+      built.bond_factory = [table, shared_levels, config, radius_of](ParticleId a, ParticleId b) {
+        const double level = bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
+        if (level <= 0.0 && !config.bond_zero_level) return std::optional<BondParameters>();
+        BondParameters p = bond_parameters_from_row(table->at(level, config.interpolation),
+                                                    radius_of(a), radius_of(b), config);
+        p.level = level;  // the bond's own level, also where the table clamps
+        return std::optional<BondParameters>(p);
+      };
+    }
+  }
   return built;
 }
 

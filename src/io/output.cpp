@@ -16,7 +16,7 @@ std::string num(double v) { return fmt::format("{}", v); }
 HistoryWriter::HistoryWriter(const Simulation& sim) {
   text_ =
       "step,time [s],kinetic_energy [J],unbalanced_force_ratio [-],contact_count [-],"
-      "wall_contact_count [-],mean_contact_force [N]";
+      "wall_contact_count [-],mean_contact_force [N],intact_bonds [-],broken_bonds [-]";
   for (const Wall& w : sim.walls()) {
     text_ += fmt::format(",{0}_force_x [N],{0}_force_y [N],{0}_force_z [N]", w.name);
     if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}_radial_force [N]", w.name);
@@ -27,9 +27,10 @@ HistoryWriter::HistoryWriter(const Simulation& sim) {
 void HistoryWriter::record(const Simulation& sim) {
   const ContactStatistics c = sim.contact_statistics();
   const double ratio = sim.unbalanced_force_ratio();
-  text_ += fmt::format("{},{},{},{},{},{},{}", sim.step_count(), num(sim.time()),
+  text_ += fmt::format("{},{},{},{},{},{},{},{},{}", sim.step_count(), num(sim.time()),
                        num(sim.kinetic_energy()), std::isnan(ratio) ? std::string("nan") : num(ratio),
-                       c.contact_count, c.wall_contact_count, num(c.mean_contact_force));
+                       c.contact_count, c.wall_contact_count, num(c.mean_contact_force),
+                       sim.intact_bond_count(), sim.cracks().size());
   for (const Wall& w : sim.walls()) {
     text_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
     if (w.shape == WallShape::kCylinder) text_ += "," + num(w.radial_force);
@@ -94,6 +95,7 @@ std::string particles_vtu(const Simulation& sim) {
   std::vector<ParticleId> ids(n);
   std::vector<double> r(n);
   std::vector<int> material(n);
+  const std::vector<double>& level = sim.grain_levels();
   for (std::size_t pid = 0; pid < n; ++pid) {
     const std::uint32_t i = p.index_of(static_cast<ParticleId>(pid));
     x[pid] = p.position[i];
@@ -110,6 +112,7 @@ std::string particles_vtu(const Simulation& sim) {
   append_vector_array(out, "velocity", v);
   append_vector_array(out, "angular_velocity", w);
   append_scalar_array(out, "Int32", "material", material);
+  if (level.size() == n) append_scalar_array(out, "Float64", "cementation_level", level);
   out += "      </PointData>\n      <Points>\n";
   append_vector_array(out, "position", x);
   out += "      </Points>\n";
@@ -173,6 +176,81 @@ std::string contacts_vtu(const Simulation& sim) {
   return out;
 }
 
+std::string bonds_vtu(const Simulation& sim) {
+  const ParticleStore& p = sim.particles();
+  const BondSlots& bonds = sim.bonds();
+  std::vector<Vec3> points, normal_force, shear_force;
+  std::vector<double> level;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (!bonds.intact[b]) continue;
+    points.push_back(p.position[p.index_of(bonds.id_1[b])]);
+    points.push_back(p.position[p.index_of(bonds.id_2[b])]);
+    const BondState& s = bonds.state[b];
+    normal_force.push_back(s.normal_force * s.normal);
+    shear_force.push_back(s.shear_force);
+    level.push_back(bonds.parameters[b].level);
+  }
+  std::string out = vtu_header(points.size(), level.size());
+  out += "      <CellData Scalars=\"bond_level\">\n";
+  append_scalar_array(out, "Float64", "bond_level", level);
+  append_vector_array(out, "normal_force", normal_force);
+  append_vector_array(out, "shear_force", shear_force);
+  out += "      </CellData>\n      <Points>\n";
+  append_vector_array(out, "position", points);
+  out += "      </Points>\n";
+  append_cells(out, level.size(), 2, 3);
+  out += kVtuFooter;
+  return out;
+}
+
+namespace {
+const char* mode_name(BondBreak mode) {
+  switch (mode) {
+    case BondBreak::kTension: return "tension";
+    case BondBreak::kShear: return "shear";
+    case BondBreak::kMoment: return "moment";
+    case BondBreak::kNone: break;
+  }
+  return "none";
+}
+}  // namespace
+
+std::string cracks_csv(const Simulation& sim) {
+  std::string out =
+      "time [s],step,id_1,id_2,x [m],y [m],z [m],mode,normal_force [N],shear_force [N],"
+      "bond_level [%]\n";
+  for (const CrackRecord& c : sim.cracks()) {
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", num(c.time), c.step, c.id_1, c.id_2,
+                       num(c.position.x()), num(c.position.y()), num(c.position.z()),
+                       mode_name(c.mode), num(c.normal_force), num(c.shear_force), num(c.level));
+  }
+  return out;
+}
+
+std::string cracks_vtu(const Simulation& sim) {
+  const auto& cracks = sim.cracks();
+  std::vector<Vec3> points;
+  std::vector<double> time, level;
+  std::vector<int> mode;
+  for (const CrackRecord& c : cracks) {
+    points.push_back(c.position);
+    time.push_back(c.time);
+    level.push_back(c.level);
+    mode.push_back(static_cast<int>(c.mode));
+  }
+  std::string out = vtu_header(points.size(), points.size());
+  out += "      <PointData Scalars=\"time\">\n";
+  append_scalar_array(out, "Float64", "time", time);
+  append_scalar_array(out, "Float64", "bond_level", level);
+  append_scalar_array(out, "Int32", "mode_1tension_2shear_3moment", mode);
+  out += "      </PointData>\n      <Points>\n";
+  append_vector_array(out, "position", points);
+  out += "      </Points>\n";
+  append_cells(out, points.size(), 1, 1);
+  out += kVtuFooter;
+  return out;
+}
+
 VtkWriter::VtkWriter(std::filesystem::path folder, bool particles, bool contacts)
     : folder_(std::move(folder)), particles_(particles), contacts_(contacts) {}
 
@@ -183,18 +261,24 @@ void VtkWriter::snapshot(const Simulation& sim) {
   times_.emplace_back(sim.time(), suffix);
   if (particles_) {
     write_file_atomically(folder_ / ("particles_" + suffix + ".vtu"), particles_vtu(sim));
-    write_collection("particles");
+    write_collection("particles", times_);
   }
   if (contacts_) {
     write_file_atomically(folder_ / ("contacts_" + suffix + ".vtu"), contacts_vtu(sim));
-    write_collection("contacts");
+    write_collection("contacts", times_);
+    if (sim.bonds().size() > 0) {
+      write_file_atomically(folder_ / ("bonds_" + suffix + ".vtu"), bonds_vtu(sim));
+      bond_times_.emplace_back(sim.time(), suffix);
+      write_collection("bonds", bond_times_);
+    }
   }
 }
 
-void VtkWriter::write_collection(const std::string& prefix) const {
+void VtkWriter::write_collection(const std::string& prefix,
+                                 const std::vector<std::pair<double, std::string>>& times) const {
   std::string out =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"1.0\">\n  <Collection>\n";
-  for (const auto& [time, suffix] : times_) {
+  for (const auto& [time, suffix] : times) {
     out += fmt::format("    <DataSet timestep=\"{}\" file=\"{}_{}.vtu\"/>\n", time, prefix, suffix);
   }
   out += "  </Collection>\n</VTKFile>\n";

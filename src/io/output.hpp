@@ -29,10 +29,12 @@ class VtkWriter {
   std::size_t count() const { return times_.size(); }
 
  private:
-  void write_collection(const std::string& prefix) const;
+  void write_collection(const std::string& prefix,
+                        const std::vector<std::pair<double, std::string>>& times) const;
   std::filesystem::path folder_;
   bool particles_, contacts_;
-  std::vector<std::pair<double, std::string>> times_;  // time, file suffix
+  std::vector<std::pair<double, std::string>> times_;       // time, file suffix
+  std::vector<std::pair<double, std::string>> bond_times_;  // snapshots that had bonds
 };
 
 std::string particles_vtu(const Simulation& sim);
@@ -40,5 +42,10 @@ std::string particles_vtu(const Simulation& sim);
 // can read back with [[particles]] type = "file"; metadata in '#' comment lines.
 std::string particles_text(const Simulation& sim, const std::string& comment);
 std::string contacts_vtu(const Simulation& sim);
+// Intact bonds as line cells (level, normal and shear force).
+std::string bonds_vtu(const Simulation& sim);
+// Every bond failure so far: CSV with units, and a ParaView point set.
+std::string cracks_csv(const Simulation& sim);
+std::string cracks_vtu(const Simulation& sim);
 
 }  // namespace micpdem

@@ -311,6 +311,8 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
     r.fail("type", "\"" + type + "\"", "must be \"plane\", \"plate\" or \"cylinder\"");
   }
   w.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
+  w.motion_start_time =
+      r.number("motion_start_time", 0.0, non_negative, "must be a number >= 0 (s)");
   w.removal_time = r.number("removal_time", std::numeric_limits<double>::infinity(), non_negative,
                             "must be a number >= 0 (s)");
   r.finish();
@@ -359,12 +361,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.parent_path();
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    static const std::set<std::string> top = {"simulation", "stop", "output", "material",
-                                              "particles", "wall"};
+    static const std::set<std::string> top = {"simulation", "stop",      "output",     "material",
+                                              "particles",  "wall",      "bonds",      "cementation"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
-          "[[particles]], [[wall]]",
+          "[[particles]], [[wall]], [bonds], [cementation]",
           file, k));
     }
   }
@@ -457,6 +459,154 @@ Scenario load_scenario(const std::filesystem::path& path) {
     ParticleSourceConfig source = read_particles(r, folder);
     check_material(r, source.material);
     s.particles.push_back(source);
+  }
+  if (const toml::table* t = subtable(root, "bonds", file)) {
+    TableReader r(*t, file, "[bonds]");
+    BondConfig& b = s.bonds;
+    b.enabled = true;
+    b.create_at_time = r.number("create_at_time", 0.0, non_negative, "must be a number >= 0 (s)");
+    b.distance_factor = r.number(
+        "interaction_distance_factor", 1.0, [](double v) { return v >= 1.0 && v <= 3.0; },
+        "must be a number in [1, 3] (pairs closer than factor * (R1 + R2) are bonded)");
+    const std::string valid_reference =
+        "must be \"keep_compression\", \"stress_free\" or \"yade\"";
+    b.reference = r.string("reference", "keep_compression", valid_reference);
+    if (b.reference != "keep_compression" && b.reference != "stress_free" && b.reference != "yade") {
+      r.fail("reference", "\"" + b.reference + "\"", valid_reference);
+    }
+    b.moment_breakage = r.boolean("moment_breakage", false);
+    const std::string rule = r.string("level_rule", "min", "must be \"min\", \"mean\" or \"max\"");
+    if (rule == "min") {
+      b.level_rule = LevelRule::kMin;
+    } else if (rule == "mean") {
+      b.level_rule = LevelRule::kMean;
+    } else if (rule == "max") {
+      b.level_rule = LevelRule::kMax;
+    } else {
+      r.fail("level_rule", "\"" + rule + "\"", "must be \"min\", \"mean\" or \"max\"");
+    }
+    b.rolling_stiffness_coefficient =
+        r.number("rolling_stiffness_coefficient", 0.0, non_negative,
+                 "must be a number >= 0 (k_r = coeff * k_s * R1 * R2 on bonds)");
+    b.twist_stiffness_coefficient =
+        r.number("twist_stiffness_coefficient", 0.0, non_negative,
+                 "must be a number >= 0 (k_tw = coeff * k_s * R1 * R2 on bonds)");
+    const std::string parameters =
+        r.string("parameters", "table", "must be \"table\" or \"explicit\"");
+    if (parameters == "table") {
+      const std::string table = r.required_string(
+          "table", "must be the path of a level -> bond parameter CSV (e.g. data/cementation_bond_params.csv)");
+      b.table = folder / table;
+      if (!std::filesystem::is_regular_file(b.table)) {
+        r.fail("table", "\"" + table + "\"", "file not found at " + b.table.string());
+      }
+      const std::string interpolation =
+          r.string("interpolation", "linear", "must be \"linear\" or \"logarithmic\"");
+      if (interpolation != "linear" && interpolation != "logarithmic") {
+        r.fail("interpolation", "\"" + interpolation + "\"", "must be \"linear\" or \"logarithmic\"");
+      }
+      b.interpolation = interpolation == "linear" ? LevelInterpolation::kLinear
+                                                  : LevelInterpolation::kLogarithmic;
+      const std::string friction = r.string("friction", "sliding_coefficient",
+                                            "must be \"sliding_coefficient\" or \"friction_angle\"");
+      if (friction != "sliding_coefficient" && friction != "friction_angle") {
+        r.fail("friction", "\"" + friction + "\"",
+               "must be \"sliding_coefficient\" or \"friction_angle\" (table column to use)");
+      }
+      b.friction_from_angle = friction == "friction_angle";
+      b.bond_zero_level = r.boolean("bond_zero_level", false);
+    } else if (parameters == "explicit") {
+      b.explicit_parameters = true;
+      b.normal_cohesion = r.required_number("normal_cohesion", non_negative,
+                                            "must be a number >= 0 (Pa; tensile strength C_n min(R)^2)");
+      b.shear_cohesion = r.required_number("shear_cohesion", non_negative,
+                                           "must be a number >= 0 (Pa; C_s min(R)^2 + F_n tan(phi))");
+      b.contact_modulus =
+          r.required_number("contact_modulus", positive, "must be a number > 0 (Pa; k_n = E_c R)");
+      b.stiffness_ratio = r.number("stiffness_ratio", 0.25, non_negative, "must be a number >= 0");
+      b.friction_angle = kDegree * r.number(
+                                       "friction_angle_deg", 0.5 / kDegree,
+                                       [](double v) { return v >= 0.0 && v < 90.0; },
+                                       "must be a number in [0, 90) (degrees)");
+      b.rolling_friction_coefficient =
+          r.number("rolling_friction_coefficient", std::numeric_limits<double>::infinity(),
+                   non_negative, "must be a number >= 0 (plastic moment eta R |F_n|; omit: elastic)");
+    } else {
+      r.fail("parameters", "\"" + parameters + "\"", "must be \"table\" or \"explicit\"");
+    }
+    r.finish();
+  }
+  if (const toml::table* t = subtable(root, "cementation", file)) {
+    TableReader r(*t, file, "[cementation]");
+    if (!s.bonds.enabled) {
+      throw InputError(fmt::format("{}: [cementation] needs a [bonds] table (levels set bond parameters)", file));
+    }
+    CementationConfig& c = s.cementation;
+    const std::string model =
+        r.string("model", "homogeneous", "must be \"homogeneous\", \"binary\" or \"graded\"");
+    const auto level_ok = [](double v) { return v >= 0.0 && v <= 100.0; };
+    const std::string level_valid = "must be a level in [0, 100] (% of the pore space)";
+    if (model == "homogeneous") {
+      c.model = CementationConfig::Model::kHomogeneous;
+      c.level = r.required_number("level", level_ok, level_valid);
+      c.source = fmt::format("homogeneous {} %", c.level);
+    } else if (model == "binary") {
+      c.model = CementationConfig::Model::kBinary;
+      c.level = r.required_number("level", level_ok, level_valid);
+      c.cemented_fraction = r.required_number(
+          "cemented_fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
+          "must be a fraction in [0, 1] of the grains");
+      c.groups = {{c.cemented_fraction, c.level}};
+      c.source = fmt::format("binary: {} of the grains at {} %, the rest loose", c.cemented_fraction, c.level);
+    } else if (model == "graded") {
+      c.model = CementationConfig::Model::kGraded;
+      if (r.has("groups")) {
+        const toml::node* node = r.get("groups");
+        const toml::array* groups = node->as_array();
+        const std::string valid =
+            "must be an array of [fraction, level %] pairs, fractions summing to at most 1";
+        if (!groups || groups->empty()) r.fail("groups", describe(*node), valid);
+        double total = 0;
+        for (const toml::node& g : *groups) {
+          const toml::array* pair = g.as_array();
+          if (!pair || pair->size() != 2) r.fail("groups", describe(*node), valid);
+          const auto value = [&](std::size_t k) {
+            const toml::node& e = *pair->get(k);
+            if (auto f = e.as_floating_point()) return f->get();
+            if (auto i = e.as_integer()) return static_cast<double>(i->get());
+            r.fail("groups", describe(*node), valid);
+          };
+          const CementationGroup group{value(0), value(1)};
+          if (group.fraction <= 0 || group.fraction > 1 || !level_ok(group.level)) {
+            r.fail("groups", describe(*node), valid);
+          }
+          total += group.fraction;
+          c.groups.push_back(group);
+        }
+        if (total > 1.0 + 1e-9) r.fail("groups", describe(*node), valid);
+        c.source = "graded: user groups";
+      } else {
+        const std::string table = r.required_string(
+            "table", "must be the path of a graded-model CSV (e.g. data/graded_cementation_models.csv)");
+        const std::filesystem::path path = folder / table;
+        if (!std::filesystem::is_regular_file(path)) {
+          r.fail("table", "\"" + table + "\"", "file not found at " + path.string());
+        }
+        const double number = r.required_number(
+            "model_number", [](double v) { return v >= 1 && v == std::floor(v); },
+            "must be a model number (integer >= 1) of the table");
+        c.groups = read_graded_model(path, static_cast<int>(number));
+        c.source = fmt::format("graded model {} of {}", number, path.string());
+      }
+    } else {
+      r.fail("model", "\"" + model + "\"", "must be \"homogeneous\", \"binary\" or \"graded\"");
+    }
+    r.finish();
+  } else if (s.bonds.enabled && !s.bonds.explicit_parameters) {
+    throw InputError(fmt::format(
+        "{}: [bonds] with parameters = \"table\" needs a [cementation] table (model = "
+        "\"homogeneous\" / \"binary\" / \"graded\") to give the levels",
+        file));
   }
   const auto wall_tables = table_array(root, "wall", file);
   for (std::size_t i = 0; i < wall_tables.size(); ++i) {

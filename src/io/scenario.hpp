@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bonds/cementation.hpp"
 #include "core/types.hpp"
 #include "materials/material.hpp"
 #include "walls/wall.hpp"
@@ -52,6 +53,39 @@ struct OutputConfig {
   bool contacts_vtk = true;
 };
 
+// [bonds]: when and which pairs are bonded, and where their parameters come from.
+struct BondConfig {
+  bool enabled = false;
+  double create_at_time = 0.0;  // s
+  double distance_factor = 1.0;
+  std::string reference = "keep_compression";  // or "stress_free" or "yade" (BondCreation)
+  bool moment_breakage = false;
+  LevelRule level_rule = LevelRule::kMin;
+  bool explicit_parameters = false;  // parameters = "explicit" instead of "table"
+  std::filesystem::path table;       // parameters = "table"
+  LevelInterpolation interpolation = LevelInterpolation::kLinear;
+  bool friction_from_angle = false;  // friction = "friction_angle" instead of "sliding_coefficient"
+  bool bond_zero_level = false;      // bond pairs whose level is 0 (with the table's 0 % row)
+  double rolling_stiffness_coefficient = 0;  // k_r = coeff k_s R1 R2 on bonds
+  double twist_stiffness_coefficient = 0;
+  // parameters = "explicit" (one set for every bond):
+  double normal_cohesion = 0, shear_cohesion = 0;  // Pa
+  double contact_modulus = 0;                      // Pa
+  double stiffness_ratio = 0;
+  double friction_angle = 0;                       // rad
+  double rolling_friction_coefficient = std::numeric_limits<double>::infinity();
+};
+
+// [cementation]: how levels are spread over the grains.
+struct CementationConfig {
+  enum class Model { kHomogeneous, kBinary, kGraded };
+  Model model = Model::kHomogeneous;
+  double level = 100.0;             // %: homogeneous, and the cemented grains of binary
+  double cemented_fraction = 0.5;   // binary
+  std::vector<CementationGroup> groups;  // graded (from a model table or given)
+  std::string source;               // what the groups came from, for the summary
+};
+
 struct Scenario {
   std::filesystem::path file;
   std::string name = "scenario";
@@ -68,6 +102,8 @@ struct Scenario {
   std::vector<WallConfig> walls;
   StopConfig stop;
   OutputConfig output;
+  BondConfig bonds;
+  CementationConfig cementation;
 };
 
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the

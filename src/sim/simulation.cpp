@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "core/state_hash.hpp"
 #include "integrate/leapfrog.hpp"
@@ -78,7 +79,10 @@ void Simulation::rebuild_neighbors() {
   const std::size_t n = particles_.size();
   pair_contacts_.prepare(neighbors_.pair_count(), moments_);
   wall_contacts_.prepare(neighbors_.wall_entry_count(), moments_);
-  if (first) return;
+  if (first) {
+    link_bonds();
+    return;
+  }
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -94,6 +98,39 @@ void Simulation::rebuild_neighbors() {
         neighbors_.wall_start[i], neighbors_.wall_start[i + 1],
         [&](std::uint32_t e) { return neighbors_.wall_index[e]; });
   }
+  link_bonds();
+}
+
+ContactParameters Simulation::material_contact_parameters(std::size_t i, std::size_t j) const {
+  const ParticleStore& p = particles_;
+  const bool fixed_1 = p.fixed[i], fixed_2 = p.fixed[j];
+  const double m1 = p.mass[i], m2 = p.mass[j];
+  // A fixed body acts as an infinite mass (so a restitution coefficient holds against it too).
+  const double effective_mass =
+      fixed_1 ? (fixed_2 ? 0.0 : m2) : (fixed_2 ? m1 : m1 * m2 / (m1 + m2));
+  return make_contact_parameters(materials_.pair(p.material[i], p.material[j]), p.radius[i],
+                                 p.radius[j], effective_mass);
+}
+
+ContactKinematics Simulation::pair_kinematics(std::size_t i, std::size_t j, const Vec3& d,
+                                              double distance) const {
+  const ParticleStore& p = particles_;
+  const double r1 = p.radius[i], r2 = p.radius[j];
+  const double sum = r1 + r2;
+  ContactKinematics k;
+  const double inverse_distance = 1.0 / distance;
+  k.normal = d.squaredNorm() > 0.0 ? Vec3(d * inverse_distance) : Vec3::UnitZ();
+  k.penetration = sum - distance;
+  // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
+  // rotational part with the radii as lever arms.
+  const double alpha = sum * inverse_distance;
+  k.angular_velocity_1 = p.angular_velocity[i];
+  k.angular_velocity_2 = p.angular_velocity[j];
+  const Vec3 dv = p.velocity[j] - p.velocity[i];
+  k.normal_velocity = dv.dot(k.normal);
+  k.relative_velocity =
+      alpha * dv - (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
+  return k;
 }
 
 void Simulation::start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params) {
@@ -131,30 +168,11 @@ bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   // than produce NaN.
   const double distance = std::max(std::sqrt(distance_sq), 1e-12 * sum);
   ContactSlots& slots = pair_contacts_;
-  ContactHistory& history = slots.history[e];
   if (!slots.active[e]) {
     // Contact creation: parameters from the two materials and radii (YADE Ip2 semantics).
-    const bool fixed_1 = p.fixed[i], fixed_2 = p.fixed[j];
-    const double m1 = p.mass[i], m2 = p.mass[j];
-    // A fixed body acts as an infinite mass (so a restitution coefficient holds against it too).
-    const double effective_mass = fixed_1 ? (fixed_2 ? 0.0 : m2) : (fixed_2 ? m1 : m1 * m2 / (m1 + m2));
-    start_contact(slots, e,
-                  make_contact_parameters(materials_.pair(p.material[i], p.material[j]), r1, r2,
-                                          effective_mass));
+    start_contact(slots, e, material_contact_parameters(i, j));
   }
-  ContactKinematics k;
-  const double inverse_distance = 1.0 / distance;
-  k.normal = distance_sq > 0.0 ? Vec3(d * inverse_distance) : Vec3::UnitZ();
-  k.penetration = sum - distance;
-  // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
-  // rotational part with the radii as lever arms.
-  const double alpha = sum * inverse_distance;
-  k.angular_velocity_1 = p.angular_velocity[i];
-  k.angular_velocity_2 = p.angular_velocity[j];
-  const Vec3 dv = p.velocity[j] - p.velocity[i];
-  k.normal_velocity = dv.dot(k.normal);
-  k.relative_velocity =
-      alpha * dv - (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
+  const ContactKinematics k = pair_kinematics(i, j, d, distance);
   const ContactForce f = evaluate(slots, e, k);
   // Torques about the centres, with lever arms to the middle of the overlap (r - u_n/2).
   const Vec3 n_cross_f = k.normal.cross(f.force);
@@ -188,7 +206,7 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   k.penetration = r - distance;
   k.angular_velocity_1 = Vec3::Zero();
   k.angular_velocity_2 = p.angular_velocity[i];
-  const Vec3 dv = p.velocity[i] - wall.velocity;
+  const Vec3 dv = p.velocity[i] - (time_ >= wall.motion_start_time ? wall.velocity : Vec3::Zero());
   k.normal_velocity = dv.dot(normal);
   k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
   const ContactForce f = evaluate(slots, e, k);
@@ -202,6 +220,7 @@ void Simulation::compute_forces() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
   const NeighborList& nl = neighbors_;
+  const bool bonded = bonds_.size() > 0;
   for (Wall& w : walls_) {
     w.force.setZero();
     w.radial_force = 0;
@@ -217,6 +236,7 @@ void Simulation::compute_forces() {
     }
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+        if (bonded && pair_bonded_[e]) continue;
         Vec3 f, t1, t2;
         if (!evaluate_pair(i, e, f, t1, t2)) continue;
         const std::uint32_t j = nl.pair_partner[e];
@@ -225,6 +245,14 @@ void Simulation::compute_forces() {
         p.force[j] += f;
         p.torque[j] += t2;
       }
+    }
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+      Vec3 f, t1, t2;
+      if (!evaluate_bond_at(b, f, t1, t2)) continue;
+      p.force[bond_index_1_[b]] += -f;
+      p.torque[bond_index_1_[b]] += t1;
+      p.force[bond_index_2_[b]] += f;
+      p.torque[bond_index_2_[b]] += t2;
     }
     for (std::size_t i = 0; i < n; ++i) {
       for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
@@ -238,6 +266,7 @@ void Simulation::compute_forces() {
         w.radial_force += fn;
       }
     }
+    if (bonded) finish_broken_bonds();
     return;
   }
 
@@ -271,13 +300,18 @@ void Simulation::compute_forces() {
     const std::uint32_t first = range_start_[t], last = range_start_[t + 1];
     const std::uint32_t block_first = nl.pair_start[first], block_last = nl.pair_start[last];
     auto internal = [&](std::uint32_t j) { return j >= first && j < last; };
-    // Phase 1: cross entries of this block.
+    // Phase 1: cross entries of this block, and all bonds (gathered below in bond order).
     for (std::uint32_t i = first; i < last; ++i) {
       for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-        if (internal(nl.pair_partner[e])) continue;
+        if (internal(nl.pair_partner[e]) || (bonded && pair_bonded_[e])) continue;
         PairResult& r = pair_results_[e];
         evaluate_pair(i, e, r.force, r.torque_1, r.torque_2);
       }
+    }
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < bonds_.size(); ++b) {
+      BondResult& r = bond_results_[b];
+      evaluate_bond_at(b, r.force, r.torque_1, r.torque_2);
     }
 #pragma omp barrier
     // Phase 2a: contributions from earlier blocks (a prefix of each incoming list).
@@ -297,6 +331,7 @@ void Simulation::compute_forces() {
     for (std::uint32_t i = first; i < last; ++i) {
       for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
         const std::uint32_t j = nl.pair_partner[e];
+        if (bonded && pair_bonded_[e]) continue;
         if (internal(j)) {
           Vec3 f, t1, t2;
           if (!evaluate_pair(i, e, f, t1, t2)) continue;
@@ -319,6 +354,19 @@ void Simulation::compute_forces() {
         p.force[i] += pair_results_[e].force;
         p.torque[i] += pair_results_[e].torque_2;
       }
+      if (bonded) {
+        for (std::uint32_t k = bond_start_[i]; k < bond_start_[i + 1]; ++k) {
+          const BondResult& r = bond_results_[bond_list_[k]];
+          if (!r.applied) continue;
+          if (bond_index_1_[bond_list_[k]] == i) {
+            p.force[i] += -r.force;
+            p.torque[i] += r.torque_1;
+          } else {
+            p.force[i] += r.force;
+            p.torque[i] += r.torque_2;
+          }
+        }
+      }
       for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
         WallResult& r = wall_results_[e];
         if (!evaluate_wall(i, e, r.force, r.torque, r.normal_force)) continue;
@@ -333,6 +381,7 @@ void Simulation::compute_forces() {
     w.force += -wall_results_[e].force;
     w.radial_force += wall_results_[e].normal_force;
   }
+  if (bonded) finish_broken_bonds();
 }
 
 void Simulation::integrate() {
@@ -342,7 +391,7 @@ void Simulation::integrate() {
 void Simulation::advance_walls() {
   const double dt = settings_.time_step;
   for (Wall& w : walls_) {
-    if (!w.active) continue;
+    if (!w.active || time_ < w.motion_start_time) continue;
     const Vec3 step = dt * w.velocity;
     w.origin += step;
     w.displacement += step;
@@ -361,6 +410,180 @@ void Simulation::step() {
   advance_walls();
   ++step_count_;
   time_ = static_cast<double>(step_count_) * settings_.time_step;
+}
+
+namespace {
+constexpr std::uint32_t kNoEntry = 0xffffffffu;
+}
+
+std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory& make) {
+  if (neighbors_.build_count() == 0) rebuild_neighbors();
+  // Candidate pairs from a list whose skin reaches factor * (R1 + R2).
+  double max_radius = 0;
+  for (double r : particles_.radius) max_radius = std::max(max_radius, r);
+  NeighborList candidates;
+  candidates.build(particles_, {},
+                   std::max(settings_.skin, (rule.distance_factor - 1.0) * 2.0 * max_radius));
+  struct NewBond {
+    ParticleId a, b;
+    std::uint32_t i, j;
+    double distance;
+  };
+  std::vector<NewBond> found;
+  const ParticleStore& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t e = candidates.pair_start[i]; e < candidates.pair_start[i + 1]; ++e) {
+      const std::uint32_t j = candidates.pair_partner[e];
+      const double distance = (p.position[j] - p.position[i]).norm();
+      if (distance <= rule.distance_factor * (p.radius[i] + p.radius[j])) {
+        found.push_back({p.id[i], p.id[j], static_cast<std::uint32_t>(i), j, distance});
+      }
+    }
+  }
+  // Bond order fixes the summation order of bond forces: make it independent of storage order.
+  std::sort(found.begin(), found.end(),
+            [](const NewBond& x, const NewBond& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  std::size_t created = 0;
+  for (const NewBond& nb : found) {
+    const std::optional<BondParameters> params = make(nb.a, nb.b);
+    if (!params) continue;
+    BondState state;
+    const double penetration = p.radius[nb.i] + p.radius[nb.j] - nb.distance;
+    if (rule.reference == BondCreation::Reference::kStressFree) {
+      state.reference_penetration = penetration;
+    } else if (rule.reference == BondCreation::Reference::kKeepCompression) {
+      state.reference_penetration = std::min(penetration, 0.0);
+    } else {
+      // YADE 2023.02a: unp stays 0 and an existing contact keeps its shear force.
+      const std::uint32_t row = nb.i;
+      for (std::uint32_t e = neighbors_.pair_start[row]; e < neighbors_.pair_start[row + 1]; ++e) {
+        if (neighbors_.pair_partner_id[e] == nb.b && pair_contacts_.active[e]) {
+          state.shear_force = pair_contacts_.history[e].shear_force;
+          state.normal = pair_contacts_.history[e].normal;
+        }
+      }
+    }
+    bonds_.id_1.push_back(nb.a);
+    bonds_.id_2.push_back(nb.b);
+    bonds_.parameters.push_back(*params);
+    bonds_.state.push_back(state);
+    bonds_.intact.push_back(1);
+    ++created;
+  }
+  link_bonds();
+  return created;
+}
+
+std::size_t Simulation::intact_bond_count() const {
+  std::size_t n = 0;
+  for (std::uint8_t v : bonds_.intact) n += v;
+  return n;
+}
+
+void Simulation::link_bonds() {
+  const std::size_t nb = bonds_.size();
+  const std::size_t n = particles_.size();
+  pair_bonded_.assign(neighbors_.pair_count(), 0);
+  if (nb == 0) return;
+  bond_index_1_.resize(nb);
+  bond_index_2_.resize(nb);
+  bond_entry_.assign(nb, kNoEntry);
+  bond_results_.resize(nb);
+  bond_start_.assign(n + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::uint32_t i = particles_.index_of(bonds_.id_1[b]);
+    const std::uint32_t j = particles_.index_of(bonds_.id_2[b]);
+    bond_index_1_[b] = i;
+    bond_index_2_[b] = j;
+    ++bond_start_[i + 1];
+    ++bond_start_[j + 1];
+    if (!bonds_.intact[b]) continue;
+    // The pair entry (rows are sorted by partner id): an intact bond acts instead of it.
+    const auto first = neighbors_.pair_partner_id.begin() + neighbors_.pair_start[i];
+    const auto last = neighbors_.pair_partner_id.begin() + neighbors_.pair_start[i + 1];
+    const auto it = std::lower_bound(first, last, bonds_.id_2[b]);
+    if (it != last && *it == bonds_.id_2[b]) {
+      const auto e = static_cast<std::uint32_t>(it - neighbors_.pair_partner_id.begin());
+      bond_entry_[b] = e;
+      pair_bonded_[e] = 1;
+      pair_contacts_.active[e] = 0;
+    }
+  }
+  std::partial_sum(bond_start_.begin(), bond_start_.end(), bond_start_.begin());
+  bond_list_.resize(2 * nb);
+  std::vector<std::uint32_t> fill(bond_start_.begin(), bond_start_.end() - 1);
+  for (std::uint32_t b = 0; b < nb; ++b) {
+    bond_list_[fill[bond_index_1_[b]]++] = b;
+    bond_list_[fill[bond_index_2_[b]]++] = b;
+  }
+}
+
+bool Simulation::evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2) {
+  BondResult& result = bond_results_[b];
+  result.broken = BondBreak::kNone;
+  result.applied = false;
+  if (!bonds_.intact[b]) return false;
+  const std::uint32_t i = bond_index_1_[b], j = bond_index_2_[b];
+  const ParticleStore& p = particles_;
+  const Vec3 d = p.position[j] - p.position[i];
+  const double sum = p.radius[i] + p.radius[j];
+  const double distance = std::max(d.norm(), 1e-12 * sum);
+  const ContactKinematics k = pair_kinematics(i, j, d, distance);
+  BondState& state = bonds_.state[b];
+  const BondForce f = evaluate_bond(bonds_.parameters[b], k, state, settings_.time_step);
+  result.broken = f.broken;
+  result.normal_force = state.normal_force;
+  result.shear_force = f.trial_shear_force;
+  if (f.broken == BondBreak::kTension) return false;
+  const Vec3 n_cross_f = k.normal.cross(f.force.force);
+  force = f.force.force;
+  torque_1 = -(p.radius[i] - 0.5 * k.penetration) * n_cross_f - f.force.moment;
+  torque_2 = -(p.radius[j] - 0.5 * k.penetration) * n_cross_f + f.force.moment;
+  result.applied = true;
+  return true;
+}
+
+void Simulation::finish_broken_bonds() {
+  ParticleStore& p = particles_;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    const BondResult& result = bond_results_[b];
+    if (!bonds_.intact[b] || result.broken == BondBreak::kNone) continue;
+    bonds_.intact[b] = 0;
+    const std::uint32_t i = bond_index_1_[b], j = bond_index_2_[b];
+    const Vec3 d = p.position[j] - p.position[i];
+    const double distance = d.norm();
+    const Vec3 n = distance > 0 ? Vec3(d / distance) : Vec3::UnitZ();
+    const double penetration = p.radius[i] + p.radius[j] - distance;
+    CrackRecord crack;
+    crack.time = time_;
+    crack.step = step_count_;
+    crack.id_1 = bonds_.id_1[b];
+    crack.id_2 = bonds_.id_2[b];
+    crack.position = p.position[i] + (p.radius[i] - 0.5 * penetration) * n;
+    crack.mode = result.broken;
+    crack.normal_force = result.normal_force;
+    crack.shear_force = result.shear_force;
+    crack.level = bonds_.parameters[b].level;
+    cracks_.push_back(crack);
+    const std::uint32_t e = bond_entry_[b];
+    if (e == kNoEntry) continue;  // beyond the Verlet reach: the grains are apart
+    pair_bonded_[e] = 0;
+    // A bond broken in shear or bending while the grains overlap continues as a frictional contact
+    // with the bond's stiffnesses and friction and its current shear force (YADE keeps the
+    // interaction). After tension the contact starts afresh if the grains still touch.
+    if (result.broken == BondBreak::kTension || penetration <= 0.0) continue;
+    const BondParameters& bp = bonds_.parameters[b];
+    ContactParameters cp = material_contact_parameters(i, j);
+    cp.normal_stiffness = bp.normal_stiffness;
+    cp.shear_stiffness = bp.shear_stiffness;
+    cp.friction_coefficient = bp.friction_coefficient;
+    start_contact(pair_contacts_, e, cp);
+    ContactHistory& h = pair_contacts_.history[e];
+    h.normal = n;
+    h.shear_force = bonds_.state[b].shear_force;
+    h.normal_force = bonds_.state[b].normal_force;
+    h.penetration = penetration;
+  }
 }
 
 double Simulation::kinetic_energy() const {

@@ -1,8 +1,11 @@
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bonds/bond_law.hpp"
 #include "contact/contact_law.hpp"
 #include "core/types.hpp"
 #include "materials/material.hpp"
@@ -37,6 +40,46 @@ struct ContactSlots {
     moment_parameters.resize(moments ? n : 0);
   }
   bool has_moments() const { return !moment_parameters.empty(); }
+};
+
+// Cemented bonds: created once (Simulation::create_bonds), afterwards they only break. Sorted by
+// (id_1, id_2), id_1 < id_2; body 1 is the smaller id, as for pair contacts.
+struct BondSlots {
+  std::vector<ParticleId> id_1, id_2;
+  std::vector<BondParameters> parameters;
+  std::vector<BondState> state;
+  std::vector<std::uint8_t> intact;
+  std::size_t size() const { return id_1.size(); }
+};
+
+// One bond failure, for cracks.csv and the crack point set.
+struct CrackRecord {
+  double time = 0;         // s, time of the step in which it broke
+  std::uint64_t step = 0;  // index of that step (0 = the first step)
+  ParticleId id_1 = 0, id_2 = 0;
+  Vec3 position = Vec3::Zero();  // contact point, m
+  BondBreak mode = BondBreak::kNone;
+  double normal_force = 0;  // N, signed (tension negative), at the break
+  double shear_force = 0;   // N, magnitude of the trial shear force at the break
+  double level = 0;         // %, the bond's cementation level
+};
+
+// Returns the parameters of a bond between two grains (ids), or nothing to leave the pair unbonded.
+using BondFactory = std::function<std::optional<BondParameters>(ParticleId, ParticleId)>;
+
+struct BondCreation {
+  // Pairs whose centre distance is at most factor * (R1 + R2) are bonded (YADE's
+  // interactionDetectionFactor); 1 bonds touching grains only.
+  double distance_factor = 1.0;
+  // The normal-force reference of a new bond (YADE's unp):
+  //  kKeepCompression (default): unp = min(u_n, 0): a bond made at a gap carries no force, one
+  //    made on an overlapping contact keeps its compression (continuous with the frictional
+  //    contact before bonding and after breaking);
+  //  kStressFree: unp = u_n: every bond starts with zero normal force;
+  //  kYade: unp = 0 (YADE 2023.02a): a bond made at a gap starts in tension k_n u_n; an existing
+  //    contact keeps its shear force.
+  enum class Reference { kKeepCompression, kStressFree, kYade };
+  Reference reference = Reference::kKeepCompression;
 };
 
 // Summary of the contact network after a step.
@@ -82,12 +125,28 @@ class Simulation {
   // Hash of positions, velocities and angular velocities in id order (see summary.json).
   std::string state_hash() const;
 
+  // Bonds every pair that satisfies `rule` and for which `make` returns parameters. Returns the
+  // number of new bonds. May be called once per simulation (bonds are made, then only break).
+  std::size_t create_bonds(const BondCreation& rule, const BondFactory& make);
+  const BondSlots& bonds() const { return bonds_; }
+  std::size_t intact_bond_count() const;
+  const std::vector<CrackRecord>& cracks() const { return cracks_; }
+  // Cementation level of each grain (by id), for output; empty without a cementation model.
+  void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
+  const std::vector<double>& grain_levels() const { return grain_level_; }
+
  private:
   void rebuild_neighbors();
   void compute_forces();
   void integrate();
   void advance_walls();
   void start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params);
+  ContactParameters material_contact_parameters(std::size_t i, std::size_t j) const;
+  ContactKinematics pair_kinematics(std::size_t i, std::size_t j, const Vec3& d, double distance) const;
+  // Bond b at this step: false if it is broken or breaks in tension (no force this step).
+  bool evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2);
+  void link_bonds();           // bond <-> pair entry and per-particle bond lists, after a build
+  void finish_broken_bonds();  // crack records and hand-over to the frictional contact
   ContactForce evaluate(ContactSlots& slots, std::size_t e, const ContactKinematics& k);
   // Evaluates pair entry e (row of sphere i); false if the bodies do not touch.
   bool evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1, Vec3& torque_2);
@@ -115,6 +174,20 @@ class Simulation {
   double time_ = 0;
   std::uint64_t step_count_ = 0;
   std::uint64_t builds_since_sort_ = 0;
+  BondSlots bonds_;
+  std::vector<std::uint32_t> bond_index_1_, bond_index_2_;  // storage indices of the two grains
+  std::vector<std::uint32_t> bond_entry_;   // pair entry of each bond, or kNoEntry
+  std::vector<std::uint8_t> pair_bonded_;   // per pair entry: an intact bond acts there instead
+  std::vector<std::uint32_t> bond_start_, bond_list_;  // bonds of each particle, ascending
+  struct BondResult {
+    Vec3 force, torque_1, torque_2;
+    double normal_force, shear_force;
+    BondBreak broken;
+    bool applied;
+  };
+  std::vector<BondResult> bond_results_;
+  std::vector<CrackRecord> cracks_;
+  std::vector<double> grain_level_;
   bool moments_ = false;  // some material pair has rolling or twisting stiffness
 };
 

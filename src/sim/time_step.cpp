@@ -6,6 +6,7 @@
 #include <set>
 
 #include "contact/contact_law.hpp"
+#include "sim/simulation.hpp"
 
 namespace micpdem {
 
@@ -48,6 +49,26 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const Mater
   }
   out.value = std::min(out.normal, out.tangential);
   return out;
+}
+
+double estimate_bond_critical_time_step(const Simulation& sim) {
+  double dt = std::numeric_limits<double>::infinity();
+  const ParticleStore& p = sim.particles();
+  const BondSlots& bonds = sim.bonds();
+  const double cundall_factor = 1.0 / std::sqrt(1.0 + sim.settings().local_damping);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    const BondParameters& bp = bonds.parameters[b];
+    for (ParticleId id : {bonds.id_1[b], bonds.id_2[b]}) {
+      const std::uint32_t i = p.index_of(id);
+      if (p.fixed[i]) continue;
+      const double m = p.mass[i], r = p.radius[i], inertia = p.inertia[i];
+      if (bp.normal_stiffness > 0) dt = std::min(dt, std::sqrt(m / bp.normal_stiffness));
+      const double omega_t_sq = bp.shear_stiffness * (1.0 / m + r * r / inertia) +
+                                (bp.rolling_stiffness + bp.twist_stiffness) / inertia;
+      if (omega_t_sq > 0) dt = std::min(dt, 1.0 / std::sqrt(omega_t_sq));
+    }
+  }
+  return dt * cundall_factor;
 }
 
 }  // namespace micpdem

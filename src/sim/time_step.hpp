@@ -23,4 +23,9 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& particles,
                                              const std::vector<Wall>& walls,
                                              double local_damping = 0.0);
 
+// The same bound for the bonds of a simulation: each grain against each of its bonds (normal mode
+// k_n/m, tangential k_s (1/m + r^2/I) + (k_r + k_tw)/I), for the check after bonding. +inf without
+// bonds.
+double estimate_bond_critical_time_step(const class Simulation& simulation);
+
 }  // namespace micpdem

@@ -30,6 +30,7 @@ struct Wall {
   double radius = 0, height = 0;
 
   Vec3 velocity = Vec3::Zero();  // m/s, prescribed translation (Newton moves it by v*dt)
+  double motion_start_time = 0;  // s: the wall stays put before this time
   double removal_time = std::numeric_limits<double>::infinity();  // s
   bool active = true;
 

@@ -1,0 +1,241 @@
+#include "bonds/cementation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace micpdem {
+
+namespace {
+
+// A small CSV reader for numeric tables with a header row; '#' lines are comments. Written here
+// because the tables are tiny and a dependency for this would be heavier than the code.
+struct NumericCsv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::size_t> line_of_row;
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) {
+    cell.erase(0, cell.find_first_not_of(" \t\r"));
+    cell.erase(cell.find_last_not_of(" \t\r") + 1);
+    out.push_back(cell);
+  }
+  return out;
+}
+
+NumericCsv read_numeric_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(fmt::format("{}: table not found or unreadable", file.string()));
+  NumericCsv csv;
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::vector<std::string> cells = split(line);
+    if (csv.header.empty()) {
+      csv.header = cells;
+      continue;
+    }
+    if (cells.size() != csv.header.size()) {
+      throw InputError(fmt::format("{}:{}: {} values for {} columns ({})", file.string(), number,
+                                   cells.size(), csv.header.size(), line));
+    }
+    std::vector<double> values;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      char* end = nullptr;
+      const double v = std::strtod(cells[c].c_str(), &end);
+      if (cells[c].empty() || *end != '\0' || !std::isfinite(v)) {
+        throw InputError(fmt::format("{}:{}: column '{}' value '{}': must be a finite number",
+                                     file.string(), number, csv.header[c], cells[c]));
+      }
+      values.push_back(v);
+    }
+    csv.rows.push_back(values);
+    csv.line_of_row.push_back(number);
+  }
+  if (csv.header.empty() || csv.rows.empty()) {
+    throw InputError(fmt::format("{}: no header and data rows found", file.string()));
+  }
+  return csv;
+}
+
+std::size_t column(const NumericCsv& csv, const std::filesystem::path& file, const std::string& name) {
+  const auto it = std::find(csv.header.begin(), csv.header.end(), name);
+  if (it == csv.header.end()) {
+    std::string present;
+    for (const auto& h : csv.header) present += (present.empty() ? "" : ", ") + h;
+    throw InputError(fmt::format("{}: missing column '{}' (columns present: {})", file.string(), name,
+                                 present));
+  }
+  return static_cast<std::size_t>(it - csv.header.begin());
+}
+
+}  // namespace
+
+BondTable BondTable::read_csv(const std::filesystem::path& file) {
+  const NumericCsv csv = read_numeric_csv(file);
+  const std::size_t c_level = column(csv, file, "cementation_percent");
+  const std::size_t c_cn = column(csv, file, "normal_cohesion_pa");
+  const std::size_t c_cs = column(csv, file, "shear_cohesion_pa");
+  const std::size_t c_mu = column(csv, file, "sliding_friction_coeff");
+  const std::size_t c_phi = column(csv, file, "friction_angle_deg");
+  const std::size_t c_e = column(csv, file, "elastic_modulus_pa");
+  const std::size_t c_kn = column(csv, file, "normal_stiffness_n_per_m");
+  const std::size_t c_ks = column(csv, file, "shear_stiffness_n_per_m");
+  const std::size_t c_roll = column(csv, file, "rolling_resistance_coeff");
+  BondTable table;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const auto& v = csv.rows[r];
+    const std::size_t line = csv.line_of_row[r];
+    auto check = [&](std::size_t c, bool ok, const char* valid) {
+      if (!ok) {
+        throw InputError(fmt::format("{}:{}: column '{}' value {}: {}", file.string(), line,
+                                     csv.header[c], v[c], valid));
+      }
+    };
+    check(c_level, v[c_level] >= 0 && v[c_level] <= 100, "must be a level in [0, 100] %");
+    check(c_cn, v[c_cn] >= 0, "must be >= 0 (Pa)");
+    check(c_cs, v[c_cs] >= 0, "must be >= 0 (Pa)");
+    check(c_mu, v[c_mu] >= 0, "must be >= 0");
+    check(c_phi, v[c_phi] >= 0 && v[c_phi] < 90, "must be in [0, 90) degrees");
+    check(c_e, v[c_e] > 0, "must be > 0 (Pa)");
+    check(c_kn, v[c_kn] > 0, "must be > 0 (N/m)");
+    check(c_ks, v[c_ks] >= 0, "must be >= 0 (N/m)");
+    check(c_roll, v[c_roll] >= 0, "must be >= 0");
+    if (!table.rows_.empty() && v[c_level] <= table.rows_.back().level) {
+      check(c_level, false, "levels must increase strictly from row to row");
+    }
+    BondTableRow row;
+    row.level = v[c_level];
+    row.normal_cohesion = v[c_cn];
+    row.shear_cohesion = v[c_cs];
+    row.sliding_friction_coeff = v[c_mu];
+    row.friction_angle_deg = v[c_phi];
+    row.elastic_modulus = v[c_e];
+    row.stiffness_ratio = v[c_ks] / v[c_kn];
+    row.rolling_resistance = v[c_roll];
+    table.rows_.push_back(row);
+  }
+  return table;
+}
+
+BondTableRow BondTable::at(double level, LevelInterpolation interpolation) const {
+  if (level <= rows_.front().level) return rows_.front();
+  if (level >= rows_.back().level) return rows_.back();
+  const auto upper = std::upper_bound(rows_.begin(), rows_.end(), level,
+                                      [](double l, const BondTableRow& r) { return l < r.level; });
+  const BondTableRow& b = *upper;
+  const BondTableRow& a = *(upper - 1);
+  const double t = (level - a.level) / (b.level - a.level);
+  auto lerp = [&](double x, double y) {
+    // Cohesions and moduli span orders of magnitude between levels: logarithmic interpolation
+    // follows them geometrically (only where both ends are positive).
+    if (interpolation == LevelInterpolation::kLogarithmic && x > 0 && y > 0) {
+      return std::exp(std::log(x) + t * (std::log(y) - std::log(x)));
+    }
+    return x + t * (y - x);
+  };
+  BondTableRow out;
+  out.level = level;
+  out.normal_cohesion = lerp(a.normal_cohesion, b.normal_cohesion);
+  out.shear_cohesion = lerp(a.shear_cohesion, b.shear_cohesion);
+  out.elastic_modulus = lerp(a.elastic_modulus, b.elastic_modulus);
+  // Ratios, coefficients and angles interpolate linearly.
+  out.sliding_friction_coeff = a.sliding_friction_coeff + t * (b.sliding_friction_coeff - a.sliding_friction_coeff);
+  out.friction_angle_deg = a.friction_angle_deg + t * (b.friction_angle_deg - a.friction_angle_deg);
+  out.stiffness_ratio = a.stiffness_ratio + t * (b.stiffness_ratio - a.stiffness_ratio);
+  out.rolling_resistance = a.rolling_resistance + t * (b.rolling_resistance - a.rolling_resistance);
+  return out;
+}
+
+std::vector<CementationGroup> read_graded_model(const std::filesystem::path& file, int model_number) {
+  const NumericCsv csv = read_numeric_csv(file);
+  const std::size_t c_model = column(csv, file, "model");
+  std::vector<std::size_t> groups;
+  for (int g = 1;; ++g) {
+    const std::string name = fmt::format("group{}_percent", g);
+    if (std::find(csv.header.begin(), csv.header.end(), name) == csv.header.end()) break;
+    groups.push_back(column(csv, file, name));
+  }
+  if (groups.empty()) {
+    throw InputError(fmt::format("{}: no 'group1_percent', 'group2_percent', ... columns", file.string()));
+  }
+  std::string models;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const auto& v = csv.rows[r];
+    models += (models.empty() ? "" : ", ") + fmt::format("{}", v[c_model]);
+    if (v[c_model] != model_number) continue;
+    std::vector<CementationGroup> out;
+    for (std::size_t c : groups) {
+      if (v[c] < 0 || v[c] > 100) {
+        throw InputError(fmt::format("{}:{}: column '{}' value {}: must be a level in [0, 100] %",
+                                     file.string(), csv.line_of_row[r], csv.header[c], v[c]));
+      }
+      out.push_back({1.0 / static_cast<double>(groups.size()), v[c]});
+    }
+    return out;
+  }
+  throw InputError(fmt::format("{}: no model {} (models in the table: {})", file.string(),
+                               model_number, models));
+}
+
+std::vector<double> assign_grain_levels(std::size_t grain_count,
+                                        const std::vector<CementationGroup>& groups,
+                                        double rest_level, std::uint64_t seed) {
+  // Exact group sizes by largest-remainder rounding of fraction * count.
+  std::vector<std::size_t> size(groups.size());
+  std::vector<std::pair<double, std::size_t>> remainder;
+  std::size_t assigned = 0;
+  double total_fraction = 0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const double exact = groups[g].fraction * static_cast<double>(grain_count);
+    size[g] = static_cast<std::size_t>(std::floor(exact));
+    remainder.emplace_back(exact - std::floor(exact), g);
+    assigned += size[g];
+    total_fraction += groups[g].fraction;
+  }
+  const auto target = static_cast<std::size_t>(
+      std::llround(std::min(total_fraction, 1.0) * static_cast<double>(grain_count)));
+  std::stable_sort(remainder.begin(), remainder.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 0; assigned < target && k < remainder.size(); ++k, ++assigned) {
+    ++size[remainder[k].second];
+  }
+  // Fisher-Yates with an unbiased bounded draw from mt19937_64 (whose output sequence is fixed by
+  // the standard), so the assignment is the same on every platform for a seed.
+  std::vector<std::size_t> order(grain_count);
+  for (std::size_t i = 0; i < grain_count; ++i) order[i] = i;
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = grain_count; i > 1; --i) {
+    const std::uint64_t bound = i;
+    const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
+                                std::numeric_limits<std::uint64_t>::max() % bound;
+    std::uint64_t draw;
+    do {
+      draw = rng();
+    } while (draw >= limit);
+    std::swap(order[i - 1], order[draw % bound]);
+  }
+  std::vector<double> level(grain_count, rest_level);
+  std::size_t next = 0;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    for (std::size_t k = 0; k < size[g]; ++k) level[order[next++]] = groups[g].level;
+  }
+  return level;
+}
+
+}  // namespace micpdem
