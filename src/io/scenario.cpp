@@ -313,8 +313,10 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
   w.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
   w.motion_start_time =
       r.number("motion_start_time", 0.0, non_negative, "must be a number >= 0 (s)");
-  w.removal_time = r.number("removal_time", std::numeric_limits<double>::infinity(), non_negative,
-                            "must be a number >= 0 (s)");
+  w.activation_time = r.number("activation_time", 0.0, non_negative, "must be a number >= 0 (s)");
+  w.removal_time = r.number(
+      "removal_time", std::numeric_limits<double>::infinity(),
+      [&](double v) { return v > w.activation_time; }, "must be a number > activation_time (s)");
   r.finish();
   return c;
 }

@@ -399,9 +399,7 @@ void Simulation::advance_walls() {
 }
 
 void Simulation::step() {
-  for (Wall& w : walls_) {
-    if (w.active && time_ >= w.removal_time) w.active = false;
-  }
+  for (Wall& w : walls_) w.active = time_ >= w.activation_time && time_ < w.removal_time;
   if (neighbors_.build_count() == 0 || neighbors_.needs_rebuild(particles_, walls_)) {
     rebuild_neighbors();
   }
@@ -451,10 +449,12 @@ std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory
     const double penetration = p.radius[nb.i] + p.radius[nb.j] - nb.distance;
     if (rule.reference == BondCreation::Reference::kStressFree) {
       state.reference_penetration = penetration;
-    } else if (rule.reference == BondCreation::Reference::kKeepCompression) {
-      state.reference_penetration = std::min(penetration, 0.0);
     } else {
-      // YADE 2023.02a: unp stays 0 and an existing contact keeps its shear force.
+      // keep_compression: unp = min(u_n, 0); yade: unp = 0. Both keep the shear force of an
+      // existing contact (YADE 2023.02a bonding does not touch it).
+      if (rule.reference == BondCreation::Reference::kKeepCompression) {
+        state.reference_penetration = std::min(penetration, 0.0);
+      }
       const std::uint32_t row = nb.i;
       for (std::uint32_t e = neighbors_.pair_start[row]; e < neighbors_.pair_start[row + 1]; ++e) {
         if (neighbors_.pair_partner_id[e] == nb.b && pair_contacts_.active[e]) {

@@ -73,8 +73,8 @@ struct BondCreation {
   double distance_factor = 1.0;
   // The normal-force reference of a new bond (YADE's unp):
   //  kKeepCompression (default): unp = min(u_n, 0): a bond made at a gap carries no force, one
-  //    made on an overlapping contact keeps its compression (continuous with the frictional
-  //    contact before bonding and after breaking);
+  //    made on an overlapping contact keeps its compression and its shear force (continuous with
+  //    the frictional contact before bonding and after breaking);
   //  kStressFree: unp = u_n: every bond starts with zero normal force;
   //  kYade: unp = 0 (YADE 2023.02a): a bond made at a gap starts in tension k_n u_n; an existing
   //    contact keeps its shear force.

@@ -23,9 +23,10 @@ struct RunSummary {
   std::string hash;
   std::size_t contacts = 0, wall_contacts = 0;
   std::uint64_t neighbor_builds = 0;
+  std::size_t bonds = 0, cracks = 0;
 };
 
-RunSummary run_scene(int threads) {
+RunSummary run_scene(int threads, bool bonded = false) {
   const int previous = omp_get_max_threads();
   omp_set_num_threads(threads);
   const double r0 = 0.005, density = 2500.0;
@@ -57,10 +58,30 @@ RunSummary run_scene(int threads) {
                              plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
   const double dt = 0.2 * estimate_critical_time_step(p, materials, walls, 0.3).value;
   Simulation sim(materials, p, walls, make_settings(dt, Vec3(0, 0, -9.81), 0.3));
-  sim.run_steps(2000);
+  if (bonded) {
+    // Bond the grains that touch after 1000 steps, weakly enough that some bonds break while the
+    // heap goes on settling: bond forces, breaks and hand-overs all take part.
+    sim.run_steps(1000);
+    BondParameters bp;
+    bp.normal_stiffness = 5e6 * r0;
+    bp.shear_stiffness = 0.25 * bp.normal_stiffness;
+    bp.rolling_stiffness = 0.5 * bp.shear_stiffness * r0 * r0;
+    bp.rolling_limit_length = 0.1 * r0;
+    bp.normal_adhesion = 1e-3;
+    bp.shear_adhesion = 1e-3;
+    bp.friction_coefficient = 0.5;
+    BondCreation rule;
+    rule.distance_factor = 1.02;
+    sim.create_bonds(rule, [&](ParticleId a, ParticleId b) {
+      return (a + b) % 3 == 0 ? std::optional<BondParameters>() : std::optional<BondParameters>(bp);
+    });
+    sim.run_steps(1000);
+  } else {
+    sim.run_steps(2000);
+  }
   const ContactStatistics cs = sim.contact_statistics();
   RunSummary out{sim.state_hash(), cs.contact_count, cs.wall_contact_count,
-                 sim.neighbors().build_count()};
+                 sim.neighbors().build_count(), sim.bonds().size(), sim.cracks().size()};
   omp_set_num_threads(previous);
   return out;
 }
@@ -83,6 +104,17 @@ TEST(Determinism, SameStateHashForOneToFourThreads) {
   EXPECT_EQ(one.hash, two.hash);
   EXPECT_EQ(one.hash, three.hash);
   EXPECT_EQ(one.hash, four.hash);
+}
+
+TEST(Determinism, BondedSceneSameStateHashForOneAndTwoThreads) {
+  const RunSummary one = run_scene(1, true);
+  const RunSummary two = run_scene(2, true);
+  std::printf("  bonded: %zu bonds, %zu broken; hash %s\n", one.bonds, one.cracks, one.hash.c_str());
+  EXPECT_GT(one.bonds, 1000u);
+  EXPECT_GT(one.cracks, 0u);
+  EXPECT_LT(one.cracks, one.bonds);
+  EXPECT_EQ(one.cracks, two.cracks);
+  EXPECT_EQ(one.hash, two.hash);
 }
 
 }  // namespace
