@@ -67,8 +67,8 @@ RunSummary run_scene(int threads, bool bonded = false) {
     bp.shear_stiffness = 0.25 * bp.normal_stiffness;
     bp.rolling_stiffness = 0.5 * bp.shear_stiffness * r0 * r0;
     bp.rolling_limit_length = 0.1 * r0;
-    bp.normal_adhesion = 1e-3;
-    bp.shear_adhesion = 1e-3;
+    bp.normal_adhesion = 0.1;  // N: about half the bonds break
+    bp.shear_adhesion = 0.05;
     bp.friction_coefficient = 0.5;
     BondCreation rule;
     rule.distance_factor = 1.02;
