@@ -18,3 +18,13 @@ micpdem_test(verification_tests verification ${VERIFICATION_TESTS})
 
 add_test(NAME cli_bad_scenario COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenario_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_bad_scenario PROPERTIES LABELS unit)
+
+# The shipped examples run end to end (the default pour shortened; the bonded column in full).
+add_test(NAME example_pour
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/pour/pour.toml --max-steps 5000)
+add_test(NAME example_bonded_column_graded6
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/bonded-column/graded6.toml)
+set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples
+                     ENVIRONMENT "OMP_NUM_THREADS=1")

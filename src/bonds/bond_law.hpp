@@ -42,7 +42,8 @@ enum class BondBreak : std::uint8_t { kNone = 0, kTension, kShear, kMoment };
 struct BondForce {
   ContactForce force;  // on body 2
   BondBreak broken = BondBreak::kNone;
-  double trial_shear_force = 0;  // |F_s| before any cap, N (recorded at a break)
+  double trial_shear_force = 0;   // |F_s| before any cap, N (recorded at a break)
+  double trial_normal_force = 0;  // signed F_n before a shear break zeroes a tension, N
 };
 
 // YADE 2023.02a Law2_ScGeom6D_CohFrictPhys_CohesionMoment for a fragile bond, incremental moment
@@ -56,6 +57,7 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   BondForce out;
   const Vec3& n = k.normal;
   double fn = p.normal_stiffness * (k.penetration - s.reference_penetration);
+  out.trial_normal_force = fn;
   if (-fn > p.normal_adhesion) {
     // Tensile failure: YADE deletes the interaction in this step; nothing is applied.
     out.broken = BondBreak::kTension;

@@ -118,12 +118,13 @@ ContactKinematics Simulation::pair_kinematics(std::size_t i, std::size_t j, cons
   const double r1 = p.radius[i], r2 = p.radius[j];
   const double sum = r1 + r2;
   ContactKinematics k;
-  const double inverse_distance = 1.0 / distance;
-  k.normal = d.squaredNorm() > 0.0 ? Vec3(d * inverse_distance) : Vec3::UnitZ();
+  // d / l rather than d * (1/l): an axis-aligned pair then has an exactly axial normal, as in
+  // YADE (a multiply by the reciprocal leaves ~1e-16 sideways components, i.e. spurious shear).
+  k.normal = d.squaredNorm() > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
   k.penetration = sum - distance;
   // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
   // rotational part with the radii as lever arms.
-  const double alpha = sum * inverse_distance;
+  const double alpha = sum / distance;
   k.angular_velocity_1 = p.angular_velocity[i];
   k.angular_velocity_2 = p.angular_velocity[j];
   const Vec3 dv = p.velocity[j] - p.velocity[i];
@@ -532,7 +533,7 @@ bool Simulation::evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Ve
   BondState& state = bonds_.state[b];
   const BondForce f = evaluate_bond(bonds_.parameters[b], k, state, settings_.time_step);
   result.broken = f.broken;
-  result.normal_force = state.normal_force;
+  result.normal_force = f.trial_normal_force;
   result.shear_force = f.trial_shear_force;
   if (f.broken == BondBreak::kTension) return false;
   const Vec3 n_cross_f = k.normal.cross(f.force.force);
