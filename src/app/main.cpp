@@ -1,5 +1,6 @@
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 
 #include "app/run_command.hpp"
 #include "micpdem/version.hpp"
@@ -8,11 +9,12 @@ int main(int argc, char** argv) {
   CLI::App app{
       "micpdem: discrete element simulation of sand cemented by microbially induced calcite "
       "precipitation.\nScenario files are TOML (see docs/scenario-format.md); all quantities SI."};
-  app.set_version_flag("--version", fmt::format("micpdem {} ({})", micpdem::kVersion,
-                                                 micpdem::kGitRevision));
+  app.set_version_flag("--version",
+                       fmt::format("micpdem {} ({})", micpdem::kVersion, micpdem::kGitRevision));
   app.require_subcommand(1);
-  app.footer("Run 'micpdem run --help' for the scenario run; docs/ holds the scenario format, the "
-             "time step, the verification results and the benchmark.");
+  app.footer(
+      "Run 'micpdem run --help' for the scenario run; docs/ holds the scenario format, the "
+      "time step, the verification results and the benchmark.");
 
   micpdem::RunOptions run;
   std::uint64_t max_steps = 0;
@@ -25,8 +27,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("scenario", run.scenario, "Scenario file (.toml)")->required();
   run_cmd->add_option("--out,-o", run.out, "Folder for the results (created if missing)")
       ->required();
-  run_cmd->add_option("--threads,-j", run.threads,
-                      "OpenMP threads (results are bit-identical for any count)")
+  run_cmd
+      ->add_option("--threads,-j", run.threads,
+                   "OpenMP threads (results are bit-identical for any count)")
       ->default_val(1);
   run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line");

@@ -47,8 +47,8 @@ void Progress::update(std::uint64_t step, double time, bool force) {
     fmt::print(stderr, "\r[{}] {:5.1f}%  step {}  t = {:.4g} s  {:.0f} steps/s  ETA {}   ", bar,
                f >= 0 ? 100 * f : 0.0, step, time, rate, eta);
   } else {
-    fmt::print(stderr, "progress: step {} t = {:.6g} s ({:.0f}%) {:.0f} steps/s ETA {}\n", step, time,
-               f >= 0 ? 100 * f : 0.0, rate, eta);
+    fmt::print(stderr, "progress: step {} t = {:.6g} s ({:.0f}%) {:.0f} steps/s ETA {}\n", step,
+               time, f >= 0 ? 100 * f : 0.0, rate, eta);
     last_fraction_printed_ = f;
   }
   std::fflush(stderr);

@@ -20,14 +20,21 @@ namespace {
 
 using json = nlohmann::json;
 
-json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json vec(const Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+json finite_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
 const char* shape_name(WallShape s) {
   switch (s) {
-    case WallShape::kPlane: return "plane";
-    case WallShape::kPlate: return "plate";
-    case WallShape::kCylinder: return "cylinder";
+    case WallShape::kPlane:
+      return "plane";
+    case WallShape::kPlate:
+      return "plate";
+    case WallShape::kCylinder:
+      return "cylinder";
   }
   return "?";
 }
@@ -48,16 +55,17 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
                      {"sort_interval", sim.settings().sort_interval}};
   json materials = json::array();
   for (const Material& m : sim.materials().materials()) {
-    materials.push_back({{"name", m.name},
-                         {"density", m.density},
-                         {"contact_modulus", m.contact_modulus},
-                         {"stiffness_ratio", m.stiffness_ratio},
-                         {"friction_angle_deg", m.friction_angle * 180.0 / M_PI},
-                         {"rolling_stiffness_coefficient", m.rolling_stiffness_coefficient},
-                         {"rolling_friction_coefficient", finite_or_null(m.rolling_friction_coefficient)},
-                         {"twist_stiffness_coefficient", m.twist_stiffness_coefficient},
-                         {"twist_friction_coefficient", finite_or_null(m.twist_friction_coefficient)},
-                         {"normal_restitution", m.normal_restitution}});
+    materials.push_back(
+        {{"name", m.name},
+         {"density", m.density},
+         {"contact_modulus", m.contact_modulus},
+         {"stiffness_ratio", m.stiffness_ratio},
+         {"friction_angle_deg", m.friction_angle * 180.0 / M_PI},
+         {"rolling_stiffness_coefficient", m.rolling_stiffness_coefficient},
+         {"rolling_friction_coefficient", finite_or_null(m.rolling_friction_coefficient)},
+         {"twist_stiffness_coefficient", m.twist_stiffness_coefficient},
+         {"twist_friction_coefficient", finite_or_null(m.twist_friction_coefficient)},
+         {"normal_restitution", m.normal_restitution}});
   }
   p["materials"] = materials;
   json walls = json::array();
@@ -70,12 +78,15 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
     walls.push_back(j);
   }
   p["walls"] = walls;
-  p["stop"] = {{"max_steps", s.stop.max_steps},
-               {"max_time", finite_or_null(s.stop.max_time)},
-               {"kinetic_energy_below", s.stop.kinetic_energy_below > 0 ? json(s.stop.kinetic_energy_below) : json(nullptr)},
-               {"unbalanced_force_below", s.stop.unbalanced_force_below > 0 ? json(s.stop.unbalanced_force_below) : json(nullptr)},
-               {"check_interval", s.stop.check_interval},
-               {"min_steps", s.stop.min_steps}};
+  p["stop"] = {
+      {"max_steps", s.stop.max_steps},
+      {"max_time", finite_or_null(s.stop.max_time)},
+      {"kinetic_energy_below",
+       s.stop.kinetic_energy_below > 0 ? json(s.stop.kinetic_energy_below) : json(nullptr)},
+      {"unbalanced_force_below",
+       s.stop.unbalanced_force_below > 0 ? json(s.stop.unbalanced_force_below) : json(nullptr)},
+      {"check_interval", s.stop.check_interval},
+      {"min_steps", s.stop.min_steps}};
   p["output"] = {{"history_interval", s.output.history_interval},
                  {"snapshot_interval", s.output.snapshot_interval},
                  {"particles_vtk", s.output.particles_vtk},
@@ -112,8 +123,9 @@ int run_command(const RunOptions& options) {
              built.time_step_from_user ? "from the scenario" : "safety x critical",
              sim.time_step() / built.critical.value);
   if (sim.time_step() > built.critical.value) {
-    fmt::print(stderr, "warning: time step {:.4g} s is above the critical {:.4g} s (allowed by "
-                       "allow_time_step_above_critical)\n",
+    fmt::print(stderr,
+               "warning: time step {:.4g} s is above the critical {:.4g} s (allowed by "
+               "allow_time_step_above_critical)\n",
                sim.time_step(), built.critical.value);
   }
 
@@ -144,34 +156,35 @@ int run_command(const RunOptions& options) {
   bool bonded = !built.bonds;
   std::size_t bonds_created = 0;
   auto create_bonds_when_due = [&] {
-      if (!bonded && sim.time() >= built.bond_time * (1 - 1e-12)) {
-        bonds_created = sim.create_bonds(built.bond_creation, built.bond_factory);
-        bonded = true;
-        fmt::print("  t = {:.6g} s: {} bonds created\n", sim.time(), bonds_created);
-        const double bond_dt = estimate_bond_critical_time_step(sim);
-        if (sim.time_step() > bond_dt) {
-          const std::string message = fmt::format(
-              "{}: [simulation] time step {:g} s is above the critical time step {:.4g} s of the "
-              "bonds (stiffer than the grain contacts); lower time_step{}",
-              options.scenario.string(), sim.time_step(), bond_dt,
-              scenario.allow_time_step_above_critical ? " (allowed by allow_time_step_above_critical)" : "");
-          if (!scenario.allow_time_step_above_critical) throw InputError(message);
-          fmt::print(stderr, "warning: {}\n", message);
-        }
-        double max_level = 0, min_level = 100;
-        for (const BondParameters& b : sim.bonds().parameters) {
-          max_level = std::max(max_level, b.level);
-          min_level = std::min(min_level, b.level);
-        }
-        if (bonds_created && (max_level > built.bond_table_range.second ||
-                              min_level < built.bond_table_range.first)) {
-          fmt::print(stderr,
-                     "warning: bond levels {}-{} % reach outside the table's {}-{} %: those bonds "
-                     "use the table's nearest row\n",
-                     min_level, max_level, built.bond_table_range.first,
-                     built.bond_table_range.second);
-        }
+    if (!bonded && sim.time() >= built.bond_time * (1 - 1e-12)) {
+      bonds_created = sim.create_bonds(built.bond_creation, built.bond_factory);
+      bonded = true;
+      fmt::print("  t = {:.6g} s: {} bonds created\n", sim.time(), bonds_created);
+      const double bond_dt = estimate_bond_critical_time_step(sim);
+      if (sim.time_step() > bond_dt) {
+        const std::string message = fmt::format(
+            "{}: [simulation] time step {:g} s is above the critical time step {:.4g} s of the "
+            "bonds (stiffer than the grain contacts); lower time_step{}",
+            options.scenario.string(), sim.time_step(), bond_dt,
+            scenario.allow_time_step_above_critical ? " (allowed by allow_time_step_above_critical)"
+                                                    : "");
+        if (!scenario.allow_time_step_above_critical) throw InputError(message);
+        fmt::print(stderr, "warning: {}\n", message);
       }
+      double max_level = 0, min_level = 100;
+      for (const BondParameters& b : sim.bonds().parameters) {
+        max_level = std::max(max_level, b.level);
+        min_level = std::min(min_level, b.level);
+      }
+      if (bonds_created &&
+          (max_level > built.bond_table_range.second || min_level < built.bond_table_range.first)) {
+        fmt::print(stderr,
+                   "warning: bond levels {}-{} % reach outside the table's {}-{} %: those bonds "
+                   "use the table's nearest row\n",
+                   min_level, max_level, built.bond_table_range.first,
+                   built.bond_table_range.second);
+      }
+    }
   };
   try {
     create_bonds_when_due();
@@ -248,8 +261,9 @@ int run_command(const RunOptions& options) {
     summary["stepping_seconds"] = stepping_seconds;
     summary["output_seconds"] = output_seconds;
     summary["particle_steps_per_second"] =
-        stepping_seconds > 0 ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds
-                             : 0.0;
+        stepping_seconds > 0
+            ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds
+            : 0.0;
     summary["neighbor_list_builds"] = sim.neighbors().build_count();
     summary["state_hash"] = sim.state_hash();
     summary["state_hash_algorithm"] =
@@ -283,9 +297,11 @@ int run_command(const RunOptions& options) {
   }
   fmt::print("  stopped by {} after {} steps, t = {:.6g} s; {:.3g} particle-steps/s\n", stop_reason,
              steps, sim.time(),
-             stepping_seconds > 0 ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds : 0.0);
-  fmt::print("results: {} (summary.json, history.csv, final_particles.txt{})\n", options.out.string(),
-             vtk.count() ? ", particles.pvd, contacts.pvd for ParaView" : "");
+             stepping_seconds > 0
+                 ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds
+                 : 0.0);
+  fmt::print("results: {} (summary.json, history.csv, final_particles.txt{})\n",
+             options.out.string(), vtk.count() ? ", particles.pvd, contacts.pvd for ParaView" : "");
   return 0;
 }
 

@@ -8,23 +8,26 @@
 
 namespace micpdem {
 
-// Parameters of one cemented bond, fixed at bonding (every bond may carry its own cementation level).
+// Parameters of one cemented bond, fixed at bonding (every bond may carry its own cementation
+// level).
 struct BondParameters {
-  double normal_stiffness = 0;      // k_n, N/m
-  double shear_stiffness = 0;       // k_s, N/m
-  double rolling_stiffness = 0;     // k_r, N m/rad
-  double twist_stiffness = 0;       // k_tw, N m/rad
-  double normal_adhesion = 0;       // a_n = C_n min(R1,R2)^2: tensile strength, N
-  double shear_adhesion = 0;        // a_s = C_s min(R1,R2)^2: cohesive part of the shear strength, N
-  double friction_coefficient = 0;  // tan(phi): frictional part of the shear strength, and after breaking
-  double rolling_limit_length = std::numeric_limits<double>::infinity();  // eta R: |M_r| <= this |F_n|
+  double normal_stiffness = 0;   // k_n, N/m
+  double shear_stiffness = 0;    // k_s, N/m
+  double rolling_stiffness = 0;  // k_r, N m/rad
+  double twist_stiffness = 0;    // k_tw, N m/rad
+  double normal_adhesion = 0;    // a_n = C_n min(R1,R2)^2: tensile strength, N
+  double shear_adhesion = 0;     // a_s = C_s min(R1,R2)^2: cohesive part of the shear strength, N
+  double friction_coefficient =
+      0;  // tan(phi): frictional part of the shear strength, and after breaking
+  double rolling_limit_length =
+      std::numeric_limits<double>::infinity();  // eta R: |M_r| <= this |F_n|
   double twist_limit_length = std::numeric_limits<double>::infinity();
   // Moment breakage (later YADE): the bond breaks when |M_r| > rolling_adhesion + eta R F_n (or the
   // twist analogue). Off when moment_breakage is false (YADE 2023.02a: moments never break).
   bool moment_breakage = false;
-  double rolling_adhesion = 0;      // N m
-  double twist_adhesion = 0;        // N m
-  double level = 0;                 // cementation level of the bond, % of the pore space
+  double rolling_adhesion = 0;  // N m
+  double twist_adhesion = 0;    // N m
+  double level = 0;             // cementation level of the bond, % of the pore space
 };
 
 // Per-bond state carried from step to step (YADE CohFrictPhys + ScGeom6D history).
@@ -33,7 +36,7 @@ struct BondState {
   Vec3 shear_force = Vec3::Zero();
   Vec3 rolling_moment = Vec3::Zero();
   Vec3 twist_moment = Vec3::Zero();
-  double normal_force = 0;         // signed, compression positive (tension is negative)
+  double normal_force = 0;           // signed, compression positive (tension is negative)
   double reference_penetration = 0;  // u_n at which the bond carries no normal force (YADE "unp")
 };
 
@@ -109,7 +112,8 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
           p.rolling_adhesion +
           (std::isfinite(p.rolling_limit_length) ? p.rolling_limit_length * fn : 0.0);
       const double twist_strength =
-          p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
+          p.twist_adhesion +
+          (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
       if ((p.rolling_stiffness > 0.0 && mb.norm() > std::max(0.0, roll_strength)) ||
           (p.twist_stiffness > 0.0 && mt.norm() > std::max(0.0, twist_strength))) {
         out.broken = BondBreak::kMoment;

@@ -73,13 +73,14 @@ NumericCsv read_numeric_csv(const std::filesystem::path& file) {
   return csv;
 }
 
-std::size_t column(const NumericCsv& csv, const std::filesystem::path& file, const std::string& name) {
+std::size_t column(const NumericCsv& csv, const std::filesystem::path& file,
+                   const std::string& name) {
   const auto it = std::find(csv.header.begin(), csv.header.end(), name);
   if (it == csv.header.end()) {
     std::string present;
     for (const auto& h : csv.header) present += (present.empty() ? "" : ", ") + h;
-    throw InputError(fmt::format("{}: missing column '{}' (columns present: {})", file.string(), name,
-                                 present));
+    throw InputError(
+        fmt::format("{}: missing column '{}' (columns present: {})", file.string(), name, present));
   }
   return static_cast<std::size_t>(it - csv.header.begin());
 }
@@ -155,14 +156,16 @@ BondTableRow BondTable::at(double level, LevelInterpolation interpolation) const
   out.shear_cohesion = lerp(a.shear_cohesion, b.shear_cohesion);
   out.elastic_modulus = lerp(a.elastic_modulus, b.elastic_modulus);
   // Ratios, coefficients and angles interpolate linearly.
-  out.sliding_friction_coeff = a.sliding_friction_coeff + t * (b.sliding_friction_coeff - a.sliding_friction_coeff);
+  out.sliding_friction_coeff =
+      a.sliding_friction_coeff + t * (b.sliding_friction_coeff - a.sliding_friction_coeff);
   out.friction_angle_deg = a.friction_angle_deg + t * (b.friction_angle_deg - a.friction_angle_deg);
   out.stiffness_ratio = a.stiffness_ratio + t * (b.stiffness_ratio - a.stiffness_ratio);
   out.rolling_resistance = a.rolling_resistance + t * (b.rolling_resistance - a.rolling_resistance);
   return out;
 }
 
-std::vector<CementationGroup> read_graded_model(const std::filesystem::path& file, int model_number) {
+std::vector<CementationGroup> read_graded_model(const std::filesystem::path& file,
+                                                int model_number) {
   const NumericCsv csv = read_numeric_csv(file);
   const std::size_t c_model = column(csv, file, "model");
   std::vector<std::size_t> groups;
@@ -172,7 +175,8 @@ std::vector<CementationGroup> read_graded_model(const std::filesystem::path& fil
     groups.push_back(column(csv, file, name));
   }
   if (groups.empty()) {
-    throw InputError(fmt::format("{}: no 'group1_percent', 'group2_percent', ... columns", file.string()));
+    throw InputError(
+        fmt::format("{}: no 'group1_percent', 'group2_percent', ... columns", file.string()));
   }
   std::string models;
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {

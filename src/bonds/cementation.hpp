@@ -43,7 +43,8 @@ struct CementationGroup {
 
 // Reads model `model_number` from a table in the format of
 // shared/data/graded_cementation_models.csv: five groups of 20 % of the grains.
-std::vector<CementationGroup> read_graded_model(const std::filesystem::path& file, int model_number);
+std::vector<CementationGroup> read_graded_model(const std::filesystem::path& file,
+                                                int model_number);
 
 // Assigns a level to each of `grain_count` grains (indexed by ParticleId): a seeded random
 // permutation of the grains is cut into the groups in order; the group sizes are exact (largest
@@ -56,9 +57,12 @@ std::vector<double> assign_grain_levels(std::size_t grain_count,
 enum class LevelRule { kMin, kMean, kMax };
 inline double bond_level(double level_1, double level_2, LevelRule rule) {
   switch (rule) {
-    case LevelRule::kMin: return level_1 < level_2 ? level_1 : level_2;
-    case LevelRule::kMean: return 0.5 * (level_1 + level_2);
-    case LevelRule::kMax: return level_1 > level_2 ? level_1 : level_2;
+    case LevelRule::kMin:
+      return level_1 < level_2 ? level_1 : level_2;
+    case LevelRule::kMean:
+      return 0.5 * (level_1 + level_2);
+    case LevelRule::kMax:
+      return level_1 > level_2 ? level_1 : level_2;
   }
   return 0;
 }

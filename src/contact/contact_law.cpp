@@ -6,11 +6,13 @@ namespace micpdem {
 
 namespace {
 // Two springs 2*a and 2*b in series (YADE's per-particle stiffness combination); 0 if either is 0.
-double series(double a, double b) { return (a > 0.0 && b > 0.0) ? 2.0 * a * b / (a + b) : 0.0; }
+double series(double a, double b) {
+  return (a > 0.0 && b > 0.0) ? 2.0 * a * b / (a + b) : 0.0;
+}
 }  // namespace
 
-ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1, double radius_2,
-                                          double effective_mass) {
+ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1,
+                                          double radius_2, double effective_mass) {
   ContactParameters p;
   const double er1 = pair.modulus_a * radius_1;
   const double er2 = pair.modulus_b * radius_2;
@@ -21,7 +23,8 @@ ContactParameters make_contact_parameters(const MaterialPair& pair, double radiu
   p.twist_stiffness = radius_1 * radius_2 * p.shear_stiffness * pair.twist_coefficient;
   p.rolling_limit_length =
       std::min(pair.rolling_friction_a * radius_1, pair.rolling_friction_b * radius_2);
-  p.twist_limit_length = std::min(pair.twist_friction_a * radius_1, pair.twist_friction_b * radius_2);
+  p.twist_limit_length =
+      std::min(pair.twist_friction_a * radius_1, pair.twist_friction_b * radius_2);
   p.normal_damping = 2.0 * pair.damping_ratio * std::sqrt(p.normal_stiffness * effective_mass);
   return p;
 }

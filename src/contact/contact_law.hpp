@@ -6,9 +6,9 @@
 
 namespace micpdem {
 
-// Parameters of one contact, fixed when the contact is created (YADE's "phys"): stiffnesses from the
-// two materials and radii, so every contact may carry its own values. Stored in two parts so that
-// the hot loop of a scene without moments touches 32 bytes of parameters per contact.
+// Parameters of one contact, fixed when the contact is created (YADE's "phys"): stiffnesses from
+// the two materials and radii, so every contact may carry its own values. Stored in two parts so
+// that the hot loop of a scene without moments touches 32 bytes of parameters per contact.
 struct NormalShearParameters {
   double normal_stiffness = 0;      // k_n, N/m
   double shear_stiffness = 0;       // k_s, N/m
@@ -56,17 +56,19 @@ struct ContactForce {
 // Combines two materials and two radii into contact parameters with YADE 2023.02a
 // Ip2_CohFrictMat_CohFrictMat_CohFrictPhys rules (harmonic means, min friction angle, min eta*R).
 // `effective_mass` is m1*m2/(m1+m2), or the sphere mass against a wall.
-ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1, double radius_2,
-                                          double effective_mass);
+ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1,
+                                          double radius_2, double effective_mass);
 
 // The frictional contact law: linear normal spring (+ viscous dashpot, repulsive only), incremental
 // tangential spring rotated with the contact and capped by Coulomb, incremental elastic-perfectly
 // plastic rolling and twisting moments (YADE Law2_ScGeom6D_CohFrictPhys_CohesionMoment with
 // useIncrementalForm = true, for unbonded contacts). Pure apart from the history it updates.
 // `mp` and `mh` may be null: no rolling or twisting moment.
-[[gnu::always_inline]] inline ContactForce evaluate_contact(const NormalShearParameters& p, const MomentParameters* mp,
-                                     const ContactKinematics& k, ContactHistory& h,
-                                     MomentHistory* mh, double dt) {
+[[gnu::always_inline]] inline ContactForce evaluate_contact(const NormalShearParameters& p,
+                                                            const MomentParameters* mp,
+                                                            const ContactKinematics& k,
+                                                            ContactHistory& h, MomentHistory* mh,
+                                                            double dt) {
   const Vec3& n = k.normal;
   double fn = p.normal_stiffness * k.penetration - p.normal_damping * k.normal_velocity;
   if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls

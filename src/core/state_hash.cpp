@@ -3,5 +3,7 @@
 #include <fmt/format.h>
 
 namespace micpdem {
-std::string StateHash::hex() const { return fmt::format("{:016x}", value_); }
+std::string StateHash::hex() const {
+  return fmt::format("{:016x}", value_);
+}
 }  // namespace micpdem

@@ -18,7 +18,8 @@ class StateHash {
     }
   }
   void add_double(double x) {
-    // +0 and -0 compare equal but differ in bits; hash what is stored, since the goal is bit-identity.
+    // +0 and -0 compare equal but differ in bits; hash what is stored, since the goal is
+    // bit-identity.
     add_bytes(&x, sizeof x);
   }
   std::uint64_t value() const { return value_; }

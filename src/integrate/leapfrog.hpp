@@ -4,10 +4,10 @@
 
 namespace micpdem {
 
-// YADE NewtonIntegrator for spheres: v(t+dt/2) = v(t-dt/2) + dt a(t), x(t+dt) = x(t) + dt v(t+dt/2),
-// the same for angular velocity with the scalar sphere inertia; Cundall local damping per global
-// component (gravity included in the damped acceleration, YADE's dampGravity = true). Fixed
-// particles are not accelerated but move with their velocity.
+// YADE NewtonIntegrator for spheres: v(t+dt/2) = v(t-dt/2) + dt a(t), x(t+dt) = x(t) + dt
+// v(t+dt/2), the same for angular velocity with the scalar sphere inertia; Cundall local damping
+// per global component (gravity included in the damped acceleration, YADE's dampGravity = true).
+// Fixed particles are not accelerated but move with their velocity.
 void integrate_leapfrog(ParticleStore& particles, double dt, const Vec3& gravity,
                         double local_damping);
 

@@ -16,9 +16,10 @@ namespace micpdem {
 std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) {
-    throw InputError(fmt::format("{}: particle file not found or unreadable (expected a text file "
-                                 "of 'x y z r' lines in metres)",
-                                 file.string()));
+    throw InputError(
+        fmt::format("{}: particle file not found or unreadable (expected a text file "
+                    "of 'x y z r' lines in metres)",
+                    file.string()));
   }
   std::vector<SphereRecord> out;
   std::string line;
@@ -34,9 +35,10 @@ std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
       char* end = nullptr;
       const double v = std::strtod(token.c_str(), &end);
       if (end == token.c_str() || *end != '\0' || !std::isfinite(v)) {
-        throw InputError(fmt::format("{}:{}: value '{}' is not a finite number (expected 'x y z r' "
-                                     "in metres)",
-                                     file.string(), line_number, token));
+        throw InputError(
+            fmt::format("{}:{}: value '{}' is not a finite number (expected 'x y z r' "
+                        "in metres)",
+                        file.string(), line_number, token));
       }
       values.push_back(v);
     }
@@ -52,8 +54,8 @@ std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
     out.push_back({Vec3(values[0], values[1], values[2]), values[3]});
   }
   if (out.empty()) {
-    throw InputError(fmt::format("{}: no particles found (expected 'x y z r' lines in metres)",
-                                 file.string()));
+    throw InputError(
+        fmt::format("{}: no particles found (expected 'x y z r' lines in metres)", file.string()));
   }
   return out;
 }
@@ -61,7 +63,9 @@ std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
 namespace {
 // Uniform in [0, 1) from the top 53 bits: the same numbers on every platform, unlike
 // std::uniform_real_distribution whose algorithm is implementation-defined.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
 }  // namespace
 
 BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, double r2,
@@ -191,7 +195,8 @@ BuiltScenario build_simulation(const Scenario& s) {
       BondConfig c = config;
       c.friction_from_angle = false;
       built.bond_factory = [row, c, radius_of](ParticleId a, ParticleId b) {
-        return std::optional<BondParameters>(bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
+        return std::optional<BondParameters>(
+            bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
       };
     } else {
       const auto table = std::make_shared<BondTable>(BondTable::read_csv(config.table));
@@ -201,13 +206,15 @@ BuiltScenario build_simulation(const Scenario& s) {
       if (cem.model == CementationConfig::Model::kHomogeneous) {
         levels.assign(grain_count, cem.level);
       } else {
-        // A separate stream from the lattice jitter, so that changing one does not reshuffle the other.
+        // A separate stream from the lattice jitter, so that changing one does not reshuffle the
+        // other.
         levels = assign_grain_levels(grain_count, cem.groups, 0.0, s.seed ^ 0x9e3779b97f4a7c15ULL);
       }
       built.simulation->set_grain_levels(levels);
       const auto shared_levels = std::make_shared<std::vector<double>>(std::move(levels));
       built.bond_factory = [table, shared_levels, config, radius_of](ParticleId a, ParticleId b) {
-        const double level = bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
+        const double level =
+            bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
         if (level <= 0.0 && !config.bond_zero_level) return std::optional<BondParameters>();
         BondParameters p = bond_parameters_from_row(table->at(level, config.interpolation),
                                                     radius_of(a), radius_of(b), config);

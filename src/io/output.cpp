@@ -10,7 +10,9 @@ namespace micpdem {
 
 namespace {
 // Shortest text that reads back to the same double.
-std::string num(double v) { return fmt::format("{}", v); }
+std::string num(double v) {
+  return fmt::format("{}", v);
+}
 }  // namespace
 
 HistoryWriter::HistoryWriter(const Simulation& sim) {
@@ -27,10 +29,10 @@ HistoryWriter::HistoryWriter(const Simulation& sim) {
 void HistoryWriter::record(const Simulation& sim) {
   const ContactStatistics c = sim.contact_statistics();
   const double ratio = sim.unbalanced_force_ratio();
-  text_ += fmt::format("{},{},{},{},{},{},{},{},{}", sim.step_count(), num(sim.time()),
-                       num(sim.kinetic_energy()), std::isnan(ratio) ? std::string("nan") : num(ratio),
-                       c.contact_count, c.wall_contact_count, num(c.mean_contact_force),
-                       sim.intact_bond_count(), sim.cracks().size());
+  text_ += fmt::format(
+      "{},{},{},{},{},{},{},{},{}", sim.step_count(), num(sim.time()), num(sim.kinetic_energy()),
+      std::isnan(ratio) ? std::string("nan") : num(ratio), c.contact_count, c.wall_contact_count,
+      num(c.mean_contact_force), sim.intact_bond_count(), sim.cracks().size());
   for (const Wall& w : sim.walls()) {
     text_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
     if (w.shape == WallShape::kCylinder) text_ += "," + num(w.radial_force);
@@ -47,7 +49,8 @@ namespace {
 
 void append_vector_array(std::string& out, const char* name, const std::vector<Vec3>& values) {
   out += fmt::format(
-      "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">\n",
+      "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" "
+      "format=\"ascii\">\n",
       name);
   for (const Vec3& v : values) out += fmt::format("{} {} {}\n", v.x(), v.y(), v.z());
   out += "        </DataArray>\n";
@@ -152,7 +155,8 @@ std::string contacts_vtu(const Simulation& sim) {
   };
   for (std::size_t i = 0; i < p.size() && nl.build_count() > 0; ++i) {
     for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-      if (pairs.active[e]) add(p.position[i], p.position[nl.pair_partner[e]], pairs.history[e], false);
+      if (pairs.active[e])
+        add(p.position[i], p.position[nl.pair_partner[e]], pairs.history[e], false);
     }
     for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
       if (!walls.active[e]) continue;
@@ -206,10 +210,14 @@ std::string bonds_vtu(const Simulation& sim) {
 namespace {
 const char* mode_name(BondBreak mode) {
   switch (mode) {
-    case BondBreak::kTension: return "tension";
-    case BondBreak::kShear: return "shear";
-    case BondBreak::kMoment: return "moment";
-    case BondBreak::kNone: break;
+    case BondBreak::kTension:
+      return "tension";
+    case BondBreak::kShear:
+      return "shear";
+    case BondBreak::kMoment:
+      return "moment";
+    case BondBreak::kNone:
+      break;
   }
   return "none";
 }

@@ -1,14 +1,14 @@
 #include "io/scenario.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <vector>
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 
@@ -53,7 +53,8 @@ class TableReader {
         hint = fmt::format(" (found unknown key '{}': misspelt?)", k);
       }
     }
-    throw InputError(fmt::format("{}: {} is missing key '{}': {}{}", file_, where_, key, valid, hint));
+    throw InputError(
+        fmt::format("{}: {} is missing key '{}': {}{}", file_, where_, key, valid, hint));
   }
   static std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
@@ -93,7 +94,8 @@ class TableReader {
     return number_of(key, *node, ok, valid);
   }
   template <typename Ok>
-  double number_of(const std::string& key, const toml::node& node, Ok ok, const std::string& valid) {
+  double number_of(const std::string& key, const toml::node& node, Ok ok,
+                   const std::string& valid) {
     double value;
     if (auto f = node.as_floating_point()) {
       value = f->get();
@@ -122,7 +124,8 @@ class TableReader {
     return b->get();
   }
 
-  std::string string(const std::string& key, const std::string& fallback, const std::string& valid) {
+  std::string string(const std::string& key, const std::string& fallback,
+                     const std::string& valid) {
     const toml::node* node = get(key);
     if (node == nullptr) return fallback;
     auto s = node->as_string();
@@ -231,8 +234,7 @@ Material read_material(TableReader& r) {
 
 ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path& folder) {
   ParticleSourceConfig s;
-  const std::string type =
-      r.string("type", "file", "must be \"file\", \"sphere\" or \"lattice\"");
+  const std::string type = r.string("type", "file", "must be \"file\", \"sphere\" or \"lattice\"");
   s.material = r.required_string("material", "must name a [[material]]");
   s.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
   s.angular_velocity = r.vec3("angular_velocity", Vec3::Zero(), "rad/s");
@@ -321,12 +323,13 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
   return c;
 }
 
-const toml::table* subtable(const toml::table& root, const std::string& key, const std::string& file) {
+const toml::table* subtable(const toml::table& root, const std::string& key,
+                            const std::string& file) {
   const toml::node* node = root.get(key);
   if (node == nullptr) return nullptr;
   if (!node->is_table()) {
-    throw InputError(fmt::format("{}: key '{}' = {}: must be a table [{}]", file, key,
-                                 describe(*node), key));
+    throw InputError(
+        fmt::format("{}: key '{}' = {}: must be a table [{}]", file, key, describe(*node), key));
   }
   return node->as_table();
 }
@@ -349,7 +352,8 @@ std::vector<const toml::table*> table_array(const toml::table& root, const std::
 Scenario load_scenario(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) {
-    throw InputError(fmt::format("{}: scenario file not found (give the path to a .toml file)", file));
+    throw InputError(
+        fmt::format("{}: scenario file not found (give the path to a .toml file)", file));
   }
   toml::table root;
   try {
@@ -363,8 +367,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.parent_path();
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    static const std::set<std::string> top = {"simulation", "stop",      "output",     "material",
-                                              "particles",  "wall",      "bonds",      "cementation"};
+    static const std::set<std::string> top = {"simulation", "stop", "output", "material",
+                                              "particles",  "wall", "bonds",  "cementation"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
@@ -407,11 +411,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.stop.unbalanced_force_below =
         r.number("unbalanced_force_below", -1.0, positive, "must be a number > 0 (-)");
     s.stop.check_interval = r.count("check_interval", 100, "must be an integer >= 1 (steps)");
-    if (s.stop.check_interval == 0) r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
+    if (s.stop.check_interval == 0)
+      r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
     s.stop.min_steps = r.count("min_steps", 0, "must be an integer >= 0 (steps)");
     r.finish();
-    if (s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) && s.stop.kinetic_energy_below < 0 &&
-        s.stop.unbalanced_force_below < 0) {
+    if (s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) &&
+        s.stop.kinetic_energy_below < 0 && s.stop.unbalanced_force_below < 0) {
       throw InputError(fmt::format(
           "{}: [stop] has no stop condition: set max_steps, max_time, kinetic_energy_below or "
           "unbalanced_force_below",
@@ -421,8 +426,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   {
     const toml::table* t = subtable(root, "output", file);
     TableReader r(t ? *t : empty, file, "[output]");
-    s.output.history_interval =
-        r.count("history_interval", 100, "must be an integer >= 1 (steps)");
+    s.output.history_interval = r.count("history_interval", 100, "must be an integer >= 1 (steps)");
     if (s.output.history_interval == 0) {
       r.fail("history_interval", "0", "must be an integer >= 1 (steps)");
     }
@@ -454,7 +458,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   };
   const auto particle_tables = table_array(root, "particles", file);
   if (particle_tables.empty()) {
-    throw InputError(fmt::format("{}: no [[particles]] table: add at least one particle source", file));
+    throw InputError(
+        fmt::format("{}: no [[particles]] table: add at least one particle source", file));
   }
   for (std::size_t i = 0; i < particle_tables.size(); ++i) {
     TableReader r(*particle_tables[i], file, fmt::format("[[particles]] #{}", i + 1));
@@ -470,10 +475,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
     b.distance_factor = r.number(
         "interaction_distance_factor", 1.0, [](double v) { return v >= 1.0 && v <= 3.0; },
         "must be a number in [1, 3] (pairs closer than factor * (R1 + R2) are bonded)");
-    const std::string valid_reference =
-        "must be \"keep_compression\", \"stress_free\" or \"yade\"";
+    const std::string valid_reference = "must be \"keep_compression\", \"stress_free\" or \"yade\"";
     b.reference = r.string("reference", "keep_compression", valid_reference);
-    if (b.reference != "keep_compression" && b.reference != "stress_free" && b.reference != "yade") {
+    if (b.reference != "keep_compression" && b.reference != "stress_free" &&
+        b.reference != "yade") {
       r.fail("reference", "\"" + b.reference + "\"", valid_reference);
     }
     b.moment_breakage = r.boolean("moment_breakage", false);
@@ -496,8 +501,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
     const std::string parameters =
         r.string("parameters", "table", "must be \"table\" or \"explicit\"");
     if (parameters == "table") {
-      const std::string table = r.required_string(
-          "table", "must be the path of a level -> bond parameter CSV (e.g. data/cementation_bond_params.csv)");
+      const std::string table = r.required_string("table",
+                                                  "must be the path of a level -> bond parameter "
+                                                  "CSV (e.g. data/cementation_bond_params.csv)");
       b.table = folder / table;
       if (!std::filesystem::is_regular_file(b.table)) {
         r.fail("table", "\"" + table + "\"", "file not found at " + b.table.string());
@@ -505,12 +511,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
       const std::string interpolation =
           r.string("interpolation", "linear", "must be \"linear\" or \"logarithmic\"");
       if (interpolation != "linear" && interpolation != "logarithmic") {
-        r.fail("interpolation", "\"" + interpolation + "\"", "must be \"linear\" or \"logarithmic\"");
+        r.fail("interpolation", "\"" + interpolation + "\"",
+               "must be \"linear\" or \"logarithmic\"");
       }
       b.interpolation = interpolation == "linear" ? LevelInterpolation::kLinear
                                                   : LevelInterpolation::kLogarithmic;
-      const std::string friction = r.string("friction", "sliding_coefficient",
-                                            "must be \"sliding_coefficient\" or \"friction_angle\"");
+      const std::string friction =
+          r.string("friction", "sliding_coefficient",
+                   "must be \"sliding_coefficient\" or \"friction_angle\"");
       if (friction != "sliding_coefficient" && friction != "friction_angle") {
         r.fail("friction", "\"" + friction + "\"",
                "must be \"sliding_coefficient\" or \"friction_angle\" (table column to use)");
@@ -519,10 +527,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
       b.bond_zero_level = r.boolean("bond_zero_level", false);
     } else if (parameters == "explicit") {
       b.explicit_parameters = true;
-      b.normal_cohesion = r.required_number("normal_cohesion", non_negative,
-                                            "must be a number >= 0 (Pa; tensile strength C_n min(R)^2)");
-      b.shear_cohesion = r.required_number("shear_cohesion", non_negative,
-                                           "must be a number >= 0 (Pa; C_s min(R)^2 + F_n tan(phi))");
+      b.normal_cohesion =
+          r.required_number("normal_cohesion", non_negative,
+                            "must be a number >= 0 (Pa; tensile strength C_n min(R)^2)");
+      b.shear_cohesion =
+          r.required_number("shear_cohesion", non_negative,
+                            "must be a number >= 0 (Pa; C_s min(R)^2 + F_n tan(phi))");
       b.contact_modulus =
           r.required_number("contact_modulus", positive, "must be a number > 0 (Pa; k_n = E_c R)");
       b.stiffness_ratio = r.number("stiffness_ratio", 0.25, non_negative, "must be a number >= 0");
@@ -530,9 +540,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
                                        "friction_angle_deg", 0.5 / kDegree,
                                        [](double v) { return v >= 0.0 && v < 90.0; },
                                        "must be a number in [0, 90) (degrees)");
-      b.rolling_friction_coefficient =
-          r.number("rolling_friction_coefficient", std::numeric_limits<double>::infinity(),
-                   non_negative, "must be a number >= 0 (plastic moment eta R |F_n|; omit: elastic)");
+      b.rolling_friction_coefficient = r.number(
+          "rolling_friction_coefficient", std::numeric_limits<double>::infinity(), non_negative,
+          "must be a number >= 0 (plastic moment eta R |F_n|; omit: elastic)");
     } else {
       r.fail("parameters", "\"" + parameters + "\"", "must be \"table\" or \"explicit\"");
     }
@@ -541,7 +551,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   if (const toml::table* t = subtable(root, "cementation", file)) {
     TableReader r(*t, file, "[cementation]");
     if (!s.bonds.enabled) {
-      throw InputError(fmt::format("{}: [cementation] needs a [bonds] table (levels set bond parameters)", file));
+      throw InputError(fmt::format(
+          "{}: [cementation] needs a [bonds] table (levels set bond parameters)", file));
     }
     CementationConfig& c = s.cementation;
     const std::string model =
@@ -559,7 +570,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
           "cemented_fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
           "must be a fraction in [0, 1] of the grains");
       c.groups = {{c.cemented_fraction, c.level}};
-      c.source = fmt::format("binary: {} of the grains at {} %, the rest loose", c.cemented_fraction, c.level);
+      c.source = fmt::format("binary: {} of the grains at {} %, the rest loose",
+                             c.cemented_fraction, c.level);
     } else if (model == "graded") {
       c.model = CementationConfig::Model::kGraded;
       if (r.has("groups")) {
@@ -589,7 +601,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
         c.source = "graded: user groups";
       } else {
         const std::string table = r.required_string(
-            "table", "must be the path of a graded-model CSV (e.g. data/graded_cementation_models.csv)");
+            "table",
+            "must be the path of a graded-model CSV (e.g. data/graded_cementation_models.csv)");
         const std::filesystem::path path = folder / table;
         if (!std::filesystem::is_regular_file(path)) {
           r.fail("table", "\"" + table + "\"", "file not found at " + path.string());
@@ -605,10 +618,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     r.finish();
   } else if (s.bonds.enabled && !s.bonds.explicit_parameters) {
-    throw InputError(fmt::format(
-        "{}: [bonds] with parameters = \"table\" needs a [cementation] table (model = "
-        "\"homogeneous\" / \"binary\" / \"graded\") to give the levels",
-        file));
+    throw InputError(
+        fmt::format("{}: [bonds] with parameters = \"table\" needs a [cementation] table (model = "
+                    "\"homogeneous\" / \"binary\" / \"graded\") to give the levels",
+                    file));
   }
   const auto wall_tables = table_array(root, "wall", file);
   for (std::size_t i = 0; i < wall_tables.size(); ++i) {

@@ -26,8 +26,8 @@ struct ParticleSourceConfig {
   double radius = 0;           // kSphere, kLattice
   bool fixed = false;          // kSphere
   Vec3 lower = Vec3::Zero(), upper = Vec3::Zero();  // kLattice: box of the centres
-  double spacing = 0;                                 // kLattice
-  double jitter = 0;                                  // kLattice: uniform +- jitter per axis, m
+  double spacing = 0;                               // kLattice
+  double jitter = 0;                                // kLattice: uniform +- jitter per axis, m
   Vec3 velocity = Vec3::Zero();
   Vec3 angular_velocity = Vec3::Zero();
 };
@@ -72,7 +72,7 @@ struct BondConfig {
   double normal_cohesion = 0, shear_cohesion = 0;  // Pa
   double contact_modulus = 0;                      // Pa
   double stiffness_ratio = 0;
-  double friction_angle = 0;                       // rad
+  double friction_angle = 0;  // rad
   double rolling_friction_coefficient = std::numeric_limits<double>::infinity();
 };
 
@@ -80,10 +80,10 @@ struct BondConfig {
 struct CementationConfig {
   enum class Model { kHomogeneous, kBinary, kGraded };
   Model model = Model::kHomogeneous;
-  double level = 100.0;             // %: homogeneous, and the cemented grains of binary
-  double cemented_fraction = 0.5;   // binary
+  double level = 100.0;                  // %: homogeneous, and the cemented grains of binary
+  double cemented_fraction = 0.5;        // binary
   std::vector<CementationGroup> groups;  // graded (from a model table or given)
-  std::string source;               // what the groups came from, for the summary
+  std::string source;                    // what the groups came from, for the summary
 };
 
 struct Scenario {

@@ -10,10 +10,10 @@ namespace micpdem {
 // A value that is "unlimited" is +infinity, never a negative sentinel.
 struct Material {
   std::string name = "default";
-  double density = 2500.0;                 // kg/m^3
-  double contact_modulus = 1e8;            // E_c, Pa: k_n = E_c * R for two equal spheres
-  double stiffness_ratio = 0.25;           // k_s / k_n per particle (YADE "poisson")
-  double friction_angle = 0.5;             // rad; tan() is the Coulomb coefficient
+  double density = 2500.0;                     // kg/m^3
+  double contact_modulus = 1e8;                // E_c, Pa: k_n = E_c * R for two equal spheres
+  double stiffness_ratio = 0.25;               // k_s / k_n per particle (YADE "poisson")
+  double friction_angle = 0.5;                 // rad; tan() is the Coulomb coefficient
   double rolling_stiffness_coefficient = 0.0;  // beta (YADE alphaKr): k_r = beta * k_s * R1 * R2
   double twist_stiffness_coefficient = 0.0;    // YADE alphaKtw: k_tw = coeff * k_s * R1 * R2
   // Plastic rolling/twisting limit: |M| <= coefficient * R * |F_n| (YADE etaRoll / etaTwist).
@@ -29,14 +29,14 @@ using MaterialIndex = std::uint16_t;
 // Pairwise parameters that depend on the two materials only (not on radii): precomputed once per
 // material pair so that the hot loop does table look-ups instead of mins and tans.
 struct MaterialPair {
-  double modulus_a = 0, modulus_b = 0;          // E_c of each side
-  double ratio_a = 0, ratio_b = 0;              // k_s/k_n of each side
-  double rolling_coefficient = 0;               // harmonic mean of beta (0 if either is 0)
-  double twist_coefficient = 0;                 // harmonic mean of alphaKtw
-  double friction_coefficient = 0;              // tan(min friction angle)
+  double modulus_a = 0, modulus_b = 0;  // E_c of each side
+  double ratio_a = 0, ratio_b = 0;      // k_s/k_n of each side
+  double rolling_coefficient = 0;       // harmonic mean of beta (0 if either is 0)
+  double twist_coefficient = 0;         // harmonic mean of alphaKtw
+  double friction_coefficient = 0;      // tan(min friction angle)
   double rolling_friction_a = 0, rolling_friction_b = 0;  // eta of each side (may be +inf)
   double twist_friction_a = 0, twist_friction_b = 0;
-  double damping_ratio = 0;                     // zeta from min(restitution a, b)
+  double damping_ratio = 0;  // zeta from min(restitution a, b)
 };
 
 class MaterialTable {

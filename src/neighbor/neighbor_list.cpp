@@ -141,7 +141,8 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
   incoming_pair.resize(pair_partner.size());
   {
     std::vector<std::uint32_t> fill(incoming_start.begin(), incoming_start.end() - 1);
-    for (std::uint32_t e = 0; e < pair_partner.size(); ++e) incoming_pair[fill[pair_partner[e]]++] = e;
+    for (std::uint32_t e = 0; e < pair_partner.size(); ++e)
+      incoming_pair[fill[pair_partner[e]]++] = e;
   }
 
   // Sphere-wall candidates.

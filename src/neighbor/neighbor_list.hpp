@@ -21,14 +21,14 @@ namespace micpdem {
 // Wall entries: each sphere closer than r + skin to a wall has one entry per wall, sorted by wall.
 class NeighborList {
  public:
-  std::vector<std::uint32_t> pair_start;       // size N+1
-  std::vector<std::uint32_t> pair_partner;     // storage index of body 2
-  std::vector<ParticleId> pair_partner_id;     // id of body 2 (for the history merge)
-  std::vector<std::uint32_t> incoming_start;   // size N+1
-  std::vector<std::uint32_t> incoming_pair;    // pair entry indices
-  std::vector<std::uint32_t> wall_start;       // size N+1
-  std::vector<std::uint16_t> wall_index;       // index into the wall array
-  std::vector<std::uint32_t> row_of_id;        // storage index (row) of each id at build time
+  std::vector<std::uint32_t> pair_start;      // size N+1
+  std::vector<std::uint32_t> pair_partner;    // storage index of body 2
+  std::vector<ParticleId> pair_partner_id;    // id of body 2 (for the history merge)
+  std::vector<std::uint32_t> incoming_start;  // size N+1
+  std::vector<std::uint32_t> incoming_pair;   // pair entry indices
+  std::vector<std::uint32_t> wall_start;      // size N+1
+  std::vector<std::uint16_t> wall_index;      // index into the wall array
+  std::vector<std::uint32_t> row_of_id;       // storage index (row) of each id at build time
 
   std::size_t pair_count() const { return pair_partner.size(); }
   std::size_t wall_entry_count() const { return wall_index.size(); }

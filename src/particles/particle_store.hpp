@@ -12,16 +12,16 @@ namespace micpdem {
 class ParticleStore {
  public:
   std::vector<ParticleId> id;
-  std::vector<Vec3> position;          // m, at time t
-  std::vector<Vec3> velocity;          // m/s, at t - dt/2 before a step's integration
-  std::vector<Vec3> angular_velocity;  // rad/s, likewise
-  std::vector<Vec3> force;             // N, contact forces of the current step
-  std::vector<Vec3> torque;            // N m
-  std::vector<double> radius;          // m
-  std::vector<double> mass;            // kg
-  std::vector<double> inertia;         // kg m^2 (2/5 m r^2 for a sphere)
-  std::vector<double> inverse_mass;    // 1/kg (the integrator multiplies rather than divides)
-  std::vector<double> inverse_inertia; // 1/(kg m^2)
+  std::vector<Vec3> position;           // m, at time t
+  std::vector<Vec3> velocity;           // m/s, at t - dt/2 before a step's integration
+  std::vector<Vec3> angular_velocity;   // rad/s, likewise
+  std::vector<Vec3> force;              // N, contact forces of the current step
+  std::vector<Vec3> torque;             // N m
+  std::vector<double> radius;           // m
+  std::vector<double> mass;             // kg
+  std::vector<double> inertia;          // kg m^2 (2/5 m r^2 for a sphere)
+  std::vector<double> inverse_mass;     // 1/kg (the integrator multiplies rather than divides)
+  std::vector<double> inverse_inertia;  // 1/(kg m^2)
   std::vector<MaterialIndex> material;
   // 1: the particle is not accelerated by forces but still moves with its (prescribed) velocity.
   std::vector<std::uint8_t> fixed;

@@ -67,8 +67,8 @@ void Simulation::rebuild_neighbors() {
   ContactSlots old_pairs = std::move(pair_contacts_);
   ContactSlots old_walls = std::move(wall_contacts_);
 
-  if (settings_.sort_interval > 0 && (first || ++builds_since_sort_ >= static_cast<std::uint64_t>(
-                                                                         settings_.sort_interval))) {
+  if (settings_.sort_interval > 0 &&
+      (first || ++builds_since_sort_ >= static_cast<std::uint64_t>(settings_.sort_interval))) {
     double max_radius = 0;
     for (double r : particles_.radius) max_radius = std::max(max_radius, r);
     particles_.permute(NeighborList::spatial_order(particles_, 2.0 * max_radius + settings_.skin));
@@ -134,7 +134,8 @@ ContactKinematics Simulation::pair_kinematics(std::size_t i, std::size_t j, cons
   return k;
 }
 
-void Simulation::start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params) {
+void Simulation::start_contact(ContactSlots& slots, std::size_t e,
+                               const ContactParameters& params) {
   slots.active[e] = 1;
   slots.history[e] = ContactHistory{};
   slots.parameters[e] = params;
@@ -290,7 +291,8 @@ void Simulation::compute_forces() {
     std::size_t i = 0;
     for (int t = 1; t < threads; ++t) {
       const double target = total * t / threads;
-      while (i < n && static_cast<double>(nl.pair_start[i]) + 2.0 * static_cast<double>(i) < target) ++i;
+      while (i < n && static_cast<double>(nl.pair_start[i]) + 2.0 * static_cast<double>(i) < target)
+        ++i;
       range_start_[t] = static_cast<std::uint32_t>(i);
     }
     range_build_ = neighbors_.build_count();
@@ -659,8 +661,8 @@ std::string Simulation::state_hash() const {
   const std::size_t n = particles_.size();
   for (std::size_t pid = 0; pid < n; ++pid) {
     const std::uint32_t i = particles_.index_of(static_cast<ParticleId>(pid));
-    for (const Vec3* v : {&particles_.position[i], &particles_.velocity[i],
-                          &particles_.angular_velocity[i]}) {
+    for (const Vec3* v :
+         {&particles_.position[i], &particles_.velocity[i], &particles_.angular_velocity[i]}) {
       hash.add_double(v->x());
       hash.add_double(v->y());
       hash.add_double(v->z());

@@ -16,11 +16,11 @@
 namespace micpdem {
 
 struct SimulationSettings {
-  double time_step = 1e-6;                // s
-  Vec3 gravity = Vec3(0, 0, -9.81);       // m/s^2
-  double local_damping = 0.0;             // Cundall non-viscous coefficient lambda, [0, 1)
-  double skin = 0.0;                      // Verlet skin, m (0: 0.1 * mean radius... set by builder)
-  int sort_interval = 20;                 // neighbour-list builds between spatial re-sorts; 0 never
+  double time_step = 1e-6;           // s
+  Vec3 gravity = Vec3(0, 0, -9.81);  // m/s^2
+  double local_damping = 0.0;        // Cundall non-viscous coefficient lambda, [0, 1)
+  double skin = 0.0;                 // Verlet skin, m (0: 0.1 * mean radius... set by builder)
+  int sort_interval = 20;            // neighbour-list builds between spatial re-sorts; 0 never
 };
 
 // Per-entry contact data that lives alongside a neighbour list (pairs or sphere-wall entries). The
@@ -84,9 +84,9 @@ struct BondCreation {
 
 // Summary of the contact network after a step.
 struct ContactStatistics {
-  std::size_t contact_count = 0;      // sphere-sphere + sphere-wall contacts in touch
+  std::size_t contact_count = 0;  // sphere-sphere + sphere-wall contacts in touch
   std::size_t wall_contact_count = 0;
-  double mean_contact_force = 0;      // N, mean |F_n n + F_s| over contacts
+  double mean_contact_force = 0;  // N, mean |F_n n + F_s| over contacts
 };
 
 // One DEM scene: particles, walls, materials and the stepping loop. No global state: several
@@ -142,7 +142,8 @@ class Simulation {
   void advance_walls();
   void start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params);
   ContactParameters material_contact_parameters(std::size_t i, std::size_t j) const;
-  ContactKinematics pair_kinematics(std::size_t i, std::size_t j, const Vec3& d, double distance) const;
+  ContactKinematics pair_kinematics(std::size_t i, std::size_t j, const Vec3& d,
+                                    double distance) const;
   // Bond b at this step: false if it is broken or breaks in tension (no force this step).
   bool evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2);
   void link_bonds();           // bond <-> pair entry and per-particle bond lists, after a build
@@ -176,8 +177,8 @@ class Simulation {
   std::uint64_t builds_since_sort_ = 0;
   BondSlots bonds_;
   std::vector<std::uint32_t> bond_index_1_, bond_index_2_;  // storage indices of the two grains
-  std::vector<std::uint32_t> bond_entry_;   // pair entry of each bond, or kNoEntry
-  std::vector<std::uint8_t> pair_bonded_;   // per pair entry: an intact bond acts there instead
+  std::vector<std::uint32_t> bond_entry_;                   // pair entry of each bond, or kNoEntry
+  std::vector<std::uint8_t> pair_bonded_;  // per pair entry: an intact bond acts there instead
   std::vector<std::uint32_t> bond_start_, bond_list_;  // bonds of each particle, ascending
   struct BondResult {
     Vec3 force, torque_1, torque_2;

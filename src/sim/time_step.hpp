@@ -8,9 +8,9 @@
 namespace micpdem {
 
 struct CriticalTimeStep {
-  double value = 0;          // s, the smaller of the two below
-  double normal = 0;         // s, min over particles of 1/omega_n, with the damping factors
-  double tangential = 0;     // s, min over particles of 1/omega_t (shear spring + rolling/twist)
+  double value = 0;       // s, the smaller of the two below
+  double normal = 0;      // s, min over particles of 1/omega_n, with the damping factors
+  double tangential = 0;  // s, min over particles of 1/omega_t (shear spring + rolling/twist)
 };
 
 // Critical time step of the explicit scheme, estimated per particle from its mass, inertia and

@@ -31,7 +31,7 @@ struct Wall {
 
   Vec3 velocity = Vec3::Zero();  // m/s, prescribed translation (Newton moves it by v*dt)
   double motion_start_time = 0;  // s: the wall stays put before this time
-  double activation_time = 0;  // s: the wall acts from this time on
+  double activation_time = 0;    // s: the wall acts from this time on
   double removal_time = std::numeric_limits<double>::infinity();  // s: and up to this time
   bool active = true;
 

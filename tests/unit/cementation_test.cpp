@@ -1,4 +1,6 @@
 // Level tables, graded models and the random assignment of levels to grains.
+#include "bonds/cementation.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <fstream>
 #include <map>
 
-#include "bonds/cementation.hpp"
 #include "core/error.hpp"
 
 using namespace micpdem;
@@ -35,7 +36,8 @@ void expect_table_error(const std::string& text, std::initializer_list<std::stri
 }
 
 const std::string kHeader =
-    "cementation_percent,treatment_days,normal_cohesion_pa,shear_cohesion_pa,sliding_friction_coeff,"
+    "cementation_percent,treatment_days,normal_cohesion_pa,shear_cohesion_pa,sliding_friction_"
+    "coeff,"
     "friction_angle_deg,elastic_modulus_pa,normal_stiffness_n_per_m,shear_stiffness_n_per_m,"
     "rolling_resistance_coeff\n";
 }  // namespace
@@ -63,8 +65,9 @@ TEST(BondTable, InterpolatesBetweenLevelsAndClampsOutside) {
 }
 
 TEST(BondTable, BadTablesGiveOneLineErrors) {
-  expect_table_error(kHeader + "20,12,1.3e3,0.9e2,0.39,36,1.6e7,6e4,2.4e4,0.011\n"
-                               "10,21,1.9e3,2.1e2,0.43,38.2,2.5e7,2e5,8e4,0.013\n",
+  expect_table_error(kHeader +
+                         "20,12,1.3e3,0.9e2,0.39,36,1.6e7,6e4,2.4e4,0.011\n"
+                         "10,21,1.9e3,2.1e2,0.43,38.2,2.5e7,2e5,8e4,0.013\n",
                      {":3", "cementation_percent", "increase"});
   expect_table_error("cementation_percent,normal_cohesion_pa\n20,1.3e3\n",
                      {"missing column", "shear_cohesion_pa"});

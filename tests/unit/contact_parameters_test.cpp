@@ -10,8 +10,8 @@
 using namespace micpdem;
 
 namespace {
-Material make(double young, double ratio, double angle, double alpha_r, double alpha_tw, double eta_r,
-              double eta_tw) {
+Material make(double young, double ratio, double angle, double alpha_r, double alpha_tw,
+              double eta_r, double eta_tw) {
   Material m;
   m.contact_modulus = young;
   m.stiffness_ratio = ratio;
@@ -27,7 +27,8 @@ Material make(double young, double ratio, double angle, double alpha_r, double a
 TEST(ContactParameters, MatchYadeAppendixA) {
   // YADE: E = 1e8 / 2e8, R = 1 / 2 mm, poisson 0.3 / 0.2, alphaKr 2 / 4, alphaKtw 1 / 3,
   // frictionAngle 0.6 / 0.4, etaRoll 0.1 / 0.3, etaTwist 0.2 / 0.05.
-  MaterialTable table({make(1e8, 0.3, 0.6, 2.0, 1.0, 0.1, 0.2), make(2e8, 0.2, 0.4, 4.0, 3.0, 0.3, 0.05)});
+  MaterialTable table(
+      {make(1e8, 0.3, 0.6, 2.0, 1.0, 0.1, 0.2), make(2e8, 0.2, 0.4, 4.0, 3.0, 0.3, 0.05)});
   const ContactParameters p = make_contact_parameters(table.pair(0, 1), 1e-3, 2e-3, 1.0);
   EXPECT_NEAR(p.normal_stiffness, 160000.0, 1e-9 * 160000.0);
   EXPECT_NEAR(p.shear_stiffness, 43636.36, 0.01);
@@ -68,7 +69,7 @@ TEST(ContactParameters, DampingFromRestitution) {
     EXPECT_NEAR(clipped_dashpot_restitution(zeta), e, 1e-12) << e;
   }
   EXPECT_NEAR(damping_ratio_from_restitution(0.5), 0.25528, 1e-5);
-  EXPECT_GT(damping_ratio_from_restitution(0.1), 1.0);  // over-damped branch
+  EXPECT_GT(damping_ratio_from_restitution(0.1), 1.0);                         // over-damped branch
   EXPECT_NEAR(clipped_dashpot_restitution(1.0 - 1e-9), std::exp(-2.0), 1e-6);  // continuous at 1
   EXPECT_NEAR(clipped_dashpot_restitution(1.0 + 1e-9), std::exp(-2.0), 1e-6);
   EXPECT_EQ(damping_ratio_from_restitution(1.0), 0.0);
@@ -78,5 +79,6 @@ TEST(ContactParameters, DampingFromRestitution) {
   // c_n = 2 zeta sqrt(k_n m_eff) for two 1 mm, 2500 kg/m^3 spheres, k_n = 5000 N/m.
   const double mass = 2500.0 * 4.0 / 3.0 * M_PI * 1e-9;
   const ContactParameters p = make_contact_parameters(table.pair(0, 0), 1e-3, 1e-3, mass / 2);
-  EXPECT_NEAR(p.normal_damping, 2 * damping_ratio_from_restitution(0.5) * std::sqrt(5000 * mass / 2), 1e-15);
+  EXPECT_NEAR(p.normal_damping,
+              2 * damping_ratio_from_restitution(0.5) * std::sqrt(5000 * mass / 2), 1e-15);
 }

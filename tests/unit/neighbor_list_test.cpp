@@ -1,11 +1,11 @@
 // The Verlet lists contain exactly the pairs and wall candidates a brute-force search finds, in the
 // documented orientation and order, also after the store is re-sorted.
+#include "neighbor/neighbor_list.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <set>
-
-#include "neighbor/neighbor_list.hpp"
 
 using namespace micpdem;
 

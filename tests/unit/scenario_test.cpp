@@ -1,5 +1,7 @@
 // Scenario parsing and validation: good files load, bad ones fail with one line naming the file,
 // the key, the value and what is valid.
+#include "io/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,7 +9,6 @@
 
 #include "core/error.hpp"
 #include "io/build.hpp"
-#include "io/scenario.hpp"
 
 using namespace micpdem;
 
@@ -17,8 +18,9 @@ class ScenarioFiles : public ::testing::Test {
  protected:
   void SetUp() override {
     folder_ = std::filesystem::temp_directory_path() /
-              ("micpdem_scenario_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-               "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+              ("micpdem_scenario_test_" +
+               std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(folder_);
   }
   void TearDown() override { std::filesystem::remove_all(folder_); }
@@ -39,7 +41,8 @@ class ScenarioFiles : public ::testing::Test {
       const std::string message = e.what();
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
       if (names_scenario) EXPECT_NE(message.find(path.string()), std::string::npos) << message;
-      for (const std::string& f : fragments) EXPECT_NE(message.find(f), std::string::npos) << message;
+      for (const std::string& f : fragments)
+        EXPECT_NE(message.find(f), std::string::npos) << message;
     }
   }
 

@@ -1,7 +1,7 @@
 // Closest-point queries of the three wall shapes.
-#include <gtest/gtest.h>
-
 #include "walls/wall.hpp"
+
+#include <gtest/gtest.h>
 
 using namespace micpdem;
 

@@ -45,14 +45,15 @@ Vec3& velocity_of(Simulation& sim, ParticleId id) {
 }
 
 TEST(Bond, BreaksInTensionAtTheTensileStrength) {
-  const double kn = 1e5, a_n = 2.0;  // N/m, N: breaks at a stretch of 2e-5 m
+  const double kn = 1e5, a_n = 2.0;      // N/m, N: breaks at a stretch of 2e-5 m
   const double dt = 1e-6, speed = 1e-4;  // 1e-10 m per step: force resolution 1e-5 N = 5e-6 a_n
   Simulation sim = bonded_pair(bond(kn, 0.3 * kn, a_n, 1.0, 0.5), 2 * kRadius, dt);
   velocity_of(sim, 1) = Vec3(speed, 0, 0);
   double max_tension = 0;
   for (int s = 0; s < 400000 && sim.intact_bond_count() == 1; ++s) {
     sim.step();
-    if (sim.intact_bond_count() == 1) max_tension = std::max(max_tension, -sim.bonds().state[0].normal_force);
+    if (sim.intact_bond_count() == 1)
+      max_tension = std::max(max_tension, -sim.bonds().state[0].normal_force);
   }
   ASSERT_EQ(sim.intact_bond_count(), 0u);
   ASSERT_EQ(sim.cracks().size(), 1u);
@@ -123,7 +124,8 @@ TEST(Bond, BendingMomentSaturatesAtThePlasticLimit) {
     sim.step();
     const double m = sim.bonds().state[0].rolling_moment.norm();
     const double elastic = p.rolling_stiffness * 0.1 * dt * (s + 1);
-    if (elastic < 0.5 * eta * kRadius * 1.0 && std::abs(m - elastic) > 1e-9 * elastic) rising_elastic = false;
+    if (elastic < 0.5 * eta * kRadius * 1.0 && std::abs(m - elastic) > 1e-9 * elastic)
+      rising_elastic = false;
     previous = m;
   }
   EXPECT_TRUE(rising_elastic);  // M = k_r * theta below the limit
@@ -144,7 +146,8 @@ TEST(Bond, MomentBreakageWhenEnabled) {
   double max_moment = 0;
   for (int s = 0; s < 100000 && sim.intact_bond_count() == 1; ++s) {
     sim.step();
-    if (sim.intact_bond_count() == 1) max_moment = std::max(max_moment, sim.bonds().state[0].rolling_moment.norm());
+    if (sim.intact_bond_count() == 1)
+      max_moment = std::max(max_moment, sim.bonds().state[0].rolling_moment.norm());
   }
   ASSERT_EQ(sim.cracks().size(), 1u);
   EXPECT_EQ(sim.cracks()[0].mode, BondBreak::kMoment);
@@ -162,7 +165,9 @@ TEST(Bond, YadeReferenceStartsInTensionAtAGap) {
   BondCreation rule;
   rule.distance_factor = 1.01;
   rule.reference = BondCreation::Reference::kYade;
-  ASSERT_EQ(sim.create_bonds(rule, [&](ParticleId, ParticleId) { return bond(kn, 3e4, 1.0, 1.0, 0.5); }), 1u);
+  ASSERT_EQ(
+      sim.create_bonds(rule, [&](ParticleId, ParticleId) { return bond(kn, 3e4, 1.0, 1.0, 0.5); }),
+      1u);
   sim.step();
   EXPECT_NEAR(sim.bonds().state[0].normal_force, -kn * gap, 1e-9);
   EXPECT_EQ(sim.intact_bond_count(), 1u);

@@ -51,11 +51,10 @@ RunSummary run_scene(int threads, bool bonded = false) {
     }
   }
   const double lx = nx * spacing, ly = ny * spacing;
-  std::vector<Wall> walls = {plane_wall(Vec3::Zero(), Vec3::UnitZ()),
-                             plane_wall(Vec3::Zero(), Vec3::UnitX()),
-                             plane_wall(Vec3(lx, 0, 0), -Vec3::UnitX()),
-                             plane_wall(Vec3::Zero(), Vec3::UnitY()),
-                             plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
+  std::vector<Wall> walls = {
+      plane_wall(Vec3::Zero(), Vec3::UnitZ()), plane_wall(Vec3::Zero(), Vec3::UnitX()),
+      plane_wall(Vec3(lx, 0, 0), -Vec3::UnitX()), plane_wall(Vec3::Zero(), Vec3::UnitY()),
+      plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
   const double dt = 0.2 * estimate_critical_time_step(p, materials, walls, 0.3).value;
   Simulation sim(materials, p, walls, make_settings(dt, Vec3(0, 0, -9.81), 0.3));
   if (bonded) {
@@ -80,8 +79,9 @@ RunSummary run_scene(int threads, bool bonded = false) {
     sim.run_steps(2000);
   }
   const ContactStatistics cs = sim.contact_statistics();
-  RunSummary out{sim.state_hash(), cs.contact_count, cs.wall_contact_count,
-                 sim.neighbors().build_count(), sim.bonds().size(), sim.cracks().size()};
+  RunSummary out{sim.state_hash(),      cs.contact_count,
+                 cs.wall_contact_count, sim.neighbors().build_count(),
+                 sim.bonds().size(),    sim.cracks().size()};
   omp_set_num_threads(previous);
   return out;
 }
@@ -91,11 +91,11 @@ TEST(Determinism, SameStateHashForOneToFourThreads) {
   const RunSummary two = run_scene(2);
   const RunSummary three = run_scene(3);
   const RunSummary four = run_scene(4);
-  std::printf("  determinism: hash %s (1 thread), %s (2), %s (3), %s (4); %zu contacts (%zu on "
-              "walls), %llu neighbour builds\n",
-              one.hash.c_str(), two.hash.c_str(), three.hash.c_str(), four.hash.c_str(),
-              one.contacts, one.wall_contacts,
-              static_cast<unsigned long long>(one.neighbor_builds));
+  std::printf(
+      "  determinism: hash %s (1 thread), %s (2), %s (3), %s (4); %zu contacts (%zu on "
+      "walls), %llu neighbour builds\n",
+      one.hash.c_str(), two.hash.c_str(), three.hash.c_str(), four.hash.c_str(), one.contacts,
+      one.wall_contacts, static_cast<unsigned long long>(one.neighbor_builds));
   // The scene must actually exercise pair and wall contacts and list rebuilds (re-sorting every
   // 20 builds by default).
   EXPECT_GT(one.contacts - one.wall_contacts, 500u);
@@ -109,7 +109,8 @@ TEST(Determinism, SameStateHashForOneToFourThreads) {
 TEST(Determinism, BondedSceneSameStateHashForOneAndTwoThreads) {
   const RunSummary one = run_scene(1, true);
   const RunSummary two = run_scene(2, true);
-  std::printf("  bonded: %zu bonds, %zu broken; hash %s\n", one.bonds, one.cracks, one.hash.c_str());
+  std::printf("  bonded: %zu bonds, %zu broken; hash %s\n", one.bonds, one.cracks,
+              one.hash.c_str());
   EXPECT_GT(one.bonds, 1000u);
   EXPECT_GT(one.cracks, 0u);
   EXPECT_LT(one.cracks, one.bonds);

@@ -100,16 +100,18 @@ TEST(EnergyConservation, FrictionlessGasInClosedBox) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double e_end = sim.kinetic_energy() + sim.elastic_energy();
-  std::printf("  energy: E0 %.9e J, E_end %.9e J, final rel. deviation %.3e, max over samples %.3e; "
-              "contacts per sample: mean %.1f, max %zu (wall %zu in total); %.1f s for 1e5 steps\n",
-              e0, e_end, std::abs(e_end - e0) / e0, max_dev,
-              static_cast<double>(contact_samples) / blocks, max_contacts, wall_touches, seconds);
+  std::printf(
+      "  energy: E0 %.9e J, E_end %.9e J, final rel. deviation %.3e, max over samples %.3e; "
+      "contacts per sample: mean %.1f, max %zu (wall %zu in total); %.1f s for 1e5 steps\n",
+      e0, e_end, std::abs(e_end - e0) / e0, max_dev, static_cast<double>(contact_samples) / blocks,
+      max_contacts, wall_touches, seconds);
   // Each contact in progress lasts ~t_c and involves ~2 spheres.
   const double collisions_per_sphere = 2.0 * (static_cast<double>(contact_samples) / blocks) *
                                        (sim.time() / t_c) / static_cast<double>(p.size());
-  std::printf("  energy: synchronised-velocity energy max rel. deviation %.3e; ~%.0f collisions per "
-              "sphere\n",
-              max_dev_sync, collisions_per_sphere);
+  std::printf(
+      "  energy: synchronised-velocity energy max rel. deviation %.3e; ~%.0f collisions per "
+      "sphere\n",
+      max_dev_sync, collisions_per_sphere);
   EXPECT_LT(max_dev, 1e-4);
   EXPECT_LT(max_dev_sync, 1e-5);
   // The gas really collided: contacts were in progress at the samples, and nothing escaped.

@@ -42,7 +42,8 @@ TEST(FreeFall, LeapfrogClosedForm) {
     const Vec3& x = sim.particles().position[i];
     for (int c = 0; c < 3; ++c) {
       EXPECT_NEAR(v[c], v_expected[c], 1e-12 * v_expected.norm()) << "particle " << id;
-      EXPECT_NEAR(x[c], x_expected[c], 1e-12 * std::max(1.0, x_expected.norm())) << "particle " << id;
+      EXPECT_NEAR(x[c], x_expected[c], 1e-12 * std::max(1.0, x_expected.norm()))
+          << "particle " << id;
     }
     EXPECT_EQ(sim.particles().angular_velocity[i], w0);
   }

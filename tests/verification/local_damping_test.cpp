@@ -1,9 +1,10 @@
 // (c) Cundall non-viscous local damping in a normal impact on a wall, no viscosity, no gravity.
 //
 // During loading the acceleration opposes the velocity and is amplified by (1 + lambda); during
-// unloading it is reduced by (1 - lambda). With a linear spring the work-energy balance of each half
-// gives  v0^2 = (1 + lambda) k x_max^2 / m  and  v1^2 = (1 - lambda) k x_max^2 / m, so
-//   e = sqrt((1 - lambda) / (1 + lambda))      (YADE: 0.9045 / 0.8165 / 0.6547 for 0.1 / 0.2 / 0.4).
+// unloading it is reduced by (1 - lambda). With a linear spring the work-energy balance of each
+// half gives  v0^2 = (1 + lambda) k x_max^2 / m  and  v1^2 = (1 - lambda) k x_max^2 / m, so
+//   e = sqrt((1 - lambda) / (1 + lambda))      (YADE: 0.9045 / 0.8165 / 0.6547 for 0.1 / 0.2 /
+//   0.4).
 //
 // Discretisation: dt = t_c / 1000 (t_c of the undamped contact). The switch between the two
 // factors happens at the turning point where v ~ 0, so misclassifying one step changes the energy

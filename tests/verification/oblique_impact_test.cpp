@@ -114,10 +114,11 @@ TEST(ObliqueImpact, SlidingRegime) {
   const double delta = v_n / r.omega;
   const double v_t_expected = v_t - kMu * 2.0 * v_n;
   const double w_expected = 2.5 * kMu * 2.0 * v_n / kRadius * (1.0 - kPi * delta / (8.0 * kRadius));
-  std::printf("  sliding: e %.7f, v_t' %.7f vs %.7f, w' %.6f vs %.6f rad/s (%.4f %%), on cap %d/%d "
-              "steps, min slip velocity %.4f m/s\n",
-              e, r.v.x(), v_t_expected, r.w.y(), w_expected, 100.0 * (r.w.y() / w_expected - 1.0),
-              r.steps_on_cap, r.contact_steps, r.min_slip_velocity);
+  std::printf(
+      "  sliding: e %.7f, v_t' %.7f vs %.7f, w' %.6f vs %.6f rad/s (%.4f %%), on cap %d/%d "
+      "steps, min slip velocity %.4f m/s\n",
+      e, r.v.x(), v_t_expected, r.w.y(), w_expected, 100.0 * (r.w.y() / w_expected - 1.0),
+      r.steps_on_cap, r.contact_steps, r.min_slip_velocity);
   EXPECT_NEAR(e, 1.0, 1e-3);
   // Coulomb cap at every step: tangential impulse = mu * normal impulse (exact identity).
   EXPECT_EQ(r.steps_on_cap, r.contact_steps);
@@ -136,10 +137,11 @@ TEST(ObliqueImpact, StickingRegime) {
   const ObliqueResult r = run_oblique(v_t, v_n);
   const double e = r.v.z() / v_n;
   const double slip_after = r.v.x() - kRadius * r.w.y();
-  std::printf("  sticking: e %.7f, slip velocity %.6e -> %.6e (ratio %.5f), v_x' %.6e vs %.6e, "
-              "w' %.6f vs %.6f, max |Fs|/(mu Fn) %.4f (loaded), steps on cap %d/%d\n",
-              e, v_t, slip_after, slip_after / v_t, r.v.x(), 3.0 / 7.0 * v_t, r.w.y(),
-              10.0 / 7.0 * v_t / kRadius, r.max_ratio_loaded, r.steps_on_cap, r.contact_steps);
+  std::printf(
+      "  sticking: e %.7f, slip velocity %.6e -> %.6e (ratio %.5f), v_x' %.6e vs %.6e, "
+      "w' %.6f vs %.6f, max |Fs|/(mu Fn) %.4f (loaded), steps on cap %d/%d\n",
+      e, v_t, slip_after, slip_after / v_t, r.v.x(), 3.0 / 7.0 * v_t, r.w.y(),
+      10.0 / 7.0 * v_t / kRadius, r.max_ratio_loaded, r.steps_on_cap, r.contact_steps);
   EXPECT_NEAR(e, 1.0, 1e-3);
   // No slip while the contact is loaded; the designed ratio is 0.5. It drifts as F_n -> 0 (here:
   // down to 5 % of the peak, omega t = pi - 0.05) because the tangential oscillator is detuned by
@@ -156,8 +158,8 @@ TEST(ObliqueImpact, StickingRegime) {
   const double l1 = angular_momentum_about_contact(r, r.v, r.w);
   const double j_t = r.m * std::abs(r.v.x() - v_t);
   const double bound = 0.5 * 1.01 * (v_n / r.omega) * j_t;
-  std::printf("  sticking: angular momentum about the contact point %.9e -> %.9e (bound %.2e)\n", l0,
-              l1, bound);
+  std::printf("  sticking: angular momentum about the contact point %.9e -> %.9e (bound %.2e)\n",
+              l0, l1, bound);
   EXPECT_NEAR(l1, l0, bound);
 }
 
@@ -170,7 +172,6 @@ TEST(ObliqueImpact, AngularMomentumAboutContactPointSliding) {
   const double j_t = r.m * std::abs(r.v.x() - v_t);
   EXPECT_NEAR(l1, l0, 0.5 * 1.01 * (v_n / r.omega) * j_t);
 }
-
 
 // The pair path (body 1 / body 2 orientation, torques on both spheres) in the sliding regime: two
 // equal free spheres, sphere 2 above sphere 1, relative velocity (-u_t, 0, -u_n). Normal impulse
@@ -203,7 +204,8 @@ TEST(ObliqueImpact, SlidingRegimeSphereSphere) {
       if (!c.active[k]) continue;
       touching = true;
       ++contact_steps;
-      if (c.history[k].shear_force.norm() >= (1.0 - 1e-12) * kMu * c.history[k].normal_force) ++on_cap;
+      if (c.history[k].shear_force.norm() >= (1.0 - 1e-12) * kMu * c.history[k].normal_force)
+        ++on_cap;
     }
     if (touching) {
       seen = true;
@@ -219,9 +221,10 @@ TEST(ObliqueImpact, SlidingRegimeSphereSphere) {
   const double j_n = m * (v2.z() + 0.5 * u_n);  // impulse on sphere 2 along +z
   const double delta = u_n / omega;
   const double w_expected = -2.5 * kMu * u_n / kRadius * (1.0 - kPi * delta / (8.0 * kRadius));
-  std::printf("  sphere-sphere sliding: e %.7f, v2x' %.7f vs %.7f, w1y %.6f, w2y %.6f vs %.6f, on "
-              "cap %d/%d\n",
-              e, v2.x(), -0.5 * u_t + kMu * u_n, w1.y(), w2.y(), w_expected, on_cap, contact_steps);
+  std::printf(
+      "  sphere-sphere sliding: e %.7f, v2x' %.7f vs %.7f, w1y %.6f, w2y %.6f vs %.6f, on "
+      "cap %d/%d\n",
+      e, v2.x(), -0.5 * u_t + kMu * u_n, w1.y(), w2.y(), w_expected, on_cap, contact_steps);
   EXPECT_NEAR(e, 1.0, 1e-3);
   EXPECT_EQ(on_cap, contact_steps);
   // Tangential impulse = mu * normal impulse (every step on the cap), up to the mixing of the x and

@@ -53,10 +53,10 @@ std::vector<int> contacts_per_particle(const Simulation& sim) {
 }
 
 struct Motion {
-  double translational = 0;       // sum m v^2 / 2 over all spheres
-  double rotational_skeleton = 0; // sum I w^2 / 2 over spheres with >= 3 contacts
-  double rotational_free = 0;     // the same over spheres with <= 2 contacts
-  int free_spinners = 0;          // spheres with <= 2 contacts
+  double translational = 0;        // sum m v^2 / 2 over all spheres
+  double rotational_skeleton = 0;  // sum I w^2 / 2 over spheres with >= 3 contacts
+  double rotational_free = 0;      // the same over spheres with <= 2 contacts
+  int free_spinners = 0;           // spheres with <= 2 contacts
 };
 
 Motion measure_motion(const Simulation& sim) {
@@ -107,11 +107,10 @@ TEST(Pour, TwentyThousandSpheresSettleInsideTheBox) {
   for (double m : p.mass) total_mass += m;
   const double top = 1.1 * r0 + (nz - 1) * h + 1.05 * r0;
 
-  std::vector<Wall> walls = {plane_wall(Vec3::Zero(), Vec3::UnitZ()),
-                             plane_wall(Vec3::Zero(), Vec3::UnitX()),
-                             plane_wall(Vec3(lx, 0, 0), -Vec3::UnitX()),
-                             plane_wall(Vec3::Zero(), Vec3::UnitY()),
-                             plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
+  std::vector<Wall> walls = {
+      plane_wall(Vec3::Zero(), Vec3::UnitZ()), plane_wall(Vec3::Zero(), Vec3::UnitX()),
+      plane_wall(Vec3(lx, 0, 0), -Vec3::UnitX()), plane_wall(Vec3::Zero(), Vec3::UnitY()),
+      plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
   const double lambda = 0.4;
   const CriticalTimeStep critical = estimate_critical_time_step(p, materials, walls, lambda);
   const double dt = 0.2 * critical.value;
@@ -131,25 +130,26 @@ TEST(Pour, TwentyThousandSpheresSettleInsideTheBox) {
         motion.translational < threshold && motion.rotational_skeleton < threshold && ufr < 0.01;
     quiet_checks = quiet ? quiet_checks + 1 : 0;
     if (verbose) {
-      std::printf("    step %llu: translational KE %.3e J, skeleton rotational %.3e J, free spin "
-                  "%.3e J (%d spheres), unbalanced %.5f\n",
-                  static_cast<unsigned long long>(sim.step_count()), motion.translational,
-                  motion.rotational_skeleton, motion.rotational_free, motion.free_spinners, ufr);
+      std::printf(
+          "    step %llu: translational KE %.3e J, skeleton rotational %.3e J, free spin "
+          "%.3e J (%d spheres), unbalanced %.5f\n",
+          static_cast<unsigned long long>(sim.step_count()), motion.translational,
+          motion.rotational_skeleton, motion.rotational_free, motion.free_spinners, ufr);
       std::fflush(stdout);
     }
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const ContactStatistics cs = sim.contact_statistics();
-  std::printf("  pour: dt %.3e s (critical %.3e s), %llu steps (%.3f s simulated), %.1f s wall clock "
-              "on 2 threads\n"
-              "  pour: translational KE %.3e J, skeleton rotational KE %.3e J (threshold %.3e J); "
-              "free spin %.3e J on %d spheres with <= 2 contacts; total kinetic_energy() %.3e J; "
-              "unbalanced force %.5f; %zu contacts (%zu on walls)\n",
-              dt, critical.value, static_cast<unsigned long long>(sim.step_count()), sim.time(),
-              seconds, motion.translational, motion.rotational_skeleton, threshold,
-              motion.rotational_free, motion.free_spinners, sim.kinetic_energy(), ufr,
-              cs.contact_count, cs.wall_contact_count);
+  std::printf(
+      "  pour: dt %.3e s (critical %.3e s), %llu steps (%.3f s simulated), %.1f s wall clock "
+      "on 2 threads\n"
+      "  pour: translational KE %.3e J, skeleton rotational KE %.3e J (threshold %.3e J); "
+      "free spin %.3e J on %d spheres with <= 2 contacts; total kinetic_energy() %.3e J; "
+      "unbalanced force %.5f; %zu contacts (%zu on walls)\n",
+      dt, critical.value, static_cast<unsigned long long>(sim.step_count()), sim.time(), seconds,
+      motion.translational, motion.rotational_skeleton, threshold, motion.rotational_free,
+      motion.free_spinners, sim.kinetic_energy(), ufr, cs.contact_count, cs.wall_contact_count);
   omp_set_num_threads(previous_threads);
 
   EXPECT_EQ(quiet_checks, 2) << "not at rest after " << sim.step_count() << " steps";

@@ -69,12 +69,12 @@ class ViscousRestitution : public ::testing::TestWithParam<std::tuple<double, bo
 TEST_P(ViscousRestitution, ReproducesRequestedRestitution) {
   const auto [requested, wall] = GetParam();
   const Measured m = measure(requested, wall);
-  std::printf("  %s e_req=%.2f: e measured %.6f, clipped closed form %.6f (%.4f %%), requested "
-              "deviation %+.3f %%; overlap %.6e s vs %.6e s\n",
-              wall ? "sphere-wall  " : "sphere-sphere", requested, m.restitution,
-              m.expected.restitution, 100.0 * (m.restitution / m.expected.restitution - 1.0),
-              100.0 * (m.restitution / requested - 1.0), m.overlap_duration,
-              m.expected.overlap_duration);
+  std::printf(
+      "  %s e_req=%.2f: e measured %.6f, clipped closed form %.6f (%.4f %%), requested "
+      "deviation %+.3f %%; overlap %.6e s vs %.6e s\n",
+      wall ? "sphere-wall  " : "sphere-sphere", requested, m.restitution, m.expected.restitution,
+      100.0 * (m.restitution / m.expected.restitution - 1.0),
+      100.0 * (m.restitution / requested - 1.0), m.overlap_duration, m.expected.overlap_duration);
   EXPECT_NEAR(m.restitution, requested, 3e-3 * requested);
   EXPECT_NEAR(m.overlap_duration, m.expected.overlap_duration, 2.0 * m.dt);
 }

@@ -1,7 +1,8 @@
 // (e) A sphere launched sliding on a plane (Chung & Ooi 2011 test 6 family) and (f) rolling
 // resistance of a rolling sphere, both under gravity on a horizontal wall.
 //
-// The sphere starts at its static overlap delta = m g / k_n (so no normal bounce); delta / R = 1e-4.
+// The sphere starts at its static overlap delta = m g / k_n (so no normal bounce); delta / R =
+// 1e-4.
 //
 // (e) Sliding phase: F = -mu m g, so v = v0 - mu g t and R w = (5/2) mu g t (I = 2/5 m R^2); the
 // slip velocity vanishes at t_roll = 2 v0 / (7 mu g), after which the sphere rolls at 5/7 v0
@@ -46,9 +47,8 @@ Simulation make_resting_sphere(const Material& material, const Vec3& v, const Ve
 TEST(SlidingToRolling, FinalVelocityAndTimeToRolling) {
   const double mu = 0.3, v0 = 1.0;
   double dt;
-  Simulation sim =
-      make_resting_sphere(make_material(kModulus, 0.25, mu, 1.0, kDensity), Vec3(v0, 0, 0),
-                          Vec3::Zero(), dt);
+  Simulation sim = make_resting_sphere(make_material(kModulus, 0.25, mu, 1.0, kDensity),
+                                       Vec3(v0, 0, 0), Vec3::Zero(), dt);
   const double t_roll_expected = 2.0 * v0 / (7.0 * mu * kG);
   double t_roll = -1;
   const auto max_steps = static_cast<std::uint64_t>(3.0 * t_roll_expected / dt);
@@ -76,10 +76,11 @@ TEST(SlidingToRolling, FinalVelocityAndTimeToRolling) {
   }
   const double v_roll = v_sum / static_cast<double>(window);
   const double w_roll = w_sum / static_cast<double>(window);
-  std::printf("  sliding->rolling: v %.6f vs 5/7 v0 = %.6f (%.4f %%), R w %.6f, t_roll %.6f s vs "
-              "%.6f s (%.4f %%)\n",
-              v_roll, 5.0 / 7.0 * v0, 100.0 * (v_roll / (5.0 / 7.0 * v0) - 1.0), kRadius * w_roll,
-              t_roll, t_roll_expected, 100.0 * (t_roll / t_roll_expected - 1.0));
+  std::printf(
+      "  sliding->rolling: v %.6f vs 5/7 v0 = %.6f (%.4f %%), R w %.6f, t_roll %.6f s vs "
+      "%.6f s (%.4f %%)\n",
+      v_roll, 5.0 / 7.0 * v0, 100.0 * (v_roll / (5.0 / 7.0 * v0) - 1.0), kRadius * w_roll, t_roll,
+      t_roll_expected, 100.0 * (t_roll / t_roll_expected - 1.0));
   EXPECT_NEAR(v_roll, 5.0 / 7.0 * v0, 0.005 * 5.0 / 7.0 * v0);
   EXPECT_NEAR(kRadius * w_roll, 5.0 / 7.0 * v0, 0.005 * 5.0 / 7.0 * v0);
   EXPECT_NEAR(t_roll, t_roll_expected, 0.02 * t_roll_expected);
@@ -105,7 +106,8 @@ TEST(RollingResistance, StoppingTimeAndDistance) {
     const double v_before = sim.particles().velocity[0].x();
     sim.step();
     const auto& q = sim.particles();
-    max_slip = std::max(max_slip, std::abs(q.velocity[0].x() - kRadius * q.angular_velocity[0].y()));
+    max_slip =
+        std::max(max_slip, std::abs(q.velocity[0].x() - kRadius * q.angular_velocity[0].y()));
     const double v_after = q.velocity[0].x();
     if (v_before > 0.0 && v_after <= 0.0) {
       const double frac = v_before / (v_before - v_after);
@@ -116,10 +118,11 @@ TEST(RollingResistance, StoppingTimeAndDistance) {
     }
   }
   ASSERT_GT(t_stop, 0.0) << "the sphere did not stop";
-  std::printf("  rolling resistance: t_stop %.6f s vs %.6f s (%.4f %%), distance %.6e m vs %.6e m "
-              "(%.4f %%), max slip velocity %.2e m/s\n",
-              t_stop, t_stop_expected, 100.0 * (t_stop / t_stop_expected - 1.0), d_stop, d_expected,
-              100.0 * (d_stop / d_expected - 1.0), max_slip);
+  std::printf(
+      "  rolling resistance: t_stop %.6f s vs %.6f s (%.4f %%), distance %.6e m vs %.6e m "
+      "(%.4f %%), max slip velocity %.2e m/s\n",
+      t_stop, t_stop_expected, 100.0 * (t_stop / t_stop_expected - 1.0), d_stop, d_expected,
+      100.0 * (d_stop / d_expected - 1.0), max_slip);
   EXPECT_NEAR(t_stop, t_stop_expected, 0.02 * t_stop_expected);
   EXPECT_NEAR(d_stop, d_expected, 0.02 * d_expected);
   // Rolling without slip throughout (friction needed: (5/7) eta m g < mu m g).

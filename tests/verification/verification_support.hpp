@@ -20,8 +20,9 @@ inline double sphere_mass(double radius, double density) {
 
 // A CohFrictMat-like material; everything not given keeps the Material defaults (no rolling or
 // twisting stiffness, elastic moment limits).
-inline Material make_material(double contact_modulus, double stiffness_ratio, double friction_coefficient,
-                              double normal_restitution = 1.0, double density = 2500.0) {
+inline Material make_material(double contact_modulus, double stiffness_ratio,
+                              double friction_coefficient, double normal_restitution = 1.0,
+                              double density = 2500.0) {
   Material m;
   m.density = density;
   m.contact_modulus = contact_modulus;

@@ -60,15 +60,19 @@ def check():
 f = open(OUT, 'w')
 f.write('t,strain,top_fz,bottom_fz,intact_bonds,broken_tension,broken_shear\n')
 nsteps = int(round(EPS_END / RATE / DT))
-t0 = time.time()
-while O.iter < nsteps:
-    O.run(CHECK, True)
+def record():
     check()
     if O.iter % 100 == 0:
         ft, fb = O.forces.f(top)[2], O.forces.f(bot)[2]
         strain = (zmax - O.bodies[top].state.pos[2]) / H0
         nt = sum(1 for m in broken.values() if m[0] == 'tension')
         f.write('%.8g,%.8g,%.8g,%.8g,%d,%d,%d\n' % (O.time, strain, ft, fb, len(bonds), nt, len(broken) - nt))
+    if O.iter % 4000 == 0:
+        print('progress', O.iter, len(bonds), time.time() - t0, flush=True)
+# forces of step k are in O.forces after the step (ForceResetter runs at the start of the next one)
+O.engines = O.engines + [PyRunner(command='record()', iterPeriod=CHECK, initRun=False)]
+t0 = time.time()
+O.run(nsteps - O.iter, True)
 f.close()
 nt = sum(1 for m in broken.values() if m[0] == 'tension')
 print('RESULT ' + json.dumps({'n': len(sph), 'H0': H0, 'V': V, 'bonds_made': nb0, 'intact': len(bonds),
