@@ -68,15 +68,9 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
     s.normal_force = fn;
     return out;
   }
+  const ContactRotation rotation(s.normal, k, dt);
   Vec3 fs = s.shear_force;
-  const bool fresh = s.normal.isZero(0.0);
-  Vec3 rotation_axis = Vec3::Zero(), twist_axis = Vec3::Zero();
-  if (!fresh) {
-    rotation_axis = s.normal.cross(n);
-    twist_axis = (0.5 * dt * s.normal.dot(k.angular_velocity_1 + k.angular_velocity_2)) * s.normal;
-    fs -= fs.cross(rotation_axis);
-    fs -= fs.cross(twist_axis);
-  }
+  rotation.apply(fs);
   const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
   fs -= (p.shear_stiffness * dt) * tangential_velocity;
   double fs_max = std::max(0.0, p.shear_adhesion + fn * p.friction_coefficient);
@@ -95,49 +89,28 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   if (out.broken != BondBreak::kNone) return out;  // moments act on intact bonds only
 
   if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
-    const Vec3 relative_spin = k.angular_velocity_2 - k.angular_velocity_1;
-    const Vec3 spin_normal = n.dot(relative_spin) * n;
-    const Vec3 spin_bending = relative_spin - spin_normal;
     Vec3 mb = s.rolling_moment, mt = s.twist_moment;
-    if (!fresh) {
-      mb -= mb.cross(rotation_axis);
-      mb -= mb.cross(twist_axis);
-      mt -= mt.cross(rotation_axis);
-      mt -= mt.cross(twist_axis);
-    }
-    mb -= (p.rolling_stiffness * dt) * spin_bending;
-    mt -= (p.twist_stiffness * dt) * spin_normal;
+    increment_moments(p.rolling_stiffness, p.twist_stiffness, k, rotation, dt, mb, mt);
     if (p.moment_breakage) {
       const double roll_strength =
           p.rolling_adhesion +
           (std::isfinite(p.rolling_limit_length) ? p.rolling_limit_length * fn : 0.0);
       const double twist_strength =
-          p.twist_adhesion +
-          (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
+          p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
       if ((p.rolling_stiffness > 0.0 && mb.norm() > std::max(0.0, roll_strength)) ||
           (p.twist_stiffness > 0.0 && mt.norm() > std::max(0.0, twist_strength))) {
         out.broken = BondBreak::kMoment;
         // The contact continues as a frictional one: shear onto the frictional limit.
-        const double limit = std::max(0.0, fn * p.friction_coefficient);
-        const double norm = s.shear_force.norm();
-        if (norm > limit) s.shear_force *= limit / norm;
+        cap_magnitude(s.shear_force, std::max(0.0, fn * p.friction_coefficient));
         if (fn < 0.0) fn = 0.0;
         s.normal_force = fn;
         out.force = {fn * n + s.shear_force, Vec3::Zero()};
         return out;
       }
     } else {
-      const double abs_fn = std::abs(fn);  // YADE 2023.02a caps moments with |F_n|
-      if (std::isfinite(p.rolling_limit_length)) {
-        const double m_max = p.rolling_limit_length * abs_fn;
-        const double m2 = mb.squaredNorm();
-        if (m2 > m_max * m_max) mb *= m_max / std::sqrt(m2);
-      }
-      if (std::isfinite(p.twist_limit_length)) {
-        const double m_max = p.twist_limit_length * abs_fn;
-        const double m2 = mt.squaredNorm();
-        if (m2 > m_max * m_max) mt *= m_max / std::sqrt(m2);
-      }
+      // YADE 2023.02a caps moments with |F_n|.
+      cap_moment(mb, p.rolling_limit_length, std::abs(fn));
+      cap_moment(mt, p.twist_limit_length, std::abs(fn));
     }
     s.rolling_moment = mb;
     s.twist_moment = mt;

@@ -63,6 +63,53 @@ ContactParameters make_contact_parameters(const MaterialPair& pair, double radiu
 // tangential spring rotated with the contact and capped by Coulomb, incremental elastic-perfectly
 // plastic rolling and twisting moments (YADE Law2_ScGeom6D_CohFrictPhys_CohesionMoment with
 // useIncrementalForm = true, for unbonded contacts). Pure apart from the history it updates.
+// How the contact frame turned since the previous step, for the objective first-order rotation of
+// stored vectors (YADE ScGeom::rotate): with the contact plane (n_old x n_new), then about the
+// normal by dt/2 (n_old . (w1 + w2)). No renormalisation, as in the reference.
+struct ContactRotation {
+  bool fresh = true;
+  Vec3 rotation_axis = Vec3::Zero();
+  Vec3 twist_axis = Vec3::Zero();
+  ContactRotation(const Vec3& previous_normal, const ContactKinematics& k, double dt)
+      : fresh(previous_normal.isZero(0.0)) {
+    if (fresh) return;
+    rotation_axis = previous_normal.cross(k.normal);
+    twist_axis = (0.5 * dt * previous_normal.dot(k.angular_velocity_1 + k.angular_velocity_2)) *
+                 previous_normal;
+  }
+  void apply(Vec3& v) const {
+    if (fresh) return;
+    v -= v.cross(rotation_axis);
+    v -= v.cross(twist_axis);
+  }
+};
+
+// Scales v down to |v| <= limit (nothing for an infinite limit).
+inline void cap_magnitude(Vec3& v, double limit) {
+  if (!std::isfinite(limit)) return;
+  const double squared = v.squaredNorm();
+  if (squared > limit * limit) v *= limit / std::sqrt(squared);
+}
+
+// Plastic moment cap |M| <= limit_length * |F_n|; an infinite limit length means elastic (tested
+// explicitly so that inf * 0 never decides it).
+inline void cap_moment(Vec3& moment, double limit_length, double abs_normal_force) {
+  if (std::isfinite(limit_length)) cap_magnitude(moment, limit_length * abs_normal_force);
+}
+
+// Incremental bending and twisting moments (on body 2): rotated with the contact, then
+// M_r -= k_r w_bending dt and M_tw -= k_tw w_normal dt with the relative spin w2 - w1.
+inline void increment_moments(double rolling_stiffness, double twist_stiffness,
+                              const ContactKinematics& k, const ContactRotation& rotation, double dt,
+                              Vec3& rolling_moment, Vec3& twist_moment) {
+  const Vec3 relative_spin = k.angular_velocity_2 - k.angular_velocity_1;
+  const Vec3 spin_normal = k.normal.dot(relative_spin) * k.normal;
+  rotation.apply(rolling_moment);
+  rotation.apply(twist_moment);
+  rolling_moment -= (rolling_stiffness * dt) * (relative_spin - spin_normal);
+  twist_moment -= (twist_stiffness * dt) * spin_normal;
+}
+
 // `mp` and `mh` may be null: no rolling or twisting moment.
 [[gnu::always_inline]] inline ContactForce evaluate_contact(const NormalShearParameters& p,
                                                             const MomentParameters* mp,
@@ -73,25 +120,14 @@ ContactParameters make_contact_parameters(const MaterialPair& pair, double radiu
   double fn = p.normal_stiffness * k.penetration - p.normal_damping * k.normal_velocity;
   if (fn < 0.0) fn = 0.0;  // an unbonded contact never pulls
 
+  const ContactRotation rotation(h.normal, k, dt);
   Vec3 fs = h.shear_force;
-  const bool fresh = h.normal.isZero(0.0);
-  Vec3 rotation_axis = Vec3::Zero();
-  Vec3 twist_axis = Vec3::Zero();
-  if (!fresh) {
-    // Objective, first-order rotation of the stored shear force with the contact plane, then about
-    // the normal (YADE ScGeom::rotate): no renormalisation, as in the reference.
-    rotation_axis = h.normal.cross(n);
-    twist_axis = (0.5 * dt * h.normal.dot(k.angular_velocity_1 + k.angular_velocity_2)) * h.normal;
-    fs -= fs.cross(rotation_axis);
-    fs -= fs.cross(twist_axis);
-  }
+  rotation.apply(fs);
   const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
   fs -= (p.shear_stiffness * dt) * tangential_velocity;
   // The Coulomb cap uses the total normal force, dashpot included (as LAMMPS/LIGGGHTS do; YADE's
   // frictional law has no dashpot).
-  const double fs_max = p.friction_coefficient * fn;
-  const double fs_squared = fs.squaredNorm();
-  if (fs_squared > fs_max * fs_max) fs *= fs_max / std::sqrt(fs_squared);
+  cap_magnitude(fs, p.friction_coefficient * fn);
   h.shear_force = fs;
   h.normal = n;
   h.normal_force = fn;
@@ -99,31 +135,11 @@ ContactParameters make_contact_parameters(const MaterialPair& pair, double radiu
 
   ContactForce out{fn * n + fs, Vec3::Zero()};
   if (mp != nullptr && mp->any()) {
-    const MomentParameters& m = *mp;
-    const Vec3 relative_spin = k.angular_velocity_2 - k.angular_velocity_1;
-    const Vec3 spin_normal = n.dot(relative_spin) * n;
-    const Vec3 spin_bending = relative_spin - spin_normal;
-    Vec3 mb = mh->rolling_moment;
-    Vec3 mt = mh->twist_moment;
-    if (!fresh) {
-      mb -= mb.cross(rotation_axis);
-      mb -= mb.cross(twist_axis);
-      mt -= mt.cross(rotation_axis);
-      mt -= mt.cross(twist_axis);
-    }
-    mb -= (m.rolling_stiffness * dt) * spin_bending;
-    mt -= (m.twist_stiffness * dt) * spin_normal;
-    // Plastic limits on |F_n| (YADE 2023.02a uses the absolute normal force).
-    if (std::isfinite(m.rolling_limit_length)) {
-      const double mb_max = m.rolling_limit_length * fn;
-      const double m2 = mb.squaredNorm();
-      if (m2 > mb_max * mb_max) mb *= mb_max / std::sqrt(m2);
-    }
-    if (std::isfinite(m.twist_limit_length)) {
-      const double mt_max = m.twist_limit_length * fn;
-      const double m2 = mt.squaredNorm();
-      if (m2 > mt_max * mt_max) mt *= mt_max / std::sqrt(m2);
-    }
+    Vec3 mb = mh->rolling_moment, mt = mh->twist_moment;
+    increment_moments(mp->rolling_stiffness, mp->twist_stiffness, k, rotation, dt, mb, mt);
+    // Plastic limits on |F_n| (YADE 2023.02a uses the absolute normal force; here F_n >= 0).
+    cap_moment(mb, mp->rolling_limit_length, fn);
+    cap_moment(mt, mp->twist_limit_length, fn);
     mh->rolling_moment = mb;
     mh->twist_moment = mt;
     out.moment = mb + mt;

@@ -9,7 +9,10 @@ from yade import utils
 PACK = os.environ.get('CC_PACK', 'tools/crosscheck/cylinder_packing.txt')
 OUT = os.environ.get('CC_OUT', '/tmp/cyl/yade_history.csv')
 E, NU, PHI, CN, CS, RHO = 5e7, 0.3, math.radians(30.0), 2e5, 2e5, 2650.0
-DT, RATE, EPS_END, CHECK = 2e-6, 0.5, 0.04, 10
+DT, RATE, EPS_END = 2e-6, 0.5, 0.04
+# bond-state check interval [steps]; 1 is exact for the modes (a shear-broken gap bond is still in
+# tension and YADE deletes it on the next step, so with CC_CHECK > 1 it is counted as tension)
+CHECK = int(os.environ.get('CC_CHECK', '1'))
 
 grain = O.materials.append(CohFrictMat(young=E, poisson=NU, frictionAngle=PHI, density=RHO,
                                        normalCohesion=CN, shearCohesion=CS, isCohesive=True,
@@ -60,14 +63,16 @@ def check():
 f = open(OUT, 'w')
 f.write('t,strain,top_fz,bottom_fz,intact_bonds,broken_tension,broken_shear\n')
 nsteps = int(round(EPS_END / RATE / DT))
-def record():
+ncall = [0]
+def record():   # PyRunner fires at iter 1, 1+CHECK, ...: count calls, not O.iter
     check()
-    if O.iter % 100 == 0:
+    ncall[0] += 1
+    if (ncall[0] * CHECK) % 100 == 0:
         ft, fb = O.forces.f(top)[2], O.forces.f(bot)[2]
         strain = (zmax - O.bodies[top].state.pos[2]) / H0
         nt = sum(1 for m in broken.values() if m[0] == 'tension')
         f.write('%.8g,%.8g,%.8g,%.8g,%d,%d,%d\n' % (O.time, strain, ft, fb, len(bonds), nt, len(broken) - nt))
-    if O.iter % 4000 == 0:
+    if (ncall[0] * CHECK) % 4000 == 0:
         print('progress', O.iter, len(bonds), time.time() - t0, flush=True)
 # forces of step k are in O.forces after the step (ForceResetter runs at the start of the next one)
 O.engines = O.engines + [PyRunner(command='record()', iterPeriod=CHECK, initRun=False)]
