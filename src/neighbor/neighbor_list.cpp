@@ -1,5 +1,7 @@
 #include "neighbor/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -111,26 +113,40 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
     }
   };
 
+  // One pass over the grid: each thread collects the partners of its contiguous block of rows
+  // into its own buffer (already in row order), then copies it into place after the prefix sum.
+  // (Counting first and filling second would test every candidate pair twice.)
   pair_start.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    for_each_partner(i, [&](std::uint32_t) { ++count; });
-    pair_start[i + 1] = count;
-  }
-  std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
-  pair_partner.resize(pair_start[n]);
-  pair_partner_id.resize(pair_start[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = pair_start[i];
-    for_each_partner(i, [&](std::uint32_t j) { pair_partner[k++] = j; });
-    // Rows sorted by partner id: deterministic, and the history merge is a linear scan.
-    auto begin = pair_partner.begin() + pair_start[i];
-    auto end = pair_partner.begin() + pair_start[i + 1];
-    std::sort(begin, end, [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
-    for (std::uint32_t e = pair_start[i]; e < pair_start[i + 1]; ++e) {
-      pair_partner_id[e] = p.id[pair_partner[e]];
+  const int threads = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const std::size_t first = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+    const std::size_t last = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+    std::vector<std::uint32_t>& buffer = buffers[static_cast<std::size_t>(t)];
+    buffer.clear();
+    for (std::size_t i = first; i < last; ++i) {
+      const std::size_t begin = buffer.size();
+      for_each_partner(i, [&](std::uint32_t j) { buffer.push_back(j); });
+      // Rows sorted by partner id: deterministic, and the history merge is a linear scan.
+      std::sort(buffer.begin() + static_cast<std::ptrdiff_t>(begin), buffer.end(),
+                [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+      pair_start[i + 1] = static_cast<std::uint32_t>(buffer.size() - begin);
+    }
+#pragma omp barrier
+#pragma omp single
+    std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
+#pragma omp single
+    {
+      pair_partner.resize(pair_start[n]);
+      pair_partner_id.resize(pair_start[n]);
+    }
+    if (first < last) {
+      std::copy(buffer.begin(), buffer.end(), pair_partner.begin() + pair_start[first]);
+      for (std::uint32_t e = pair_start[first]; e < pair_start[last]; ++e) {
+        pair_partner_id[e] = p.id[pair_partner[e]];
+      }
     }
   }
 
