@@ -277,7 +277,11 @@ int run_command(const RunOptions& options) {
     if (built.bonds) {
       std::size_t by_mode[4] = {0, 0, 0, 0};
       for (const CrackRecord& c : sim.cracks()) ++by_mode[static_cast<int>(c.mode)];
-      summary["bonds"] = {{"created", sim.bonds().size()},
+      std::size_t wall_broken = 0;
+      for (const CrackRecord& c : sim.cracks()) wall_broken += c.wall >= 0;
+      summary["bonds"] = {{"created", sim.bonds().size() + sim.wall_bonds().size()},
+                          {"created_on_walls", sim.wall_bonds().size()},
+                          {"broken_on_walls", wall_broken},
                           {"intact", sim.intact_bond_count()},
                           {"broken", sim.cracks().size()},
                           {"broken_in_tension", by_mode[1]},

@@ -178,6 +178,13 @@ BuiltScenario build_simulation(const Scenario& s) {
             ? BondCreation::Reference::kStressFree
             : (s.bonds.reference == "yade" ? BondCreation::Reference::kYade
                                            : BondCreation::Reference::kKeepCompression);
+    for (const std::string& name : s.bonds.walls) {
+      for (std::size_t w = 0; w < s.walls.size(); ++w) {
+        if (s.walls[w].wall.name == name) {
+          built.bond_creation.walls.push_back(static_cast<std::uint16_t>(w));
+        }
+      }
+    }
     const BondConfig config = s.bonds;
     const Simulation* sim = built.simulation.get();
     auto radius_of = [sim](ParticleId id) {

@@ -194,6 +194,19 @@ std::string bonds_vtu(const Simulation& sim) {
     shear_force.push_back(s.shear_force);
     level.push_back(bonds.parameters[b].level);
   }
+  // Grain-wall bonds: a segment from the grain centre to its bond point on the wall.
+  const WallBondSlots& wall_bonds = sim.wall_bonds();
+  for (std::size_t b = 0; b < wall_bonds.size(); ++b) {
+    if (!wall_bonds.intact[b]) continue;
+    const std::uint32_t i = p.index_of(wall_bonds.id[b]);
+    const BondState& s = wall_bonds.state[b];
+    const double reach = p.radius[i] - s.reference_penetration;  // bond length at rest
+    points.push_back(p.position[i]);
+    points.push_back(s.normal.isZero() ? p.position[i] : Vec3(p.position[i] - reach * s.normal));
+    normal_force.push_back(s.normal_force * s.normal);
+    shear_force.push_back(s.shear_force);
+    level.push_back(wall_bonds.parameters[b].level);
+  }
   std::string out = vtu_header(points.size(), level.size());
   out += "      <CellData Scalars=\"bond_level\">\n";
   append_scalar_array(out, "Float64", "bond_level", level);
@@ -226,11 +239,13 @@ const char* mode_name(BondBreak mode) {
 std::string cracks_csv(const Simulation& sim) {
   std::string out =
       "time [s],step,id_1,id_2,x [m],y [m],z [m],mode,normal_force [N],shear_force [N],"
-      "bond_level [%]\n";
+      "bond_level [%],wall\n";
   for (const CrackRecord& c : sim.cracks()) {
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", num(c.time), c.step, c.id_1, c.id_2,
+    // A grain-wall bond names its wall (id_1 = id_2 = the grain); the column is empty otherwise.
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", num(c.time), c.step, c.id_1, c.id_2,
                        num(c.position.x()), num(c.position.y()), num(c.position.z()),
-                       mode_name(c.mode), num(c.normal_force), num(c.shear_force), num(c.level));
+                       mode_name(c.mode), num(c.normal_force), num(c.shear_force), num(c.level),
+                       c.wall >= 0 ? sim.walls()[static_cast<std::size_t>(c.wall)].name : "");
   }
   return out;
 }

@@ -137,6 +137,21 @@ class TableReader {
     return string(key, "", valid);
   }
 
+  // An array of non-empty strings (empty array when absent).
+  std::vector<std::string> string_list(const std::string& key, const std::string& valid) {
+    std::vector<std::string> out;
+    const toml::node* node = get(key);
+    if (node == nullptr) return out;
+    auto array = node->as_array();
+    if (!array) fail(key, describe(*node), valid);
+    for (const toml::node& e : *array) {
+      auto str = e.as_string();
+      if (!str || str->get().empty()) fail(key, describe(*node), valid);
+      out.push_back(str->get());
+    }
+    return out;
+  }
+
   Vec3 vec3(const std::string& key, const Vec3& fallback, const std::string& unit) {
     const toml::node* node = get(key);
     if (node == nullptr) return fallback;
@@ -482,6 +497,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
       r.fail("reference", "\"" + b.reference + "\"", valid_reference);
     }
     b.moment_breakage = r.boolean("moment_breakage", false);
+    b.walls = r.string_list("walls",
+                            "must be an array of wall names (grains touching them are bonded to "
+                            "them); [] or absent: no wall bonds");
     const std::string rule = r.string("level_rule", "min", "must be \"min\", \"mean\" or \"max\"");
     if (rule == "min") {
       b.level_rule = LevelRule::kMin;
@@ -629,6 +647,21 @@ Scenario load_scenario(const std::filesystem::path& path) {
     WallConfig w = read_wall(r, i + 1);
     check_material(r, w.material);
     s.walls.push_back(w);
+  }
+  for (const std::string& name : s.bonds.walls) {
+    bool found = false;
+    std::string names;
+    for (const WallConfig& w : s.walls) {
+      found = found || w.wall.name == name;
+      if (!names.empty()) names += ", ";
+      names += w.wall.name;
+    }
+    if (!found) {
+      throw InputError(
+          fmt::format("{}: [bonds] key 'walls' = \"{}\": no [[wall]] has that name "
+                      "(walls: {})",
+                      file, name, names.empty() ? "none" : names));
+    }
   }
   return s;
 }

@@ -60,6 +60,7 @@ struct BondConfig {
   double distance_factor = 1.0;
   std::string reference = "keep_compression";  // or "stress_free" or "yade" (BondCreation)
   bool moment_breakage = false;
+  std::vector<std::string> walls;  // names of walls that grains are bonded to (default none)
   LevelRule level_rule = LevelRule::kMin;
   bool explicit_parameters = false;  // parameters = "explicit" instead of "table"
   std::filesystem::path table;       // parameters = "table"

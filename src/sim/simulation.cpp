@@ -191,7 +191,8 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   const double r = p.radius[i];
   Vec3 normal;
   double distance;
-  if (!wall.active || !wall.closest(p.position[i], r, normal, distance)) {
+  if ((!wall_entry_bonded_.empty() && wall_entry_bonded_[e]) || !wall.active ||
+      !wall.closest(p.position[i], r, normal, distance)) {
     wall_contacts_.active[e] = 0;
     return false;
   }
@@ -269,6 +270,7 @@ void Simulation::compute_forces() {
       }
     }
     if (bonded) finish_broken_bonds();
+    if (wall_bonds_.size() > 0) apply_wall_bonds();
     return;
   }
 
@@ -385,6 +387,7 @@ void Simulation::compute_forces() {
     w.radial_force += wall_results_[e].normal_force;
   }
   if (bonded) finish_broken_bonds();
+  if (wall_bonds_.size() > 0) apply_wall_bonds();
 }
 
 void Simulation::integrate() {
@@ -444,7 +447,7 @@ std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory
   // Bond order fixes the summation order of bond forces: make it independent of storage order.
   std::sort(found.begin(), found.end(),
             [](const NewBond& x, const NewBond& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
-  std::size_t created = 0;
+  std::size_t created = create_wall_bonds(rule, make);
   for (const NewBond& nb : found) {
     const std::optional<BondParameters> params = make(nb.a, nb.b);
     if (!params) continue;
@@ -477,13 +480,153 @@ std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory
   return created;
 }
 
+std::size_t Simulation::create_wall_bonds(const BondCreation& rule, const BondFactory& make) {
+  struct NewWallBond {
+    ParticleId id;
+    std::uint16_t wall;
+    std::uint32_t i;
+    double penetration;
+  };
+  std::vector<NewWallBond> found;
+  const ParticleStore& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (const std::uint16_t w : rule.walls) {
+      const Wall& wall = walls_[w];
+      if (!wall.active) continue;
+      const double reach = rule.distance_factor * p.radius[i];
+      Vec3 normal;
+      double distance;
+      if (!wall.closest(p.position[i], reach, normal, distance) || distance > reach) continue;
+      found.push_back({p.id[i], w, static_cast<std::uint32_t>(i), p.radius[i] - distance});
+    }
+  }
+  std::sort(found.begin(), found.end(), [](const NewWallBond& x, const NewWallBond& y) {
+    return x.id != y.id ? x.id < y.id : x.wall < y.wall;
+  });
+  std::size_t created = 0;
+  for (const NewWallBond& nb : found) {
+    const std::optional<BondParameters> params = make(nb.id, nb.id);
+    if (!params) continue;
+    BondState state;
+    if (rule.reference == BondCreation::Reference::kStressFree) {
+      state.reference_penetration = nb.penetration;
+    } else {
+      if (rule.reference == BondCreation::Reference::kKeepCompression) {
+        state.reference_penetration = std::min(nb.penetration, 0.0);
+      }
+      for (std::uint32_t e = neighbors_.wall_start[nb.i]; e < neighbors_.wall_start[nb.i + 1];
+           ++e) {
+        if (neighbors_.wall_index[e] == nb.wall && wall_contacts_.active[e]) {
+          state.shear_force = wall_contacts_.history[e].shear_force;
+          state.normal = wall_contacts_.history[e].normal;
+        }
+      }
+    }
+    wall_bonds_.id.push_back(nb.id);
+    wall_bonds_.wall.push_back(nb.wall);
+    wall_bonds_.parameters.push_back(*params);
+    wall_bonds_.state.push_back(state);
+    wall_bonds_.intact.push_back(1);
+    ++created;
+  }
+  return created;
+}
+
 std::size_t Simulation::intact_bond_count() const {
   std::size_t n = 0;
   for (std::uint8_t v : bonds_.intact) n += v;
+  for (std::uint8_t v : wall_bonds_.intact) n += v;
   return n;
 }
 
+void Simulation::link_wall_bonds() {
+  wall_entry_bonded_.assign(wall_bonds_.size() > 0 ? neighbors_.wall_entry_count() : 0, 0);
+  const std::size_t nb = wall_bonds_.size();
+  wall_bond_index_.resize(nb);
+  wall_bond_entry_.assign(nb, kNoEntry);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const std::uint32_t i = particles_.index_of(wall_bonds_.id[b]);
+    wall_bond_index_[b] = i;
+    if (!wall_bonds_.intact[b]) continue;
+    for (std::uint32_t e = neighbors_.wall_start[i]; e < neighbors_.wall_start[i + 1]; ++e) {
+      if (neighbors_.wall_index[e] != wall_bonds_.wall[b]) continue;
+      wall_bond_entry_[b] = e;
+      wall_entry_bonded_[e] = 1;
+      wall_contacts_.active[e] = 0;
+    }
+  }
+}
+
+void Simulation::apply_wall_bonds() {
+  ParticleStore& p = particles_;
+  for (std::size_t b = 0; b < wall_bonds_.size(); ++b) {
+    if (!wall_bonds_.intact[b]) continue;
+    Wall& wall = walls_[wall_bonds_.wall[b]];
+    if (!wall.active) continue;  // a removed wall holds nothing; the bond stays in the record
+    const std::uint32_t i = wall_bond_index_[b];
+    const double r = p.radius[i];
+    BondState& state = wall_bonds_.state[b];
+    Vec3 normal;
+    double distance;
+    // A bond holds at any distance: query with an unbounded reach. Only a grain exactly on a
+    // cylinder's axis has no closest point; it keeps the previous normal for this step.
+    if (!wall.closest(p.position[i], std::numeric_limits<double>::infinity(), normal, distance)) {
+      if (state.normal.isZero()) continue;
+      normal = state.normal;
+      distance = r - state.reference_penetration;
+    }
+    ContactKinematics k;
+    k.normal = normal;
+    k.penetration = r - distance;
+    k.angular_velocity_1 = Vec3::Zero();
+    k.angular_velocity_2 = p.angular_velocity[i];
+    const Vec3 dv =
+        p.velocity[i] - (time_ >= wall.motion_start_time ? wall.velocity : Vec3::Zero());
+    k.normal_velocity = dv.dot(normal);
+    k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
+    const BondParameters& bp = wall_bonds_.parameters[b];
+    const BondForce f = evaluate_bond(bp, k, state, settings_.time_step);
+    if (f.broken != BondBreak::kTension) {
+      p.force[i] += f.force.force;
+      p.torque[i] += -(r - 0.5 * k.penetration) * normal.cross(f.force.force) + f.force.moment;
+      wall.force += -f.force.force;
+      wall.radial_force += state.normal_force;
+    }
+    if (f.broken == BondBreak::kNone) continue;
+    wall_bonds_.intact[b] = 0;
+    CrackRecord crack;
+    crack.time = time_;
+    crack.step = step_count_;
+    crack.id_1 = crack.id_2 = wall_bonds_.id[b];
+    crack.wall = wall_bonds_.wall[b];
+    crack.position = p.position[i] - (r - 0.5 * k.penetration) * normal;
+    crack.mode = f.broken;
+    crack.normal_force = f.trial_normal_force;
+    crack.shear_force = f.trial_shear_force;
+    crack.level = bp.level;
+    cracks_.push_back(crack);
+    const std::uint32_t e = wall_bond_entry_[b];
+    if (e == kNoEntry) continue;
+    wall_entry_bonded_[e] = 0;
+    // As for grain-grain bonds: after shear or bending the grain keeps sliding on the wall with
+    // the bond's stiffnesses, friction and shear force; after tension a contact starts afresh.
+    if (f.broken == BondBreak::kTension || k.penetration <= 0.0) continue;
+    ContactParameters cp = make_contact_parameters(materials_.pair(wall.material, p.material[i]), r,
+                                                   r, p.fixed[i] ? 0.0 : p.mass[i]);
+    cp.normal_stiffness = bp.normal_stiffness;
+    cp.shear_stiffness = bp.shear_stiffness;
+    cp.friction_coefficient = bp.friction_coefficient;
+    start_contact(wall_contacts_, e, cp);
+    ContactHistory& h = wall_contacts_.history[e];
+    h.normal = normal;
+    h.shear_force = state.shear_force;
+    h.normal_force = state.normal_force;
+    h.penetration = k.penetration;
+  }
+}
+
 void Simulation::link_bonds() {
+  link_wall_bonds();
   const std::size_t nb = bonds_.size();
   const std::size_t n = particles_.size();
   pair_bonded_.assign(neighbors_.pair_count(), 0);

@@ -52,12 +52,25 @@ struct BondSlots {
   std::size_t size() const { return id_1.size(); }
 };
 
+// Cemented bonds between a grain and a wall (BondCreation::walls), sorted by (id, wall). The wall
+// is body 1 (normal from the wall into the grain), as in a frictional wall contact; a grain-wall
+// bond takes the grain's radius for both bodies (YADE Ig2_Wall_Sphere) and the grain's level.
+struct WallBondSlots {
+  std::vector<ParticleId> id;
+  std::vector<std::uint16_t> wall;
+  std::vector<BondParameters> parameters;
+  std::vector<BondState> state;
+  std::vector<std::uint8_t> intact;
+  std::size_t size() const { return id.size(); }
+};
+
 // One bond failure, for cracks.csv and the crack point set.
 struct CrackRecord {
-  double time = 0;         // s, time of the step in which it broke
-  std::uint64_t step = 0;  // index of that step (0 = the first step)
-  ParticleId id_1 = 0, id_2 = 0;
-  Vec3 position = Vec3::Zero();  // contact point, m
+  double time = 0;                // s, time of the step in which it broke
+  std::uint64_t step = 0;         // index of that step (0 = the first step)
+  ParticleId id_1 = 0, id_2 = 0;  // a grain-wall bond: id_1 = id_2 = the grain
+  int wall = -1;                  // index of the wall of a grain-wall bond, -1 for two grains
+  Vec3 position = Vec3::Zero();   // contact point, m
   BondBreak mode = BondBreak::kNone;
   double normal_force = 0;  // N, signed (tension negative), at the break
   double shear_force = 0;   // N, magnitude of the trial shear force at the break
@@ -80,6 +93,9 @@ struct BondCreation {
   //    contact keeps its shear force.
   enum class Reference { kKeepCompression, kStressFree, kYade };
   Reference reference = Reference::kKeepCompression;
+  // Walls (indices) that grains are bonded to: a grain whose centre is within factor * R of the
+  // wall surface. Empty (default): grain-wall contacts stay frictional.
+  std::vector<std::uint16_t> walls;
 };
 
 // Summary of the contact network after a step.
@@ -125,11 +141,13 @@ class Simulation {
   // Hash of positions, velocities and angular velocities in id order (see summary.json).
   std::string state_hash() const;
 
-  // Bonds every pair that satisfies `rule` and for which `make` returns parameters. Returns the
-  // number of new bonds. May be called once per simulation (bonds are made, then only break).
+  // Bonds every pair that satisfies `rule` and for which `make` returns parameters, and every grain
+  // near a wall in rule.walls for which make(id, id) does. Returns the number of new bonds (both
+  // kinds). May be called once per simulation (bonds are made, then only break).
   std::size_t create_bonds(const BondCreation& rule, const BondFactory& make);
   const BondSlots& bonds() const { return bonds_; }
-  std::size_t intact_bond_count() const;
+  const WallBondSlots& wall_bonds() const { return wall_bonds_; }
+  std::size_t intact_bond_count() const;  // grain-grain and grain-wall
   const std::vector<CrackRecord>& cracks() const { return cracks_; }
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
@@ -148,6 +166,13 @@ class Simulation {
   bool evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2);
   void link_bonds();           // bond <-> pair entry and per-particle bond lists, after a build
   void finish_broken_bonds();  // crack records and hand-over to the frictional contact
+  void link_wall_bonds();
+  std::size_t create_wall_bonds(
+      const BondCreation& rule,
+      const BondFactory& make);  // wall bond <-> wall entry, after a build
+  // Grain-wall bonds, evaluated and applied serially after every other contribution (they are
+  // few), breaks recorded and handed over as for grain-grain bonds.
+  void apply_wall_bonds();
   ContactForce evaluate(ContactSlots& slots, std::size_t e, const ContactKinematics& k);
   // Evaluates pair entry e (row of sphere i); false if the bodies do not touch.
   bool evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1, Vec3& torque_2);
@@ -187,6 +212,10 @@ class Simulation {
     bool applied;
   };
   std::vector<BondResult> bond_results_;
+  WallBondSlots wall_bonds_;
+  std::vector<std::uint32_t> wall_bond_index_;   // storage index of each wall bond's grain
+  std::vector<std::uint32_t> wall_bond_entry_;   // its wall entry, or kNoEntry
+  std::vector<std::uint8_t> wall_entry_bonded_;  // per wall entry: an intact bond acts instead
   std::vector<CrackRecord> cracks_;
   std::vector<double> grain_level_;
   bool moments_ = false;  // some material pair has rolling or twisting stiffness

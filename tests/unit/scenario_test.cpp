@@ -199,3 +199,38 @@ material = "sand"
 )";
   expect_error(toml, {"'spacing'", "overlap"});
 }
+
+namespace {
+const std::string kExplicitBonds = R"(
+[bonds]
+parameters = "explicit"
+normal_cohesion = 1e5
+shear_cohesion = 1e5
+contact_modulus = 1e7
+stiffness_ratio = 0.3
+friction_angle_deg = 30
+interaction_distance_factor = 1.05
+)";
+}  // namespace
+
+TEST_F(ScenarioFiles, WallBondsAreOffByDefaultAndNamedWhenOn) {
+  const Scenario off = load_scenario(write("off.toml", kValid + kExplicitBonds));
+  EXPECT_TRUE(off.bonds.walls.empty());
+  EXPECT_TRUE(build_simulation(off).bond_creation.walls.empty());
+  std::string touching = kValid;
+  touching.replace(touching.find("0.002]"), 6, "0.00101]");  // 10 um above the floor
+  const Scenario on =
+      load_scenario(write("on.toml", touching + kExplicitBonds + "walls = [\"wall1\"]\n"));
+  const BuiltScenario b = build_simulation(on);
+  ASSERT_EQ(b.bond_creation.walls.size(), 1u);
+  EXPECT_EQ(b.bond_creation.walls[0], 0u);
+  // The gap (10 um) is below (1.05 - 1) R: one grain-wall bond.
+  EXPECT_EQ(b.simulation->create_bonds(b.bond_creation, b.bond_factory), 1u);
+  EXPECT_EQ(b.simulation->wall_bonds().size(), 1u);
+}
+
+TEST_F(ScenarioFiles, WallBondToAnUnknownWallListsTheWalls) {
+  expect_error(kValid + kExplicitBonds + "walls = [\"floor\"]\n",
+               {"[bonds]", "'walls'", "\"floor\"", "wall1"});
+  expect_error(kValid + kExplicitBonds + "walls = \"wall1\"\n", {"'walls'", "array of wall names"});
+}
