@@ -35,7 +35,7 @@ void HistoryWriter::record(const Simulation& sim) {
       num(c.mean_contact_force), sim.intact_bond_count(), sim.cracks().size());
   for (const Wall& w : sim.walls()) {
     text_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
-    if (w.shape == WallShape::kCylinder) text_ += "," + num(w.radial_force);
+    if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}", num(w.radial_force));
   }
   text_ += '\n';
   ++rows_;

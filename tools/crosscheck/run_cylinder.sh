@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Bonded-cylinder compression cross-check: micpdem vs YADE 2023.02a.
 # Usage (from anywhere): tools/crosscheck/run_cylinder.sh [OUTDIR]   (default /tmp/cyl)
+#   MICPDEM_BIN: the micpdem binary (default build/micpdem, relative to the repository root)
 # Packing (already in cylinder_packing.txt): yade -n -x tools/crosscheck/make_cylinder_packing.py
 #   then python3 tools/crosscheck/fix_overlaps.py (both from the repository root).
 set -euo pipefail
@@ -10,13 +11,13 @@ out="${1:-/tmp/cyl}"
 mkdir -p "$out"
 cd "$root"
 if [ -z "${SKIP_RUN:-}" ]; then
-  build/micpdem run "$here/micpdem_cylinder.toml" --out "$out/mic" > "$out/mic.log" 2>&1
+  "${MICPDEM_BIN:-build/micpdem}" run "$here/micpdem_cylinder.toml" --out "$out/mic" > "$out/mic.log" 2>&1
   CC_OUT="$out/yade_history.csv" yade -n -x "$here/yade_cylinder.py" > "$out/yade.log" 2>&1
 fi
 python3 - "$out" <<'PY'
 import csv, json, math, sys
 out = sys.argv[1]
-A, H0 = math.pi * 0.01**2, 0.0399996188 - 3.5235771e-05
+A, H0 = math.pi * 0.012**2, 0.0439991135 - 5.29764467e-05   # cylinder r = 12 mm; platens at zmax, zmin
 V = 0.5 * H0
 def peak(rows):
     return max(rows, key=lambda r: r[1])
