@@ -102,16 +102,17 @@ int run_command(const RunOptions& options) {
   try {
     scenario = load_scenario(options.scenario);
     if (options.max_steps) scenario.stop.max_steps = *options.max_steps;
+    if (options.threads < 1) {
+      fmt::print(stderr, "error: --threads {}: must be an integer >= 1\n", options.threads);
+      return 2;
+    }
+    // Before the build: a [sample] packing is generated there, with these threads.
+    omp_set_num_threads(options.threads);
     built = build_simulation(scenario);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  if (options.threads < 1) {
-    fmt::print(stderr, "error: --threads {}: must be an integer >= 1\n", options.threads);
-    return 2;
-  }
-  omp_set_num_threads(options.threads);
   Simulation& sim = *built.simulation;
 
   fmt::print("micpdem {} ({}): scenario '{}'\n", kVersion, kGitRevision, scenario.name);
@@ -135,6 +136,28 @@ int run_command(const RunOptions& options) {
     fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
                ec.message());
     return 2;
+  }
+
+  const SampleReport& sample = built.sample;
+  if (sample.generated) {
+    fmt::print(
+        "  sample: {} grains in a {} ({}, grain scale x{:.4g}, container / d50 = {:.3g}); porosity "
+        "{:.4f} (target {:.4f}), coordination {:.3g}, grading within {:.2g} % passing; {} clumps "
+        "({:.4f} of the grains, asked {:.4f}); generated in {:.1f} s ({} steps)\n",
+        sample.grains, sample.container.describe(), sample.scaling, sample.grain_scale_factor,
+        sample.sample_to_grain_ratio, sample.packing.porosity, sample.target_porosity,
+        sample.packing.coordination_number, 100.0 * sample.max_grading_deviation, sample.clumps,
+        sample.clump_fraction_achieved, sample.clump_fraction_requested, sample.packing.seconds,
+        sample.packing.steps);
+    try {
+      write_file_atomically(options.out / "grading.csv", sample.grading_csv);
+      if (!sample.packing_text.empty()) {
+        write_file_atomically(options.out / sample.save_name, sample.packing_text);
+      }
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: writing the sample to {}: {}\n", options.out.string(), e.what());
+      return 1;
+    }
   }
 
   const StopConfig& stop = scenario.stop;
@@ -288,6 +311,32 @@ int run_command(const RunOptions& options) {
                           {"broken_in_shear", by_mode[2]},
                           {"broken_by_moment", by_mode[3]},
                           {"cementation", scenario.cementation.source}};
+    }
+    if (sample.generated) {
+      summary["sample"] = {
+          {"container", sample.container.describe()},
+          {"container_volume", sample.container.volume()},
+          {"geometry_scale_factor", sample.geometry_scale_factor},
+          {"grains", sample.grains},
+          {"distribution", sample.distribution},
+          {"scaling", sample.scaling},
+          {"grain_scale_factor", sample.grain_scale_factor},
+          {"d50", sample.d50},
+          {"sample_to_grain_size_ratio", sample.sample_to_grain_ratio},
+          {"max_grading_deviation_percent_passing", 100.0 * sample.max_grading_deviation},
+          {"target_porosity", sample.target_porosity},
+          {"porosity", sample.packing.porosity},
+          {"nominal_porosity", sample.packing.nominal_porosity},
+          {"max_overlap_over_radius", sample.packing.max_overlap},
+          {"coordination_number", sample.packing.coordination_number},
+          {"clump_size", sample.clump_size},
+          {"clumps", sample.clumps},
+          {"grains_in_clumps", sample.grains_in_clumps},
+          {"clump_fraction_requested", sample.clump_fraction_requested},
+          {"clump_fraction_achieved", sample.clump_fraction_achieved},
+          {"generation_steps", sample.packing.steps},
+          {"generation_seconds", sample.packing.seconds},
+          {"saved_as", sample.save_name}};
     }
     summary["parameters"] = resolved_parameters(scenario, built);
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");

@@ -6,6 +6,7 @@ void integrate_leapfrog(ParticleStore& p, double dt, const Vec3& g, double lambd
   const std::size_t n = p.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
+    if (p.clump[i] != kNoClump) continue;  // moved with its clump
     if (!p.fixed[i]) {
       Vec3 a = p.force[i] * p.inverse_mass[i] + g;
       Vec3 alpha = p.torque[i] * p.inverse_inertia[i];

@@ -1,7 +1,10 @@
 #include "io/build.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -10,6 +13,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "sample/clumping.hpp"
+#include "sample/size_distribution.hpp"
 
 namespace micpdem {
 
@@ -43,15 +48,24 @@ std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
       values.push_back(v);
     }
     if (values.empty()) continue;
-    if (values.size() != 4) {
-      throw InputError(fmt::format("{}:{}: found {} numbers in '{}': expected 4, 'x y z r' (m)",
-                                   file.string(), line_number, values.size(), content));
+    if (values.size() != 4 && values.size() != 5) {
+      throw InputError(fmt::format(
+          "{}:{}: found {} numbers in '{}': expected 'x y z r' (m) and optionally a clump number",
+          file.string(), line_number, values.size(), content));
+    }
+    std::uint64_t clump = 0;
+    if (values.size() == 5) {
+      if (values[4] < 0 || values[4] != std::floor(values[4]) || values[4] > 1e15) {
+        throw InputError(fmt::format("{}:{}: clump number {}: must be an integer >= 0 (0: none)",
+                                     file.string(), line_number, values[4]));
+      }
+      clump = static_cast<std::uint64_t>(values[4]);
     }
     if (values[3] <= 0.0) {
       throw InputError(fmt::format("{}:{}: radius r = {}: must be > 0 (m)", file.string(),
                                    line_number, values[3]));
     }
-    out.push_back({Vec3(values[0], values[1], values[2]), values[3]});
+    out.push_back({Vec3(values[0], values[1], values[2]), values[3], clump});
   }
   if (out.empty()) {
     throw InputError(
@@ -91,6 +105,160 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
   return p;
 }
 
+namespace {
+
+SizeDistribution target_distribution(const SampleConfig& c) {
+  if (c.distribution_type == "mono") return SizeDistribution::mono(c.diameter);
+  if (c.distribution_type == "uniform") {
+    return SizeDistribution::uniform(c.min_diameter, c.max_diameter);
+  }
+  if (c.distribution_type == "mixture") {
+    return SizeDistribution::mixture(c.diameters, c.mass_fractions);
+  }
+  return SizeDistribution::read_sieve_csv(c.sieve_file);
+}
+
+// d50 by mass of a set of diameters.
+double mass_median(std::vector<double> d) {
+  std::sort(d.begin(), d.end());
+  double total = 0;
+  for (double x : d) total += x * x * x;
+  double cum = 0;
+  for (double x : d) {
+    cum += x * x * x;
+    if (cum >= 0.5 * total) return x;
+  }
+  return d.empty() ? 0.0 : d.back();
+}
+
+std::string packing_file_text(const SampleReport& r, const std::vector<std::uint64_t>& clump_of) {
+  std::string out =
+      "# micpdem packing: x y z r [m] clump (0: free grain, k > 0: member of clump k)\n";
+  out += fmt::format("# container: {}\n", r.container.describe());
+  out +=
+      fmt::format("# grains: {}, porosity: {:.6f} (target {:.6f}), coordination: {:.4f}\n",
+                  r.grains, r.packing.porosity, r.target_porosity, r.packing.coordination_number);
+  out += fmt::format("# distribution: {}; scaling: {}, grain scale factor {:.6g}\n", r.distribution,
+                     r.scaling, r.grain_scale_factor);
+  out += fmt::format("# clumps: {} of {} grains ({:.4f} of the grains)\n", r.clumps, r.clump_size,
+                     r.clump_fraction_achieved);
+  for (std::size_t i = 0; i < r.packing.centers.size(); ++i) {
+    const Vec3& x = r.packing.centers[i];
+    out += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {}\n", x.x(), x.y(), x.z(),
+                       r.packing.radii[i], clump_of[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& particles,
+                     std::vector<Wall>& walls, std::vector<std::vector<ParticleId>>& clump_groups,
+                     SampleReport& report) {
+  const SampleConfig& c = s.sample;
+  const std::string where = s.file.string() + ": [sample]";
+  const SizeDistribution real = target_distribution(c);
+  Container container = c.container;
+  const double solid = (1.0 - c.porosity) * container.volume();
+  double grain_scale = 1.0;
+  std::size_t count = 0;
+  switch (c.scaling) {
+    case SampleConfig::Scaling::kNone:
+      report.scaling = "none";
+      count = static_cast<std::size_t>(std::llround(solid / real.mean_grain_volume()));
+      break;
+    case SampleConfig::Scaling::kGrainSize:
+      report.scaling = "grain_size";
+      if (c.grains > 0) {
+        count = c.grains;
+        grain_scale = std::cbrt(solid / (static_cast<double>(count) * real.mean_grain_volume()));
+      } else {
+        grain_scale = c.grain_scale_factor;
+        count = static_cast<std::size_t>(std::llround(
+            solid / (real.mean_grain_volume() * grain_scale * grain_scale * grain_scale)));
+      }
+      break;
+    case SampleConfig::Scaling::kSampleSize: {
+      report.scaling = "sample_size";
+      count = c.grains;
+      const double shrink =
+          std::cbrt(static_cast<double>(count) * real.mean_grain_volume() / solid);
+      container.diameter *= shrink;
+      container.height *= shrink;
+      container.size *= shrink;
+      report.geometry_scale_factor = shrink;
+      break;
+    }
+  }
+  constexpr std::size_t kMaxGrains = 2'000'000;
+  if (count == 0 || count > kMaxGrains) {
+    throw InputError(fmt::format(
+        "{} the {} at porosity {:g} holds {} grains of {}: must be 1 to {}; use scaling = "
+        "\"grain_size\" or \"sample_size\" with grains = N",
+        where, container.describe(), c.porosity, count, real.describe(), kMaxGrains));
+  }
+  // A separate random stream for the sizes, the packing and the clumps.
+  const std::vector<double> diameters =
+      real.scaled(grain_scale).sample_diameters(count, s.seed ^ 0x5eed5a3b1e5ULL);
+  PackingSettings settings = c.packing;
+  settings.threads = omp_get_max_threads();
+  settings.density = s.materials[material].density;
+  double fit = 1.0;
+  try {
+    report.packing = generate_packing(container, diameters, settings, &fit);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{} {}", where, e.what()));
+  }
+  grain_scale *= fit;  // the packing fills the container exactly: a factor within ~1/N of 1
+  report.generated = true;
+  report.distribution = real.describe();
+  report.grain_scale_factor = grain_scale;
+  report.container = container;
+  report.grains = count;
+  report.target_porosity = c.porosity;
+  std::vector<double> final_diameters(count);
+  for (std::size_t i = 0; i < count; ++i) final_diameters[i] = 2.0 * report.packing.radii[i];
+  const SizeDistribution target = real.scaled(grain_scale);
+  report.max_grading_deviation = max_grading_deviation(target, final_diameters);
+  report.grading_csv = grading_csv(target, final_diameters);
+  report.d50 = mass_median(final_diameters);
+  report.sample_to_grain_ratio = container.smallest_dimension() / report.d50;
+
+  std::vector<std::uint64_t> clump_of(count, 0);
+  report.clump_size = c.clump_size;
+  report.clump_fraction_requested = c.clump_fraction;
+  const ParticleId first = static_cast<ParticleId>(particles.size());
+  if (c.clump_fraction > 0) {
+    ClumpingRequest request;
+    request.fraction = c.clump_fraction;
+    request.size = c.clump_size;
+    request.touching_gap = c.touching_gap;
+    request.seed = s.seed ^ 0xc1a3b5ULL;
+    const ClumpingResult clumps =
+        choose_clumps(report.packing.centers, report.packing.radii, request);
+    for (std::size_t k = 0; k < clumps.groups.size(); ++k) {
+      std::vector<ParticleId> ids;
+      for (std::uint32_t i : clumps.groups[k]) {
+        clump_of[i] = k + 1;
+        ids.push_back(first + i);
+      }
+      clump_groups.push_back(std::move(ids));
+    }
+    report.clumps = clumps.groups.size();
+    report.grains_in_clumps = clumps.grains_in_clumps;
+    report.clump_fraction_achieved = clumps.achieved_fraction;
+  }
+  const double density = s.materials[material].density;
+  for (std::size_t i = 0; i < count; ++i) {
+    particles.add(report.packing.centers[i], report.packing.radii[i], density, material);
+  }
+  if (c.container_walls) {
+    for (const Wall& w : container.walls(material)) walls.push_back(w);
+  }
+  report.save_name = c.save;
+  if (!c.save.empty()) report.packing_text = packing_file_text(report, clump_of);
+}
+
 BuiltScenario build_simulation(const Scenario& s) {
   const std::string file = s.file.string();
   std::map<std::string, MaterialIndex> material_index;
@@ -99,16 +267,36 @@ BuiltScenario build_simulation(const Scenario& s) {
   }
   MaterialTable materials(s.materials);
   ParticleStore particles;
+  BuiltScenario built;
+  std::vector<std::vector<ParticleId>> clump_groups;
+  std::vector<Wall> walls;
+  if (s.sample.enabled) {
+    const MaterialIndex mat = material_index.at(s.sample.material);
+    generate_sample(s, mat, particles, walls, clump_groups, built.sample);
+  }
   std::mt19937_64 rng(s.seed);
   for (const ParticleSourceConfig& src : s.particles) {
     const MaterialIndex mat = material_index.at(src.material);
     const double density = s.materials[mat].density;
     switch (src.kind) {
-      case ParticleSourceConfig::Kind::kFile:
+      case ParticleSourceConfig::Kind::kFile: {
+        std::map<std::uint64_t, std::vector<ParticleId>> groups;
         for (const SphereRecord& rec : read_sphere_file(src.file)) {
-          particles.add(rec.center, rec.radius, density, mat, src.velocity, src.angular_velocity);
+          const ParticleId id = particles.add(rec.center, rec.radius, density, mat, src.velocity,
+                                              src.angular_velocity);
+          if (rec.clump > 0) groups[rec.clump].push_back(id);
+        }
+        for (auto& [number, members] : groups) {
+          if (members.size() < 2) {
+            throw InputError(
+                fmt::format("{}: clump number {} has a single sphere: a clump needs "
+                            "at least two (use 0 for a free sphere)",
+                            src.file.string(), number));
+          }
+          clump_groups.push_back(std::move(members));
         }
         break;
+      }
       case ParticleSourceConfig::Kind::kSphere:
         particles.add(src.center, src.radius, density, mat, src.velocity, src.angular_velocity,
                       src.fixed);
@@ -131,14 +319,12 @@ BuiltScenario build_simulation(const Scenario& s) {
       }
     }
   }
-  std::vector<Wall> walls;
   for (const WallConfig& wc : s.walls) {
     Wall w = wc.wall;
     w.material = material_index.at(wc.material);
     walls.push_back(w);
   }
 
-  BuiltScenario built;
   built.critical = estimate_critical_time_step(particles, materials, walls, s.local_damping);
   if (s.time_step) {
     built.time_step = *s.time_step;
@@ -169,6 +355,14 @@ BuiltScenario build_simulation(const Scenario& s) {
   const std::size_t grain_count = particles.size();
   built.simulation = std::make_unique<Simulation>(std::move(materials), std::move(particles),
                                                   std::move(walls), settings);
+  for (const std::vector<ParticleId>& group : clump_groups) {
+    try {
+      built.simulation->add_clump(group);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(fmt::format("{}: cannot make a clump of particles {}: {}", file,
+                                   fmt::join(group, ", "), e.what()));
+    }
+  }
   if (s.bonds.enabled) {
     built.bonds = true;
     built.bond_time = s.bonds.create_at_time;
@@ -178,9 +372,10 @@ BuiltScenario build_simulation(const Scenario& s) {
             ? BondCreation::Reference::kStressFree
             : (s.bonds.reference == "yade" ? BondCreation::Reference::kYade
                                            : BondCreation::Reference::kKeepCompression);
+    const std::vector<Wall>& all_walls = built.simulation->walls();
     for (const std::string& name : s.bonds.walls) {
-      for (std::size_t w = 0; w < s.walls.size(); ++w) {
-        if (s.walls[w].wall.name == name) {
+      for (std::size_t w = 0; w < all_walls.size(); ++w) {
+        if (all_walls[w].name == name) {
           built.bond_creation.walls.push_back(static_cast<std::uint16_t>(w));
         }
       }

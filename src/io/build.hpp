@@ -7,6 +7,29 @@
 
 namespace micpdem {
 
+// What [sample] generated, for the summary and the output folder.
+struct SampleReport {
+  bool generated = false;
+  std::string distribution;          // describe() of the target (real sizes)
+  std::string scaling;               // "none", "grain_size", "sample_size"
+  double grain_scale_factor = 1;     // diameters / real diameters
+  double geometry_scale_factor = 1;  // container / requested container (sample_size)
+  Container container;               // as generated
+  std::size_t grains = 0;
+  double target_porosity = 0;
+  PackedSample packing;
+  double d50 = 0;                    // m, of the generated grains (by mass)
+  double sample_to_grain_ratio = 0;  // smallest container dimension / d50
+  double max_grading_deviation = 0;  // fraction passing, generated vs target (scaled)
+  std::string grading_csv;
+  std::size_t clumps = 0;
+  std::size_t grains_in_clumps = 0;
+  double clump_fraction_requested = 0, clump_fraction_achieved = 0;
+  int clump_size = 0;
+  std::string packing_text;  // the saved packing file ("" if not saved)
+  std::string save_name;
+};
+
 struct BuiltScenario {
   std::unique_ptr<Simulation> simulation;
   CriticalTimeStep critical;
@@ -19,6 +42,7 @@ struct BuiltScenario {
   BondCreation bond_creation;
   BondFactory bond_factory;
   std::pair<double, double> bond_table_range{0, 100};  // levels outside use the nearest row
+  SampleReport sample;
 };
 
 // Parameters of a bond of cementation level `level` between grains of radii r1, r2 from one table
@@ -27,14 +51,22 @@ struct BuiltScenario {
 BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, double r2,
                                         const BondConfig& config);
 
+// Generates the [sample] packing (sizes, scaling, packing, clumping) and appends its grains to
+// `particles`, its container walls to `walls` and its clumps (particle ids) to `clump_groups`.
+void generate_sample(const Scenario& scenario, MaterialIndex material, ParticleStore& particles,
+                     std::vector<Wall>& walls, std::vector<std::vector<ParticleId>>& clump_groups,
+                     SampleReport& report);
+
 // Turns a validated scenario into engine objects: reads particle files, generates lattices, checks
 // the time step against the critical estimate. Throws InputError.
 BuiltScenario build_simulation(const Scenario& scenario);
 
-// Reads "x y z r" lines (metres; '#' starts a comment). Throws InputError naming file and line.
+// Reads "x y z r [clump]" lines (metres; '#' starts a comment). Throws InputError naming file
+// and line.
 struct SphereRecord {
   Vec3 center;
   double radius;
+  std::uint64_t clump = 0;  // optional 5th column: spheres with the same number > 0 form a clump
 };
 std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file);
 

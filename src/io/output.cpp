@@ -127,12 +127,16 @@ std::string particles_vtu(const Simulation& sim) {
 std::string particles_text(const Simulation& sim, const std::string& comment) {
   const ParticleStore& p = sim.particles();
   std::string out = "# " + comment + "\n";
-  out += fmt::format("# step {} time {} s, {} spheres; columns: x y z r (m)\n", sim.step_count(),
-                     num(sim.time()), p.size());
+  const bool clumps = sim.clumps().size() > 0;
+  out += fmt::format("# step {} time {} s, {} spheres; columns: x y z r (m){}\n", sim.step_count(),
+                     num(sim.time()), p.size(),
+                     clumps ? " clump (0: free, k > 0: member of clump k)" : "");
   for (std::size_t pid = 0; pid < p.size(); ++pid) {
     const std::uint32_t i = p.index_of(static_cast<ParticleId>(pid));
     const Vec3& x = p.position[i];
-    out += fmt::format("{} {} {} {}\n", num(x.x()), num(x.y()), num(x.z()), num(p.radius[i]));
+    out += fmt::format("{} {} {} {}", num(x.x()), num(x.y()), num(x.z()), num(p.radius[i]));
+    if (clumps) out += fmt::format(" {}", p.clump[i] + 1);
+    out += '\n';
   }
   return out;
 }

@@ -9,6 +9,7 @@
 #include "bonds/cementation.hpp"
 #include "core/types.hpp"
 #include "materials/material.hpp"
+#include "sample/packing.hpp"
 #include "walls/wall.hpp"
 
 namespace micpdem {
@@ -21,10 +22,12 @@ struct ParticleSourceConfig {
   enum class Kind { kFile, kSphere, kLattice };
   Kind kind = Kind::kFile;
   std::string material;
-  std::filesystem::path file;  // kFile: "x y z r" per line, resolved against the scenario folder
-  Vec3 center = Vec3::Zero();  // kSphere
-  double radius = 0;           // kSphere, kLattice
-  bool fixed = false;          // kSphere
+  // kFile: "x y z r [clump]" per line, resolved against the scenario folder; spheres with the
+  // same clump number > 0 form one rigid clump.
+  std::filesystem::path file;
+  Vec3 center = Vec3::Zero();                       // kSphere
+  double radius = 0;                                // kSphere, kLattice
+  bool fixed = false;                               // kSphere
   Vec3 lower = Vec3::Zero(), upper = Vec3::Zero();  // kLattice: box of the centres
   double spacing = 0;                               // kLattice
   double jitter = 0;                                // kLattice: uniform +- jitter per axis, m
@@ -87,6 +90,31 @@ struct CementationConfig {
   std::string source;                    // what the groups came from, for the summary
 };
 
+// [sample]: a packing generated at the start (docs/samples.md).
+struct SampleConfig {
+  bool enabled = false;
+  std::string material;
+  Container container;
+  double porosity = 0.4;
+  enum class Scaling { kNone, kGrainSize, kSampleSize };
+  Scaling scaling = Scaling::kNone;
+  std::size_t grains = 0;         // grain_size / sample_size: the number of grains
+  double grain_scale_factor = 0;  // grain_size alternative to `grains`: explicit factor
+  // [sample.distribution]
+  std::string distribution_type = "mono";  // mono | uniform | mixture | sieve
+  double diameter = 0, min_diameter = 0, max_diameter = 0;
+  std::vector<double> diameters, mass_fractions;
+  std::filesystem::path sieve_file;
+  // [sample.clumps]
+  double clump_fraction = 0;
+  int clump_size = 3;
+  double touching_gap = 0.05;
+  // [sample.packing]
+  PackingSettings packing;
+  bool container_walls = true;       // add the container's walls to the simulation
+  std::string save = "packing.txt";  // written in the output folder ("" = not saved)
+};
+
 struct Scenario {
   std::filesystem::path file;
   std::string name = "scenario";
@@ -105,6 +133,7 @@ struct Scenario {
   OutputConfig output;
   BondConfig bonds;
   CementationConfig cementation;
+  SampleConfig sample;
 };
 
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the

@@ -106,6 +106,8 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
         for (std::uint32_t m = grid.cell_start[c0]; m < grid.cell_start[c1 + 1]; ++m) {
           const std::uint32_t j = grid.members[m];
           if (p.id[j] <= idi) continue;
+          // Members of one rigid clump never touch each other.
+          if (p.clump[j] != kNoClump && p.clump[j] == p.clump[i]) continue;
           const double reach = ri + p.radius[j];
           if ((p.position[j] - xi).squaredNorm() < reach * reach) emit(j);
         }
@@ -123,7 +125,8 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
   {
     const int t = omp_get_thread_num();
     const std::size_t first = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    const std::size_t last = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+    const std::size_t last =
+        n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
     std::vector<std::uint32_t>& buffer = buffers[static_cast<std::size_t>(t)];
     buffer.clear();
     for (std::size_t i = first; i < last; ++i) {
@@ -188,7 +191,8 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
   ++build_count_;
 }
 
-bool NeighborList::needs_rebuild(const ParticleStore& p, const std::vector<Wall>& walls) const {
+bool NeighborList::needs_rebuild(const ParticleStore& p, const std::vector<Wall>& walls,
+                                 double radius_growth) const {
   if (reference_position_.size() != p.size() || wall_reference_origin_.size() != walls.size()) {
     return true;
   }
@@ -206,7 +210,9 @@ bool NeighborList::needs_rebuild(const ParticleStore& p, const std::vector<Wall>
   }
   if (!(max_sq == max_sq)) return true;  // NaN: let the build report the instability
   const double max_particle = std::sqrt(max_sq);
-  return 2.0 * max_particle > skin_ || max_particle + max_wall > skin_;
+  // A pair left out had a gap above the skin: each sphere may have moved and grown since.
+  return 2.0 * (max_particle + radius_growth) > skin_ ||
+         max_particle + radius_growth + max_wall > skin_;
 }
 
 std::vector<std::uint32_t> NeighborList::spatial_order(const ParticleStore& p, double cell_size) {

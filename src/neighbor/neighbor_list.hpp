@@ -36,7 +36,10 @@ class NeighborList {
   // Builds all lists for the current positions; remembers them for the displacement criterion.
   void build(const ParticleStore& particles, const std::vector<Wall>& walls, double skin);
   // True when some pair or sphere-wall gap may have closed by more than the skin since the build.
-  bool needs_rebuild(const ParticleStore& particles, const std::vector<Wall>& walls) const;
+  // `radius_growth`: the largest radius increase of any sphere since the last build (m), for
+  // scenes whose grains grow (packing by radius expansion).
+  bool needs_rebuild(const ParticleStore& particles, const std::vector<Wall>& walls,
+                     double radius_growth = 0.0) const;
   // A permutation of storage that groups spheres by grid cell (ties by id), for cache locality.
   static std::vector<std::uint32_t> spatial_order(const ParticleStore& particles, double cell_size);
   double skin() const { return skin_; }

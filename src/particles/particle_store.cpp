@@ -22,6 +22,7 @@ ParticleId ParticleStore::add(const Vec3& x, double r, double density, MaterialI
   inverse_inertia.push_back(1.0 / inertia.back());
   material.push_back(mat);
   fixed.push_back(is_fixed ? 1 : 0);
+  clump.push_back(kNoClump);
   return pid;
 }
 
@@ -48,6 +49,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   apply_order(inverse_inertia, order);
   apply_order(material, order);
   apply_order(fixed, order);
+  apply_order(clump, order);
   for (std::size_t i = 0; i < id.size(); ++i) index_of_id_[id[i]] = static_cast<std::uint32_t>(i);
 }
 

@@ -7,6 +7,8 @@
 
 namespace micpdem {
 
+inline constexpr std::int32_t kNoClump = -1;
+
 // Spheres in structure-of-arrays form. The storage index changes when the store is re-sorted for
 // locality; the ParticleId never does, and contact history and outputs are keyed by it.
 class ParticleStore {
@@ -25,6 +27,9 @@ class ParticleStore {
   std::vector<MaterialIndex> material;
   // 1: the particle is not accelerated by forces but still moves with its (prescribed) velocity.
   std::vector<std::uint8_t> fixed;
+  // Index of the rigid clump the sphere belongs to, or kNoClump. A member is moved by its clump
+  // (Simulation integrates the clump), never by the sphere integrator.
+  std::vector<std::int32_t> clump;
 
   std::size_t size() const { return id.size(); }
   // Appends a sphere; its mass and inertia follow from the density. Returns its id.

@@ -1,12 +1,16 @@
 #include "sim/simulation.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
+#include <stdexcept>
 
+#include "clumps/mass_properties.hpp"
 #include "core/state_hash.hpp"
 #include "integrate/leapfrog.hpp"
 
@@ -75,6 +79,7 @@ void Simulation::rebuild_neighbors() {
     builds_since_sort_ = 0;
   }
   neighbors_.build(particles_, walls_, settings_.skin);
+  radius_growth_since_build_ = 0;
 
   const std::size_t n = particles_.size();
   pair_contacts_.prepare(neighbors_.pair_count(), moments_);
@@ -392,6 +397,100 @@ void Simulation::compute_forces() {
 
 void Simulation::integrate() {
   integrate_leapfrog(particles_, settings_.time_step, settings_.gravity, settings_.local_damping);
+  if (clumps_.size() > 0) {
+    integrate_clumps(clumps_, particles_, settings_.time_step, settings_.gravity,
+                     settings_.local_damping);
+  }
+}
+
+std::size_t Simulation::add_clump(const std::vector<ParticleId>& members) {
+  if (members.size() < 2) throw std::invalid_argument("a clump needs at least two spheres");
+  if (!bonds_.id_1.empty() || !wall_bonds_.id.empty()) {
+    throw std::invalid_argument("clumps must be made before bonds");
+  }
+  std::vector<ParticleId> sorted = members;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    throw std::invalid_argument("a particle is listed twice in a clump");
+  }
+  std::vector<ClumpMember> spheres;
+  const std::int32_t index = static_cast<std::int32_t>(clumps_.size());
+  for (const ParticleId id : members) {
+    if (id >= particles_.size()) {
+      throw std::invalid_argument(fmt::format("clump member {} is not a particle id", id));
+    }
+    const std::uint32_t i = particles_.index_of(id);
+    if (particles_.clump[i] != kNoClump) {
+      throw std::invalid_argument(fmt::format("particle {} is already in a clump", id));
+    }
+    if (particles_.fixed[i]) {
+      throw std::invalid_argument(fmt::format("particle {} is fixed and cannot be clumped", id));
+    }
+    const double r = particles_.radius[i];
+    spheres.push_back({particles_.position[i], r,
+                       particles_.mass[i] / (4.0 / 3.0 * std::numbers::pi * r * r * r)});
+  }
+  const ClumpMassProperties props = clump_mass_properties(spheres);
+  for (const ParticleId id : members) {
+    particles_.clump[particles_.index_of(id)] = index;
+  }
+  clumps_.position.push_back(props.center_of_mass);
+  clumps_.orientation.push_back(props.orientation);
+  clumps_.velocity.push_back(Vec3::Zero());
+  clumps_.angular_momentum.push_back(Vec3::Zero());
+  clumps_.angular_velocity.push_back(Vec3::Zero());
+  clumps_.mass.push_back(props.mass);
+  clumps_.volume.push_back(props.volume);
+  clumps_.principal_inertia.push_back(props.principal_inertia);
+  if (clumps_.member_start.empty()) clumps_.member_start.push_back(0);
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    clumps_.member_id.push_back(members[k]);
+    clumps_.member_offset.push_back(props.body_offsets[k]);
+  }
+  clumps_.member_start.push_back(static_cast<std::uint32_t>(clumps_.member_id.size()));
+  place_clump_members(clumps_, static_cast<std::size_t>(index), particles_);
+  // Members must not see each other: a fresh neighbour build drops their pair entries.
+  if (neighbors_.build_count() > 0) rebuild_neighbors();
+  return static_cast<std::size_t>(index);
+}
+
+void Simulation::scale_sizes(double factor) {
+  ParticleStore& p = particles_;
+  double max_growth = 0;
+  const double f3 = factor * factor * factor, f5 = f3 * factor * factor;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    max_growth = std::max(max_growth, (factor - 1.0) * p.radius[i]);
+    p.radius[i] *= factor;
+    p.mass[i] *= f3;
+    p.inertia[i] *= f5;
+    p.inverse_mass[i] = 1.0 / p.mass[i];
+    p.inverse_inertia[i] = 1.0 / p.inertia[i];
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    for (std::uint32_t k = clumps_.member_start[c]; k < clumps_.member_start[c + 1]; ++k) {
+      clumps_.member_offset[k] *= factor;
+      // A member's centre moves away from the clump centre as well as growing.
+      max_growth = std::max(max_growth,
+                            (factor - 1.0) * (clumps_.member_offset[k].norm() / factor +
+                                              p.radius[p.index_of(clumps_.member_id[k])] / factor));
+    }
+    clumps_.mass[c] *= f3;
+    clumps_.volume[c] *= f3;
+    clumps_.principal_inertia[c] *= f5;
+    clumps_.angular_momentum[c] *= f5;  // same angular velocity
+    place_clump_members(clumps_, c, p);
+  }
+  radius_growth_since_build_ += std::max(0.0, max_growth);
+}
+
+void Simulation::set_clump_velocity(std::size_t c, const Vec3& velocity,
+                                    const Vec3& angular_velocity) {
+  clumps_.velocity.at(c) = velocity;
+  const Eigen::Matrix3d rotation = clumps_.orientation[c].toRotationMatrix();
+  clumps_.angular_momentum[c] = rotation * (clumps_.principal_inertia[c].asDiagonal() *
+                                            (rotation.transpose() * angular_velocity));
+  clumps_.angular_velocity[c] = angular_velocity;
+  place_clump_members(clumps_, c, particles_);
 }
 
 void Simulation::advance_walls() {
@@ -406,7 +505,8 @@ void Simulation::advance_walls() {
 
 void Simulation::step() {
   for (Wall& w : walls_) w.active = time_ >= w.activation_time && time_ < w.removal_time;
-  if (neighbors_.build_count() == 0 || neighbors_.needs_rebuild(particles_, walls_)) {
+  if (neighbors_.build_count() == 0 ||
+      neighbors_.needs_rebuild(particles_, walls_, radius_growth_since_build_)) {
     rebuild_neighbors();
   }
   compute_forces();
@@ -734,7 +834,9 @@ void Simulation::finish_broken_bonds() {
 
 double Simulation::kinetic_energy() const {
   double e = 0;
+  for (std::size_t c = 0; c < clumps_.size(); ++c) e += clump_kinetic_energy(clumps_, c);
   for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.clump[i] != kNoClump) continue;  // counted with its clump
     e += 0.5 * particles_.mass[i] * particles_.velocity[i].squaredNorm() +
          0.5 * particles_.inertia[i] * particles_.angular_velocity[i].squaredNorm();
   }
@@ -791,8 +893,16 @@ double Simulation::unbalanced_force_ratio() const {
   double sum = 0;
   std::size_t count = 0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    if (particles_.fixed[i]) continue;
+    if (particles_.fixed[i] || particles_.clump[i] != kNoClump) continue;
     sum += (particles_.force[i] + particles_.mass[i] * settings_.gravity).norm();
+    ++count;
+  }
+  for (std::size_t c = 0; c < clumps_.size(); ++c) {
+    Vec3 f = clumps_.mass[c] * settings_.gravity;
+    for (std::uint32_t k = clumps_.member_start[c]; k < clumps_.member_start[c + 1]; ++k) {
+      f += particles_.force[particles_.index_of(clumps_.member_id[k])];
+    }
+    sum += f.norm();
     ++count;
   }
   if (count == 0) return std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bonds/bond_law.hpp"
+#include "clumps/clump_store.hpp"
 #include "contact/contact_law.hpp"
 #include "core/types.hpp"
 #include "materials/material.hpp"
@@ -149,6 +150,19 @@ class Simulation {
   const WallBondSlots& wall_bonds() const { return wall_bonds_; }
   std::size_t intact_bond_count() const;  // grain-grain and grain-wall
   const std::vector<CrackRecord>& cracks() const { return cracks_; }
+  // Glues existing spheres (ids, at least two, none fixed or already in a clump) into one rigid
+  // clump: mass, centre and inertia of the union of the spheres (overlaps counted once, see
+  // clumps/mass_properties.hpp), at rest. Contacts and bonds between its members are dropped.
+  // Returns the clump's index. Throws std::invalid_argument on bad ids.
+  std::size_t add_clump(const std::vector<ParticleId>& members);
+  const ClumpStore& clumps() const { return clumps_; }
+  // Multiplies every grain's size by `factor` about its own centre (a clump about its centre of
+  // mass: member radii and offsets), with mass ~ factor^3 and inertia ~ factor^5; velocities are
+  // kept. For packing by radius growth; the neighbour lists account for the growth.
+  void scale_sizes(double factor);
+  // Sets a clump's velocity and angular velocity (global); its angular momentum follows.
+  void set_clump_velocity(std::size_t c, const Vec3& velocity, const Vec3& angular_velocity);
+
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
   const std::vector<double>& grain_levels() const { return grain_level_; }
@@ -218,7 +232,9 @@ class Simulation {
   std::vector<std::uint8_t> wall_entry_bonded_;  // per wall entry: an intact bond acts instead
   std::vector<CrackRecord> cracks_;
   std::vector<double> grain_level_;
-  bool moments_ = false;  // some material pair has rolling or twisting stiffness
+  ClumpStore clumps_;
+  double radius_growth_since_build_ = 0;  // m, largest radius increase since the last build
+  bool moments_ = false;                  // some material pair has rolling or twisting stiffness
 };
 
 }  // namespace micpdem
