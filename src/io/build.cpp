@@ -50,7 +50,7 @@ std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
     if (values.empty()) continue;
     if (values.size() != 4 && values.size() != 5) {
       throw InputError(fmt::format(
-          "{}:{}: found {} numbers in '{}': expected 'x y z r' (m) and optionally a clump number",
+          "{}:{}: found {} numbers in '{}': expected 4, 'x y z r' (m), or 5 with a clump number",
           file.string(), line_number, values.size(), content));
     }
     std::uint64_t clump = 0;

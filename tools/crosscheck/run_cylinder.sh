@@ -2,6 +2,9 @@
 # Bonded-cylinder compression cross-check: micpdem vs YADE 2023.02a.
 # Usage (from anywhere): tools/crosscheck/run_cylinder.sh [OUTDIR]   (default /tmp/cyl)
 #   MICPDEM_BIN: the micpdem binary (default build/micpdem, relative to the repository root)
+#   CC_PACK: another packing file for both codes (default cylinder_packing.txt); micpdem then runs a
+#     copy of micpdem_cylinder.toml in OUTDIR whose [[particles]] file is CC_PACK. The platen
+#     positions in the .toml and H0 below are those of cylinder_packing.txt: keep zmin/zmax unchanged.
 # Packing (already in cylinder_packing.txt): yade -n -x tools/crosscheck/make_cylinder_packing.py
 #   then python3 tools/crosscheck/fix_overlaps.py (both from the repository root).
 set -euo pipefail
@@ -9,9 +12,16 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 out="${1:-/tmp/cyl}"
 mkdir -p "$out"
+if [ -n "${CC_PACK:-}" ]; then export CC_PACK="$(cd "$(dirname "$CC_PACK")" && pwd)/$(basename "$CC_PACK")"; fi
 cd "$root"
+toml="$here/micpdem_cylinder.toml"
+if [ -n "${CC_PACK:-}" ]; then
+  toml="$out/micpdem_cylinder.toml"
+  sed "s|^file = \"cylinder_packing.txt\"|file = \"$CC_PACK\"|" "$here/micpdem_cylinder.toml" > "$toml"
+  grep -q "^file = \"$CC_PACK\"" "$toml" || { echo "run_cylinder.sh: could not set the packing in $toml" >&2; exit 1; }
+fi
 if [ -z "${SKIP_RUN:-}" ]; then
-  "${MICPDEM_BIN:-build/micpdem}" run "$here/micpdem_cylinder.toml" --out "$out/mic" > "$out/mic.log" 2>&1
+  "${MICPDEM_BIN:-build/micpdem}" run "$toml" --out "$out/mic" > "$out/mic.log" 2>&1
   CC_OUT="$out/yade_history.csv" yade -n -x "$here/yade_cylinder.py" > "$out/yade.log" 2>&1
 fi
 python3 - "$out" <<'PY'
