@@ -318,6 +318,8 @@ int run_command(const RunOptions& options) {
           {"container_volume", sample.container.volume()},
           {"geometry_scale_factor", sample.geometry_scale_factor},
           {"grains", sample.grains},
+          {"spheres", sample.spheres},
+          {"template_clumps", sample.template_clumps},
           {"distribution", sample.distribution},
           {"scaling", sample.scaling},
           {"grain_scale_factor", sample.grain_scale_factor},

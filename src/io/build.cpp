@@ -140,8 +140,10 @@ std::string packing_file_text(const SampleReport& r, const std::vector<std::uint
                   r.grains, r.packing.porosity, r.target_porosity, r.packing.coordination_number);
   out += fmt::format("# distribution: {}; scaling: {}, grain scale factor {:.6g}\n", r.distribution,
                      r.scaling, r.grain_scale_factor);
-  out += fmt::format("# clumps: {} of {} grains ({:.4f} of the grains)\n", r.clumps, r.clump_size,
-                     r.clump_fraction_achieved);
+  out += fmt::format(
+      "# spheres: {}; template clumps: {}; random clumps: {} of {} spheres ({:.4f} "
+      "of the spheres)\n",
+      r.spheres, r.template_clumps, r.clumps, r.clump_size, r.clump_fraction_achieved);
   for (std::size_t i = 0; i < r.packing.centers.size(); ++i) {
     const Vec3& x = r.packing.centers[i];
     out += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {}\n", x.x(), x.y(), x.z(),
@@ -202,6 +204,12 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
       real.scaled(grain_scale).sample_diameters(count, s.seed ^ 0x5eed5a3b1e5ULL);
   PackingSettings settings = c.packing;
   settings.threads = omp_get_max_threads();
+  if (c.template_fraction > 0) {
+    settings.template_fraction = c.template_fraction;
+    settings.clump_template = c.template_shape == "triangle"
+                                  ? ClumpTemplate::triangle()
+                                  : ClumpTemplate::row(c.template_spheres);
+  }
   settings.density = s.materials[material].density;
   double fit = 1.0;
   try {
@@ -216,18 +224,28 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
   report.container = container;
   report.grains = count;
   report.target_porosity = c.porosity;
-  std::vector<double> final_diameters(count);
-  for (std::size_t i = 0; i < count; ++i) final_diameters[i] = 2.0 * report.packing.radii[i];
+  const std::vector<double>& final_diameters = report.packing.grain_diameters;
+  const std::size_t spheres = report.packing.radii.size();
+  report.spheres = spheres;
+  report.template_clumps = report.packing.template_clumps;
   const SizeDistribution target = real.scaled(grain_scale);
   report.max_grading_deviation = max_grading_deviation(target, final_diameters);
   report.grading_csv = grading_csv(target, final_diameters);
   report.d50 = mass_median(final_diameters);
   report.sample_to_grain_ratio = container.smallest_dimension() / report.d50;
 
-  std::vector<std::uint64_t> clump_of(count, 0);
+  // Template clumps keep their numbers; random clumps of free spheres follow them.
+  std::vector<std::uint64_t> clump_of(report.packing.clump.begin(), report.packing.clump.end());
   report.clump_size = c.clump_size;
   report.clump_fraction_requested = c.clump_fraction;
   const ParticleId first = static_cast<ParticleId>(particles.size());
+  {
+    std::vector<std::vector<ParticleId>> templates(report.packing.template_clumps);
+    for (std::size_t i = 0; i < spheres; ++i) {
+      if (clump_of[i] > 0) templates[clump_of[i] - 1].push_back(first + static_cast<ParticleId>(i));
+    }
+    for (auto& members : templates) clump_groups.push_back(std::move(members));
+  }
   if (c.clump_fraction > 0) {
     ClumpingRequest request;
     request.fraction = c.clump_fraction;
@@ -235,11 +253,11 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
     request.touching_gap = c.touching_gap;
     request.seed = s.seed ^ 0xc1a3b5ULL;
     const ClumpingResult clumps =
-        choose_clumps(report.packing.centers, report.packing.radii, request);
+        choose_clumps(report.packing.centers, report.packing.radii, request, &report.packing.clump);
     for (std::size_t k = 0; k < clumps.groups.size(); ++k) {
       std::vector<ParticleId> ids;
       for (std::uint32_t i : clumps.groups[k]) {
-        clump_of[i] = k + 1;
+        clump_of[i] = report.packing.template_clumps + k + 1;
         ids.push_back(first + i);
       }
       clump_groups.push_back(std::move(ids));
@@ -249,7 +267,7 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
     report.clump_fraction_achieved = clumps.achieved_fraction;
   }
   const double density = s.materials[material].density;
-  for (std::size_t i = 0; i < count; ++i) {
+  for (std::size_t i = 0; i < spheres; ++i) {
     particles.add(report.packing.centers[i], report.packing.radii[i], density, material);
   }
   if (c.container_walls) {

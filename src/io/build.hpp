@@ -22,7 +22,9 @@ struct SampleReport {
   double sample_to_grain_ratio = 0;  // smallest container dimension / d50
   double max_grading_deviation = 0;  // fraction passing, generated vs target (scaled)
   std::string grading_csv;
-  std::size_t clumps = 0;
+  std::size_t spheres = 0;  // grains + extra members of template clumps
+  std::size_t template_clumps = 0;
+  std::size_t clumps = 0;  // random clumps
   std::size_t grains_in_clumps = 0;
   double clump_fraction_requested = 0, clump_fraction_achieved = 0;
   int clump_size = 0;

@@ -486,6 +486,25 @@ static void read_sample(const toml::table& t, const std::string& file,
                               "touch)");
     k.finish();
   }
+  if (r.has("templates")) {
+    const toml::node* node = t.get("templates");
+    if (!node->is_table())
+      r.fail("templates", describe(*node), "must be a table [sample.templates]");
+    TableReader k(*node->as_table(), file, "[sample.templates]");
+    c.template_fraction = k.required_number(
+        "fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
+        "must be a number in [0, 1] (fraction of the inserted grains made of the template)");
+    c.template_shape = k.string("shape", "row", "must be \"row\" or \"triangle\"");
+    if (c.template_shape != "row" && c.template_shape != "triangle") {
+      k.fail("shape", "\"" + c.template_shape + "\"", "must be \"row\" or \"triangle\"");
+    }
+    c.template_spheres = static_cast<int>(
+        k.count("spheres", 3, "must be an integer from 2 to 10 (spheres in the row)"));
+    if (c.template_spheres < 2 || c.template_spheres > 10) {
+      k.fail("spheres", std::to_string(c.template_spheres), "must be an integer from 2 to 10");
+    }
+    k.finish();
+  }
   if (r.has("packing")) {
     const toml::node* node = t.get("packing");
     if (!node->is_table()) r.fail("packing", describe(*node), "must be a table [sample.packing]");

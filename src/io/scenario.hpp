@@ -109,6 +109,10 @@ struct SampleConfig {
   double clump_fraction = 0;
   int clump_size = 3;
   double touching_gap = 0.05;
+  // [sample.templates]: a fraction of the inserted grains as template clumps
+  double template_fraction = 0;
+  std::string template_shape;  // "row" or "triangle"
+  int template_spheres = 3;    // row
   // [sample.packing]
   PackingSettings packing;
   bool container_walls = true;       // add the container's walls to the simulation

@@ -11,7 +11,8 @@
 namespace micpdem {
 
 ClumpingResult choose_clumps(const std::vector<Vec3>& centers, const std::vector<double>& radii,
-                             const ClumpingRequest& request) {
+                             const ClumpingRequest& request,
+                             const std::vector<std::uint32_t>* taken) {
   ClumpingResult result;
   result.requested_fraction = request.fraction;
   const std::size_t n = centers.size();
@@ -52,6 +53,9 @@ ClumpingResult choose_clumps(const std::vector<Vec3>& centers, const std::vector
   }
 
   std::vector<std::uint8_t> used(n, 0);
+  if (taken) {
+    for (std::size_t i = 0; i < n; ++i) used[i] = (*taken)[i] != 0;
+  }
   for (const std::uint32_t seed_grain : order) {
     const double clumped = static_cast<double>(result.grains_in_clumps);
     // Add a clump only if that brings the count closer to the target.

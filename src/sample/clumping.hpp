@@ -29,7 +29,9 @@ struct ClumpingResult {
 // more clump would move the clumped count further from fraction * N than it is: the result is
 // within half a clump of the request unless the packing runs out of free touching grains (then
 // achieved_fraction says how far it got).
+// `taken` (optional, per grain): grains already in a clump (e.g. template clumps), never chosen.
 ClumpingResult choose_clumps(const std::vector<Vec3>& centers, const std::vector<double>& radii,
-                             const ClumpingRequest& request);
+                             const ClumpingRequest& request,
+                             const std::vector<std::uint32_t>* taken = nullptr);
 
 }  // namespace micpdem

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 
+#include "clumps/mass_properties.hpp"
 #include "core/error.hpp"
 #include "core/types.hpp"
 #include "sample/sphere_grid.hpp"
@@ -40,6 +41,24 @@ double lens_volume(double r1, double r2, double d) {
   if (d <= std::abs(r1 - r2)) return sphere_volume(std::min(r1, r2));
   const double s = r1 + r2 - d;
   return kPi * s * s * (d * d + 2.0 * d * (r1 + r2) - 3.0 * (r1 - r2) * (r1 - r2)) / (12.0 * d);
+}
+
+ClumpTemplate ClumpTemplate::row(int spheres) {
+  ClumpTemplate t;
+  t.name = fmt::format("row of {}", spheres);
+  for (int k = 0; k < spheres; ++k) {
+    t.positions.push_back(Vec3(2.0 * k, 0, 0));
+    t.radii.push_back(1.0);
+  }
+  return t;
+}
+
+ClumpTemplate ClumpTemplate::triangle() {
+  ClumpTemplate t;
+  t.name = "triangle";
+  t.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, std::sqrt(3.0), 0)};
+  t.radii = {1, 1, 1};
+  return t;
 }
 
 double Container::volume() const {
@@ -112,8 +131,10 @@ struct PairStats {
   std::size_t touching = 0;
 };
 
-PairStats pair_stats(const std::vector<Vec3>& x, const std::vector<double>& r,
-                     double touching_gap) {
+// Members of one clump (same clump number > 0) overlap by design: their lens counts once in the
+// volume but they are neither an overlap to relax nor a contact.
+PairStats pair_stats(const std::vector<Vec3>& x, const std::vector<double>& r, double touching_gap,
+                     const std::vector<std::uint32_t>* clump = nullptr) {
   PairStats s;
   if (x.empty()) return s;
   Vec3 lo = x[0], hi = x[0];
@@ -131,10 +152,11 @@ PairStats pair_stats(const std::vector<Vec3>& x, const std::vector<double>& r,
       const double d = (x[j] - x[i]).norm();
       const double gap = d - r[i] - r[j];
       const double r_min = std::min(r[i], r[j]);
-      if (gap < touching_gap * r_min) ++s.touching;
+      const bool same = clump && (*clump)[i] != 0 && (*clump)[i] == (*clump)[j];
+      if (gap < touching_gap * r_min && !same) ++s.touching;
       if (gap < 0) {
         s.overlap_volume += lens_volume(r[i], r[j], d);
-        s.max_overlap = std::max(s.max_overlap, -gap / r_min);
+        if (!same) s.max_overlap = std::max(s.max_overlap, -gap / r_min);
       }
     });
   }
@@ -217,6 +239,8 @@ double packing_porosity(const Container& container, const std::vector<Vec3>& cen
   for (std::size_t i = 0; i < centers.size(); ++i) {
     solid += sphere_volume(radii[i]) - container.volume_outside(centers[i], radii[i]);
   }
+  // Pairwise lenses (members of a clump included: its union counts once; triple overlaps inside a
+  // template are not corrected, which the shipped templates do not have).
   solid -= pair_stats(centers, radii, 0.0).overlap_volume;
   return 1.0 - solid / container.volume();
 }
@@ -241,18 +265,76 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
                     2e3 * r_max, container.describe()));
   }
 
-  // Loose insertion at a reduced size; shrink further if the container is too full for it.
+  // Template grains: chosen at random (exact count), each a clump of the template scaled to the
+  // grain's volume, randomly oriented. A separate random stream from the insertion.
+  struct Shape {
+    std::vector<Vec3> offsets;  // member centres from the grain centre, full size
+    std::vector<double> radii;  // member radii, full size
+  };
+  std::vector<Shape> shape(n);
+  std::vector<double> insert_radius = radii;  // bounding radius of each grain at full size
+  std::size_t template_count = 0;
+  if (settings.template_fraction > 0 && !settings.clump_template.radii.empty()) {
+    const ClumpTemplate& t = settings.clump_template;
+    std::vector<ClumpMember> unit;
+    for (std::size_t k = 0; k < t.radii.size(); ++k)
+      unit.push_back({t.positions[k], t.radii[k], 1});
+    const ClumpMassProperties unit_props = clump_mass_properties(unit);
+    std::mt19937_64 pick(settings.seed ^ 0x7e3a1a7e5ULL);
+    std::vector<std::uint32_t> chosen(n);
+    std::iota(chosen.begin(), chosen.end(), 0u);
+    template_count = static_cast<std::size_t>(
+        std::llround(std::clamp(settings.template_fraction, 0.0, 1.0) * static_cast<double>(n)));
+    // Partial Fisher-Yates with an unbiased bounded draw: the first template_count are chosen.
+    for (std::size_t k = 0; k < template_count; ++k) {
+      const std::uint64_t bound = n - k;
+      const std::uint64_t limit = ~0ULL - (~0ULL % bound);
+      std::uint64_t v;
+      do {
+        v = pick();
+      } while (v >= limit);
+      std::swap(chosen[k], chosen[k + v % bound]);
+    }
+    for (std::size_t k = 0; k < template_count; ++k) {
+      const std::uint32_t i = chosen[k];
+      const double scale = std::cbrt(sphere_volume(radii[i]) / unit_props.volume);
+      // Uniform random rotation (Shoemake's method from three uniforms).
+      const double u1 = uniform_01(pick), u2 = uniform_01(pick), u3 = uniform_01(pick);
+      const Eigen::Quaterniond q(
+          std::sqrt(u1) * std::cos(2 * kPi * u3), std::sqrt(1 - u1) * std::sin(2 * kPi * u2),
+          std::sqrt(1 - u1) * std::cos(2 * kPi * u2), std::sqrt(u1) * std::sin(2 * kPi * u3));
+      double bound_radius = 0;
+      for (std::size_t m = 0; m < t.radii.size(); ++m) {
+        const Vec3 offset = scale * (q * (t.positions[m] - unit_props.center_of_mass));
+        shape[i].offsets.push_back(offset);
+        shape[i].radii.push_back(scale * t.radii[m]);
+        bound_radius = std::max(bound_radius, offset.norm() + scale * t.radii[m]);
+      }
+      insert_radius[i] = bound_radius;
+    }
+  }
+  const double bound_max = *std::max_element(insert_radius.begin(), insert_radius.end());
+  if (2.0 * bound_max >= container.smallest_dimension()) {
+    throw InputError(
+        fmt::format("the largest grain ({:.4g} mm across after scaling) does not fit "
+                    "in the {}",
+                    2e3 * bound_max, container.describe()));
+  }
+
+  // Loose insertion at a reduced size (grains as their bounding spheres); shrink further if the
+  // container is too full for it.
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return radii[a] > radii[b]; });
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return insert_radius[a] > insert_radius[b];
+  });
   std::mt19937_64 rng(settings.seed);
   double start_factor = std::min(
       1.0, std::cbrt(settings.insertion_solid_fraction / (1.0 - settings.target_porosity)));
   std::vector<Vec3> centers;
   std::vector<double> small(n);
   for (int attempt = 0;; ++attempt) {
-    for (std::size_t i = 0; i < n; ++i) small[i] = start_factor * radii[i];
+    for (std::size_t i = 0; i < n; ++i) small[i] = start_factor * insert_radius[i];
     if (insert_randomly(container, small, order, rng, centers)) break;
     if (attempt == 20) {
       throw InputError(
@@ -263,7 +345,8 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
     start_factor *= 0.9;
   }
 
-  // Growth in a frictionless, damped DEM scene with the container walls.
+  // Growth in a frictionless, damped DEM scene with the container walls. Spheres in grain order
+  // (a template grain's members consecutively), so ids follow the grains.
   Material m;
   m.name = "packing";
   m.density = settings.density;
@@ -272,17 +355,34 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   m.friction_angle = 0.0;
   m.normal_restitution = 0.3;
   MaterialTable materials({m});
-  ParticleStore particles;
-  for (std::size_t i = 0; i < n; ++i) particles.add(centers[i], small[i], m.density, 0);
+  ParticleStore particles, full;
+  std::vector<double> sphere_radius;  // full size, per sphere id
+  std::vector<std::uint32_t> sphere_clump;
+  std::vector<std::vector<ParticleId>> clump_members;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (shape[i].radii.empty()) {
+      particles.add(centers[i], start_factor * radii[i], m.density, 0);
+      full.add(centers[i], radii[i], m.density, 0);
+      sphere_radius.push_back(radii[i]);
+      sphere_clump.push_back(0);
+      continue;
+    }
+    clump_members.emplace_back();
+    for (std::size_t k = 0; k < shape[i].radii.size(); ++k) {
+      const Vec3 x = centers[i] + start_factor * shape[i].offsets[k];
+      clump_members.back().push_back(
+          particles.add(x, start_factor * shape[i].radii[k], m.density, 0));
+      full.add(x, shape[i].radii[k], m.density, 0);
+      sphere_radius.push_back(shape[i].radii[k]);
+      sphere_clump.push_back(static_cast<std::uint32_t>(clump_members.size()));
+    }
+  }
+  const std::size_t spheres = sphere_radius.size();
   const std::vector<Wall> walls = container.walls(0);
   SimulationSettings sim_settings;
-  // The time step of the full-size grains (the smallest masses relative to stiffness).
-  {
-    ParticleStore full;
-    for (std::size_t i = 0; i < n; ++i) full.add(centers[i], radii[i], m.density, 0);
-    sim_settings.time_step =
-        0.3 * estimate_critical_time_step(full, materials, walls, settings.local_damping).value;
-  }
+  // The time step of the full-size spheres (the smallest masses relative to stiffness).
+  sim_settings.time_step =
+      0.3 * estimate_critical_time_step(full, materials, walls, settings.local_damping).value;
   sim_settings.gravity = Vec3::Zero();
   sim_settings.local_damping = settings.local_damping;
   double mean_radius = 0;
@@ -290,6 +390,7 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   sim_settings.skin = 0.3 * mean_radius;
   omp_set_num_threads(std::max(1, settings.threads));
   Simulation sim(materials, std::move(particles), walls, sim_settings);
+  for (const std::vector<ParticleId>& members : clump_members) sim.add_clump(members);
 
   const std::uint64_t grow_every = 10;
   double current = start_factor;
@@ -307,9 +408,9 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   // The last growth factor is not exactly 1 / start_factor in floating point: set the radii.
   auto collect = [&](std::vector<Vec3>& x, std::vector<double>& r) {
     const ParticleStore& p = sim.particles();
-    x.resize(n);
-    r.resize(n);
-    for (std::size_t id = 0; id < n; ++id) {
+    x.resize(spheres);
+    r.resize(spheres);
+    for (std::size_t id = 0; id < spheres; ++id) {
       const std::uint32_t i = p.index_of(static_cast<ParticleId>(id));
       x[id] = p.position[i];
       r[id] = p.radius[i];
@@ -320,13 +421,13 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   const std::uint64_t check_every = 500;
   for (std::uint64_t s = 0;; s += check_every) {
     collect(out.centers, out.radii);
-    const PairStats st = pair_stats(out.centers, radii, 0.0);
-    worst = std::max(st.max_overlap, max_wall_overlap(container, out.centers, radii));
+    const PairStats st = pair_stats(out.centers, sphere_radius, 0.0, &sphere_clump);
+    worst = std::max(st.max_overlap, max_wall_overlap(container, out.centers, sphere_radius));
     if (worst <= settings.overlap_tolerance) break;
     if (s >= settings.max_relaxation_steps) {
       // Jammed: the grains cannot reach full size without overlapping. Their effective porosity
       // (overlaps removed) is roughly the loosest the target could be.
-      const double reached = packing_porosity(container, out.centers, radii);
+      const double reached = packing_porosity(container, out.centers, sphere_radius);
       throw InputError(fmt::format(
           "target porosity {:.4g} cannot be reached in the {} for this size distribution: after "
           "{} steps the grains are jammed with overlaps up to {:.2g} % of a radius (tolerance "
@@ -337,15 +438,22 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
     sim.run_steps(check_every);
     steps += check_every;
   }
-  out.radii = radii;
+  out.radii = sphere_radius;
+  out.clump = sphere_clump;
+  out.template_clumps = clump_members.size();
   out.max_overlap = worst;
   out.porosity = packing_porosity(container, out.centers, out.radii);
   double nominal = 0;
-  for (double r : out.radii) nominal += sphere_volume(r);
+  out.grain_diameters.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    nominal += sphere_volume(radii[i]);  // a template grain's union has the grain's volume
+    out.grain_diameters[i] = 2.0 * radii[i];
+  }
   out.nominal_porosity = 1.0 - nominal / container.volume();
   out.coordination_number =
       2.0 *
-      static_cast<double>(pair_stats(out.centers, out.radii, settings.touching_gap).touching) /
+      static_cast<double>(
+          pair_stats(out.centers, out.radii, settings.touching_gap, &sphere_clump).touching) /
       static_cast<double>(n);
   out.steps = steps;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -31,6 +31,17 @@ struct Container {
   std::string describe() const;  // e.g. "cylinder d = 50 mm, h = 100 mm"
 };
 
+// A rigid grain shape made of spheres (relative centres and radii, any length unit). Inserted
+// grains chosen at random become this clump, scaled so that its union volume equals the grain's
+// volume, in a random orientation.
+struct ClumpTemplate {
+  std::string name;
+  std::vector<Vec3> positions;
+  std::vector<double> radii;
+  static ClumpTemplate row(int spheres);  // equal spheres touching on a line
+  static ClumpTemplate triangle();        // three equal spheres touching in a triangle
+};
+
 struct PackingSettings {
   double target_porosity = 0.4;
   // Loose random insertion at this solid fraction (radii shrunk), then radius growth.
@@ -48,17 +59,26 @@ struct PackingSettings {
   double touching_gap = 0.01;
   std::uint64_t seed = 1;
   int threads = 1;
+  // Fraction of the grains (by count) inserted as `clump_template` instead of spheres.
+  double template_fraction = 0;
+  ClumpTemplate clump_template;
 };
 
 struct PackedSample {
-  std::vector<Vec3> centers;       // m
-  std::vector<double> radii;       // m
-  double porosity = 0;             // 1 - (sum of grain volumes - pair overlaps - parts outside) / V
-  double nominal_porosity = 0;     // 1 - sum of grain volumes / V (what the growth aims at)
-  double max_overlap = 0;          // largest overlap / smaller radius at the end
-  double coordination_number = 0;  // 2 * touching grain pairs / grains (walls not counted)
-  std::uint64_t steps = 0;         // DEM steps of growth and relaxation
-  double seconds = 0;              // wall-clock time of the generation
+  // Spheres: free grains and the members of template clumps.
+  std::vector<Vec3> centers;         // m
+  std::vector<double> radii;         // m
+  std::vector<std::uint32_t> clump;  // per sphere: 0 free, k > 0 member of template clump k
+  std::size_t template_clumps = 0;
+  // Per grain (a free sphere or a template clump): volume-equivalent diameter, m.
+  std::vector<double> grain_diameters;
+  double porosity = 0;          // 1 - (sum of grain volumes - pair overlaps - parts outside) / V
+  double nominal_porosity = 0;  // 1 - sum of grain volumes / V (what the growth aims at)
+  double max_overlap = 0;       // largest overlap / smaller radius at the end
+  // 2 * touching sphere pairs of different grains / grains (walls not counted)
+  double coordination_number = 0;
+  std::uint64_t steps = 0;  // DEM steps of growth and relaxation
+  double seconds = 0;       // wall-clock time of the generation
 };
 
 // Generates a packing of spheres with the given diameters in the container at the target

@@ -13,6 +13,8 @@
 #include <random>
 #include <string>
 
+#include "sample/packing.hpp"
+#include "sample/size_distribution.hpp"
 #include "sim/time_step.hpp"
 #include "verification_support.hpp"
 
@@ -26,7 +28,7 @@ struct RunSummary {
   std::size_t bonds = 0, cracks = 0;
 };
 
-RunSummary run_scene(int threads, bool bonded = false) {
+RunSummary run_scene(int threads, bool bonded = false, bool clumped = false) {
   const int previous = omp_get_max_threads();
   omp_set_num_threads(threads);
   const double r0 = 0.005, density = 2500.0;
@@ -57,6 +59,11 @@ RunSummary run_scene(int threads, bool bonded = false) {
       plane_wall(Vec3(0, ly, 0), -Vec3::UnitY())};
   const double dt = 0.2 * estimate_critical_time_step(p, materials, walls, 0.3).value;
   Simulation sim(materials, p, walls, make_settings(dt, Vec3(0, 0, -9.81), 0.3));
+  if (clumped) {
+    // Neighbours along x glued into rigid dyads (every other pair): clump forces, torques and the
+    // rotation scheme take part.
+    for (ParticleId a = 0; a + 1 < 2000; a += 4) sim.add_clump({a, a + 1});
+  }
   if (bonded) {
     // Bond the grains that touch after 1000 steps, weakly enough that some bonds break while the
     // heap goes on settling: bond forces, breaks and hand-overs all take part.
@@ -116,6 +123,36 @@ TEST(Determinism, BondedSceneSameStateHashForOneAndTwoThreads) {
   EXPECT_LT(one.cracks, one.bonds);
   EXPECT_EQ(one.cracks, two.cracks);
   EXPECT_EQ(one.hash, two.hash);
+}
+
+TEST(Determinism, ClumpedSceneSameStateHashForOneAndTwoThreads) {
+  const RunSummary one = run_scene(1, false, true);
+  const RunSummary two = run_scene(2, false, true);
+  std::printf("  clumped: hash %s\n", one.hash.c_str());
+  EXPECT_GT(one.contacts, 500u);
+  EXPECT_EQ(one.hash, two.hash);
+  EXPECT_NE(one.hash, run_scene(1).hash);  // the clumps did change the motion
+}
+
+TEST(Determinism, PackingSameForOneAndTwoThreads) {
+  Container c;
+  c.shape = Container::Shape::kCylinder;
+  c.diameter = 0.02;
+  c.height = 0.03;
+  PackingSettings settings;
+  settings.target_porosity = 0.42;
+  settings.growth_steps = 2000;  // a short packing: the point is the bits, not the quality
+  settings.max_relaxation_steps = 3000;
+  settings.overlap_tolerance = 0.05;
+  const std::vector<double> d = SizeDistribution::uniform(1e-3, 2e-3).sample_diameters(400, 3);
+  settings.threads = 1;
+  const PackedSample one = generate_packing(c, d, settings);
+  settings.threads = 2;
+  const PackedSample two = generate_packing(c, d, settings);
+  omp_set_num_threads(1);
+  ASSERT_EQ(one.centers.size(), two.centers.size());
+  for (std::size_t i = 0; i < one.centers.size(); ++i) ASSERT_EQ(one.centers[i], two.centers[i]);
+  EXPECT_EQ(one.steps, two.steps);
 }
 
 }  // namespace

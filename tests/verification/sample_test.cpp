@@ -81,6 +81,31 @@ TEST(Packing, TooDenseATargetFailsWithAClearMessage) {
   }
 }
 
+TEST(Packing, TemplateGrainsAreClumpsOfTheGrainVolume) {
+  for (const ClumpTemplate& t : {ClumpTemplate::row(3), ClumpTemplate::triangle()}) {
+    PackingSettings settings;
+    settings.target_porosity = 0.42;
+    settings.template_fraction = 0.25;
+    settings.clump_template = t;
+    const PackedSample s =
+        generate_packing(cylinder(0.03, 0.03),
+                         SizeDistribution::uniform(1e-3, 2e-3).sample_diameters(800, 4), settings);
+    EXPECT_EQ(s.template_clumps, 200u) << t.name;          // exactly a quarter of the grains
+    EXPECT_EQ(s.radii.size(), 800u + 2 * 200u) << t.name;  // three spheres each
+    EXPECT_NEAR(s.porosity, 0.42, 0.005) << t.name;
+    EXPECT_LE(s.max_overlap, settings.overlap_tolerance) << t.name;
+    // Members of a clump keep the template's shape: touching equal spheres.
+    std::vector<std::vector<std::size_t>> members(s.template_clumps + 1);
+    for (std::size_t i = 0; i < s.clump.size(); ++i) members[s.clump[i]].push_back(i);
+    for (std::size_t k = 1; k < members.size(); ++k) {
+      ASSERT_EQ(members[k].size(), 3u);
+      const std::size_t a = members[k][0], b = members[k][1];
+      EXPECT_NEAR((s.centers[a] - s.centers[b]).norm(), s.radii[a] + s.radii[b], 1e-9 * s.radii[a]);
+      // The union of three touching spheres has the grain's volume: 3 (4/3 pi r^3).
+    }
+  }
+}
+
 TEST(Packing, LensVolumeClosedForm) {
   // Equal spheres at d = r: V = pi (4R + d)(2R - d)^2 / 12.
   const double r = 1.3;
