@@ -26,5 +26,13 @@ add_test(NAME example_pour
 add_test(NAME example_bonded_column_graded6
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/bonded-column/graded6.toml)
+add_test(NAME example_sample_small_column
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sample_example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/samples/small_column.toml)
+add_test(NAME example_sample_column_triads
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sample_example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/samples/column_triads.toml)
+set_tests_properties(example_sample_small_column example_sample_column_triads
+                     PROPERTIES LABELS examples ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -142,12 +142,14 @@ int run_command(const RunOptions& options) {
   if (sample.generated) {
     fmt::print(
         "  sample: {} grains in a {} ({}, grain scale x{:.4g}, container / d50 = {:.3g}); porosity "
-        "{:.4f} (target {:.4f}), coordination {:.3g}, grading within {:.2g} % passing; {} clumps "
-        "({:.4f} of the grains, asked {:.4f}); generated in {:.1f} s ({} steps)\n",
+        "{:.4f} (target {:.4f}), coordination {:.3g}, grading within {:.2g} % passing; {} template "
+        "clumps; {} random clumps ({:.4f} of the {} spheres, asked {:.4f}); generated in {:.1f} s "
+        "({} steps)\n",
         sample.grains, sample.container.describe(), sample.scaling, sample.grain_scale_factor,
         sample.sample_to_grain_ratio, sample.packing.porosity, sample.target_porosity,
-        sample.packing.coordination_number, 100.0 * sample.max_grading_deviation, sample.clumps,
-        sample.clump_fraction_achieved, sample.clump_fraction_requested, sample.packing.seconds,
+        sample.packing.coordination_number, 100.0 * sample.max_grading_deviation,
+        sample.template_clumps, sample.clumps, sample.clump_fraction_achieved, sample.spheres,
+        sample.clump_fraction_requested, sample.packing.seconds,
         sample.packing.steps);
     try {
       write_file_atomically(options.out / "grading.csv", sample.grading_csv);
@@ -280,6 +282,7 @@ int run_command(const RunOptions& options) {
     summary["steps"] = steps;
     summary["simulated_time"] = sim.time();
     summary["particles"] = sim.particles().size();
+    summary["clumps"] = sim.clumps().size();
     summary["wall_seconds"] = loop_seconds;
     summary["stepping_seconds"] = stepping_seconds;
     summary["output_seconds"] = output_seconds;

@@ -175,20 +175,23 @@ TEST(SampleScenario, SavedPackingReadsBackBitForBitWithItsClumps) {
   const SampleReport& r = built.sample;
   ASSERT_TRUE(r.generated);
   EXPECT_NEAR(r.packing.porosity, 0.40, 0.005);
-  EXPECT_LE(std::abs(static_cast<double>(r.grains_in_clumps) - 0.13 * r.grains), 3.0);
-  EXPECT_EQ(built.simulation->clumps().size(), r.clumps);
+  // Random triads among the spheres, after a fifth of the grains became template rows.
+  EXPECT_EQ(r.template_clumps, 200u);
+  EXPECT_EQ(r.spheres, 1000u + 2 * 200u);
+  EXPECT_LE(std::abs(static_cast<double>(r.grains_in_clumps) - 0.13 * r.spheres), 3.0);
+  EXPECT_EQ(built.simulation->clumps().size(), r.clumps + r.template_clumps);
   const auto file = std::filesystem::temp_directory_path() / "micpdem_sample_test_packing.txt";
   std::ofstream(file) << r.packing_text;
   const std::vector<SphereRecord> back = read_sphere_file(file);
   std::filesystem::remove(file);
-  ASSERT_EQ(back.size(), r.grains);
+  ASSERT_EQ(back.size(), r.spheres);
   std::set<std::uint64_t> clumps;
   for (std::size_t i = 0; i < back.size(); ++i) {
     EXPECT_EQ(back[i].center, r.packing.centers[i]);
     EXPECT_EQ(back[i].radius, r.packing.radii[i]);
     if (back[i].clump) clumps.insert(back[i].clump);
   }
-  EXPECT_EQ(clumps.size(), r.clumps);
+  EXPECT_EQ(clumps.size(), r.clumps + r.template_clumps);
 }
 
 }  // namespace
