@@ -32,6 +32,11 @@ add_test(NAME example_sample_small_column
 add_test(NAME example_sample_column_triads
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sample_example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/samples/column_triads.toml)
+add_test(NAME example_heap_small
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/heap_example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/heap/heap_small.toml)
+set_tests_properties(example_heap_small PROPERTIES LABELS examples
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_sample_small_column example_sample_column_triads
                      PROPERTIES LABELS examples ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples

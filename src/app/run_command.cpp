@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "io/build.hpp"
 #include "io/output.hpp"
+#include "lab/heap_test.hpp"
 #include "micpdem/version.hpp"
 
 namespace micpdem {
@@ -149,8 +150,7 @@ int run_command(const RunOptions& options) {
         sample.sample_to_grain_ratio, sample.packing.porosity, sample.target_porosity,
         sample.packing.coordination_number, 100.0 * sample.max_grading_deviation,
         sample.template_clumps, sample.clumps, sample.clump_fraction_achieved, sample.spheres,
-        sample.clump_fraction_requested, sample.packing.seconds,
-        sample.packing.steps);
+        sample.clump_fraction_requested, sample.packing.seconds, sample.packing.steps);
     try {
       write_file_atomically(options.out / "grading.csv", sample.grading_csv);
       if (!sample.packing_text.empty()) {
@@ -160,6 +160,19 @@ int run_command(const RunOptions& options) {
       fmt::print(stderr, "error: writing the sample to {}: {}\n", options.out.string(), e.what());
       return 1;
     }
+  }
+
+  std::unique_ptr<HeapTest> heap;
+  if (scenario.heap.enabled) {
+    try {
+      heap = std::make_unique<HeapTest>(scenario.heap, sim);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+      return 2;
+    }
+    fmt::print("  heap test: settle in '{}', then {} it; profile bins {:.3g} mm\n",
+               scenario.heap.mould, scenario.heap.lift_speed > 0 ? "lift" : "remove",
+               heap->bin_width() * 1e3);
   }
 
   const StopConfig& stop = scenario.stop;
@@ -229,6 +242,7 @@ int run_command(const RunOptions& options) {
           if (built.bonds) write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
         });
       }
+      if (heap && heap->update(sim)) stop_reason = "heap test: " + heap->end_reason();
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
       if (step % stop.check_interval == 0) {
@@ -263,6 +277,13 @@ int run_command(const RunOptions& options) {
     if (built.bonds) {
       write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
       write_file_atomically(options.out / "cracks.vtu", cracks_vtu(sim));
+    }
+    if (heap) {
+      if (!heap->measurements().empty()) {
+        write_file_atomically(options.out / "heap_profile.csv",
+                              heap_profile_csv(heap->profile(), heap->measurements().back().fit));
+      }
+      write_file_atomically(options.out / "heap_convergence.csv", heap->convergence_csv());
     }
     write_file_atomically(options.out / "final_particles.txt",
                           particles_text(sim, "micpdem final state of scenario '" + scenario.name +
@@ -342,6 +363,26 @@ int run_command(const RunOptions& options) {
           {"generation_steps", sample.packing.steps},
           {"generation_seconds", sample.packing.seconds},
           {"saved_as", sample.save_name}};
+    }
+    if (heap) {
+      json h = {{"converged", heap->converged()},
+                {"end", heap->end_reason()},
+                {"mould_removed_at", heap->lift_time()},
+                {"bin_width", heap->bin_width()},
+                {"measurements", heap->measurements().size()}};
+      if (!heap->measurements().empty()) {
+        const HeapMeasurement& m = heap->measurements().back();
+        h["theta_deg"] = m.fit.theta * 180.0 / M_PI;
+        h["eta"] = m.fit.eta;
+        h["mu"] = m.fit.mu;
+        h["base_half_width"] = m.fit.base_half_width;
+        h["height"] = m.fit.height;
+        h["fit_rmse"] = m.fit.rmse;
+        h["repose_angle_deg"] = m.fit.repose_angle * 180.0 / M_PI;
+        h["at_unbalanced_force"] = m.threshold;
+        h["at_time"] = m.time;
+      }
+      summary["heap"] = h;
     }
     summary["parameters"] = resolved_parameters(scenario, built);
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");

@@ -118,19 +118,6 @@ SizeDistribution target_distribution(const SampleConfig& c) {
   return SizeDistribution::read_sieve_csv(c.sieve_file);
 }
 
-// d50 by mass of a set of diameters.
-double mass_median(std::vector<double> d) {
-  std::sort(d.begin(), d.end());
-  double total = 0;
-  for (double x : d) total += x * x * x;
-  double cum = 0;
-  for (double x : d) {
-    cum += x * x * x;
-    if (cum >= 0.5 * total) return x;
-  }
-  return d.empty() ? 0.0 : d.back();
-}
-
 std::string packing_file_text(const SampleReport& r, const std::vector<std::uint64_t>& clump_of) {
   std::string out =
       "# micpdem packing: x y z r [m] clump (0: free grain, k > 0: member of clump k)\n";
@@ -231,7 +218,7 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
   const SizeDistribution target = real.scaled(grain_scale);
   report.max_grading_deviation = max_grading_deviation(target, final_diameters);
   report.grading_csv = grading_csv(target, final_diameters);
-  report.d50 = mass_median(final_diameters);
+  report.d50 = mass_median_diameter(final_diameters);
   report.sample_to_grain_ratio = container.smallest_dimension() / report.d50;
 
   // Template clumps keep their numbers; random clumps of free spheres follow them.

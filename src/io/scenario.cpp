@@ -547,13 +547,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.parent_path();
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    static const std::set<std::string> top = {"simulation", "stop",        "output",
-                                              "material",   "particles",   "wall",
-                                              "bonds",      "cementation", "sample"};
+    static const std::set<std::string> top = {"simulation", "stop", "output", "material",
+                                              "particles",  "wall", "bonds",  "cementation",
+                                              "sample",     "heap"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
-          "[[particles]], [[wall]], [bonds], [cementation], [sample]",
+          "[[particles]], [[wall]], [bonds], [cementation], [sample], [heap]",
           file, k));
     }
   }
@@ -596,7 +596,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
       r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
     s.stop.min_steps = r.count("min_steps", 0, "must be an integer >= 0 (steps)");
     r.finish();
-    if (s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) &&
+    if (!root.contains("heap") && s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) &&
         s.stop.kinetic_energy_below < 0 && s.stop.unbalanced_force_below < 0) {
       throw InputError(fmt::format(
           "{}: [stop] has no stop condition: set max_steps, max_time, kinetic_energy_below or "
@@ -813,6 +813,43 @@ Scenario load_scenario(const std::filesystem::path& path) {
     WallConfig w = read_wall(r, i + 1);
     check_material(r, w.material);
     s.walls.push_back(w);
+  }
+  if (const toml::table* t = subtable(root, "heap", file)) {
+    TableReader r(*t, file, "[heap]");
+    HeapConfig& h = s.heap;
+    h.enabled = true;
+    h.mould = r.string("mould", h.mould, "must name the [[wall]] (or [sample] wall) to lift");
+    h.floor = r.string("floor", h.floor, "must name the wall the heap rests on");
+    if (r.has("remove_at_start")) {
+      h.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
+    }
+    const auto ratio = [](double v) { return v > 0.0 && v < 1.0; };
+    const std::string ratio_valid = "must be an unbalanced-force ratio in (0, 1)";
+    h.settle_unbalanced_force =
+        r.number("settle_unbalanced_force", h.settle_unbalanced_force, ratio, ratio_valid);
+    h.lift_speed = r.number("lift_speed", 0.0, non_negative,
+                            "must be a number >= 0 (m/s; 0: the mould is removed at once)");
+    h.settle_max_time =
+        r.number("settle_max_time", h.settle_max_time, positive, "must be a number > 0 (s)");
+    h.settle_min_time = r.number(
+        "settle_min_time", h.settle_min_time,
+        [&](double v) { return v >= 0 && v <= h.settle_max_time; },
+        "must be a number in [0, settle_max_time] (s)");
+    h.rest_unbalanced_force =
+        r.number("rest_unbalanced_force", h.rest_unbalanced_force, ratio, ratio_valid);
+    h.measure_interval = r.number("measure_interval", h.measure_interval, positive,
+                                  "must be a number > 0 (s between profile fits)");
+    h.max_time_after_removal = r.number("max_time_after_removal", h.max_time_after_removal,
+                                        positive, "must be a number > 0 (s)");
+    h.theta_tolerance = kDegree * r.number("theta_tolerance_deg", h.theta_tolerance / kDegree,
+                                           positive, "must be a number > 0 (degrees)");
+    h.eta_tolerance = r.number("eta_tolerance", h.eta_tolerance, positive, "must be a number > 0");
+    h.check_interval = r.count("check_interval", h.check_interval, "must be an integer >= 1");
+    if (h.check_interval == 0) r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
+    h.max_steps = r.count("max_steps", h.max_steps, "must be an integer >= 1");
+    h.bin_width =
+        r.number("bin_width", 0.0, non_negative, "must be a number >= 0 (m; 0: the grains' d50)");
+    r.finish();
   }
   if (const toml::table* t = subtable(root, "sample", file)) {
     read_sample(*t, file, folder, s);

@@ -8,6 +8,7 @@
 
 #include "bonds/cementation.hpp"
 #include "core/types.hpp"
+#include "lab/heap_config.hpp"
 #include "materials/material.hpp"
 #include "sample/packing.hpp"
 #include "walls/wall.hpp"
@@ -138,6 +139,7 @@ struct Scenario {
   BondConfig bonds;
   CementationConfig cementation;
   SampleConfig sample;
+  HeapConfig heap;
 };
 
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the

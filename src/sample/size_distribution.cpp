@@ -539,4 +539,16 @@ std::string grading_csv(const SizeDistribution& target, const std::vector<double
   return text;
 }
 
+double mass_median_diameter(std::vector<double> d) {
+  std::sort(d.begin(), d.end());
+  double total = 0;
+  for (double x : d) total += x * x * x;
+  double cum = 0;
+  for (double x : d) {
+    cum += x * x * x;
+    if (cum >= 0.5 * total) return x;
+  }
+  return d.empty() ? 0.0 : d.back();
+}
+
 }  // namespace micpdem

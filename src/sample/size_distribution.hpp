@@ -116,4 +116,7 @@ double max_grading_deviation(const SizeDistribution& target, const std::vector<d
 // diameter, for writing next to a generated sample.
 std::string grading_csv(const SizeDistribution& target, const std::vector<double>& diameters);
 
+// Mass median (d50 by mass) of a set of diameters of equal density.
+double mass_median_diameter(std::vector<double> diameters);
+
 }  // namespace micpdem

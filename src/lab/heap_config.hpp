@@ -1,0 +1,30 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace micpdem {
+
+// [heap]: the heap (mould lifting) test of model-spec section 6 (docs/heap.md).
+struct HeapConfig {
+  bool enabled = false;
+  std::string mould = "mould";                         // the wall lifted or removed
+  std::vector<std::string> remove_at_start = {"top"};  // walls removed before settling (if present)
+  std::string floor = "bottom";           // the wall the heap rests on (heights from it)
+  double settle_unbalanced_force = 0.05;  // settle in the mould until below this ...
+  double settle_max_time = 0.5;           // s ... or for at most this long
+  double settle_min_time = 0.2;           // s: but at least this long (the column must load)
+  double lift_speed = 0.0;                // m/s; 0: the mould is removed at once
+  // At rest: the unbalanced-force ratio below this, and two successive profile fits,
+  // measure_interval apart, agree within the tolerances.
+  double rest_unbalanced_force = 0.05;
+  double measure_interval = 0.1;        // s of simulated time between profile fits
+  double max_time_after_removal = 5.0;  // s: give up (not converged) after this
+  double theta_tolerance = 0.2 * 3.14159265358979323846 / 180.0;  // rad
+  double eta_tolerance = 0.002;
+  std::uint64_t check_interval = 500;  // steps between checks
+  std::uint64_t max_steps = 2'000'000;
+  double bin_width = 0;  // m; 0: the grains' d50
+};
+
+}  // namespace micpdem
