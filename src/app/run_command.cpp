@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "io/build.hpp"
 #include "io/output.hpp"
+#include "lab/compression_test.hpp"
 #include "lab/heap_test.hpp"
 #include "micpdem/version.hpp"
 
@@ -175,6 +176,16 @@ int run_command(const RunOptions& options) {
                heap->bin_width() * 1e3);
   }
 
+  std::unique_ptr<CompressionTest> compression;
+  if (scenario.compression.enabled) {
+    try {
+      compression = std::make_unique<CompressionTest>(scenario.compression, sim);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+      return 2;
+    }
+  }
+
   const StopConfig& stop = scenario.stop;
   const OutputConfig& out = scenario.output;
   HistoryWriter history(sim);
@@ -243,6 +254,9 @@ int run_command(const RunOptions& options) {
         });
       }
       if (heap && heap->update(sim)) stop_reason = "heap test: " + heap->end_reason();
+      if (compression && compression->update(sim)) {
+        stop_reason = "compression test: " + compression->end_reason();
+      }
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
       if (step % stop.check_interval == 0) {
@@ -277,6 +291,9 @@ int run_command(const RunOptions& options) {
     if (built.bonds) {
       write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
       write_file_atomically(options.out / "cracks.vtu", cracks_vtu(sim));
+    }
+    if (compression) {
+      write_file_atomically(options.out / "compression.csv", compression->csv());
     }
     if (heap) {
       if (!heap->measurements().empty()) {
@@ -363,6 +380,23 @@ int run_command(const RunOptions& options) {
           {"generation_steps", sample.packing.steps},
           {"generation_seconds", sample.packing.seconds},
           {"saved_as", sample.save_name}};
+    }
+    if (compression) {
+      const CompressionSummary c = compression->summary();
+      summary["compression"] = {
+          {"peak_stress", c.peak_stress},
+          {"strain_at_peak", c.strain_at_peak},
+          {"peak_found", c.peak_found},
+          {"initial_stiffness", c.initial_stiffness},
+          {"initial_stiffness_range", "0-30 % of the peak, rising branch"},
+          {"e50", c.e50},
+          {"max_inertial_number", c.max_inertial_number},
+          {"love_weber_max_relative_difference_20_90_percent_of_peak", c.love_weber_max_difference},
+          {"broken_bond_fraction", c.broken_fraction},
+          {"initial_height", c.initial_height},
+          {"area", c.area},
+          {"stress_definition", "top platen force / initial area"},
+          {"end", compression->end_reason()}};
     }
     if (heap) {
       json h = {{"converged", heap->converged()},

@@ -547,13 +547,13 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.parent_path();
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    static const std::set<std::string> top = {"simulation", "stop", "output", "material",
-                                              "particles",  "wall", "bonds",  "cementation",
-                                              "sample",     "heap"};
+    static const std::set<std::string> top = {"simulation", "stop", "output",     "material",
+                                              "particles",  "wall", "bonds",      "cementation",
+                                              "sample",     "heap", "compression"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
-          "[[particles]], [[wall]], [bonds], [cementation], [sample], [heap]",
+          "[[particles]], [[wall]], [bonds], [cementation], [sample], [heap], [compression]",
           file, k));
     }
   }
@@ -596,8 +596,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
       r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
     s.stop.min_steps = r.count("min_steps", 0, "must be an integer >= 0 (steps)");
     r.finish();
-    if (!root.contains("heap") && s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) &&
-        s.stop.kinetic_energy_below < 0 && s.stop.unbalanced_force_below < 0) {
+    if (!root.contains("heap") && !root.contains("compression") && s.stop.max_steps == 0 &&
+        !std::isfinite(s.stop.max_time) && s.stop.kinetic_energy_below < 0 &&
+        s.stop.unbalanced_force_below < 0) {
       throw InputError(fmt::format(
           "{}: [stop] has no stop condition: set max_steps, max_time, kinetic_energy_below or "
           "unbalanced_force_below",
@@ -813,6 +814,32 @@ Scenario load_scenario(const std::filesystem::path& path) {
     WallConfig w = read_wall(r, i + 1);
     check_material(r, w.material);
     s.walls.push_back(w);
+  }
+  if (const toml::table* t = subtable(root, "compression", file)) {
+    TableReader r(*t, file, "[compression]");
+    CompressionConfig& c = s.compression;
+    c.enabled = true;
+    c.top = r.string("top", c.top, "must name the moving platen wall (normal [0, 0, -1])");
+    c.bottom = r.string("bottom", c.bottom, "must name the fixed platen wall");
+    if (r.has("remove_at_start")) {
+      c.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
+    }
+    c.start_time = r.number("start_time", 0.0, non_negative, "must be a number >= 0 (s)");
+    c.release_time = r.number(
+        "release_time", -1.0, [&](double v) { return v >= 0 && v <= c.start_time; },
+        "must be a number in [0, start_time] (s; the lateral walls go then)");
+    c.strain_rate = r.number("strain_rate", c.strain_rate, positive, "must be a number > 0 (1/s)");
+    c.max_axial_strain = r.number(
+        "max_axial_strain", c.max_axial_strain, [](double v) { return v > 0 && v < 1; },
+        "must be a number in (0, 1)");
+    c.stop_after_drop = r.number(
+        "stop_after_drop", 0.0, [](double v) { return v >= 0 && v < 1; },
+        "must be a number in [0, 1) (0: run to max_axial_strain)");
+    c.sample_diameter = r.number("sample_diameter", 0.0, non_negative,
+                                 "must be a number >= 0 (m; 0: from the grains)");
+    c.record_interval = r.count("record_interval", c.record_interval, "must be an integer >= 1");
+    if (c.record_interval == 0) r.fail("record_interval", "0", "must be an integer >= 1 (steps)");
+    r.finish();
   }
   if (const toml::table* t = subtable(root, "heap", file)) {
     TableReader r(*t, file, "[heap]");

@@ -8,6 +8,7 @@
 
 #include "bonds/cementation.hpp"
 #include "core/types.hpp"
+#include "lab/compression_config.hpp"
 #include "lab/heap_config.hpp"
 #include "materials/material.hpp"
 #include "sample/packing.hpp"
@@ -140,6 +141,7 @@ struct Scenario {
   CementationConfig cementation;
   SampleConfig sample;
   HeapConfig heap;
+  CompressionConfig compression;
 };
 
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the

@@ -1,0 +1,181 @@
+#include "lab/compression_test.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "lab/stress.hpp"
+#include "sample/size_distribution.hpp"
+
+namespace micpdem {
+
+namespace {
+std::size_t wall_index(const Simulation& sim, const std::string& name, const std::string& key) {
+  std::string names;
+  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
+    if (sim.walls()[w].name == name) return w;
+    if (!names.empty()) names += ", ";
+    names += sim.walls()[w].name;
+  }
+  throw InputError(fmt::format("[compression] key '{}' = \"{}\": no wall has that name (walls: {})",
+                               key, name, names.empty() ? "none" : names));
+}
+}  // namespace
+
+CompressionTest::CompressionTest(const CompressionConfig& config, Simulation& sim)
+    : config_(config) {
+  top_ = wall_index(sim, config.top, "top");
+  bottom_ = wall_index(sim, config.bottom, "bottom");
+  const Wall& t = sim.walls()[top_];
+  if (std::abs(std::abs(t.normal.z()) - 1.0) > 1e-12 || t.normal.z() > 0) {
+    throw InputError(fmt::format(
+        "[compression] key 'top' = \"{}\": the top platen must face down (normal [0, 0, -1])",
+        config.top));
+  }
+}
+
+void CompressionTest::release(Simulation& sim) {
+  released_ = true;
+  for (const std::string& name : config_.remove_at_start) {
+    for (Wall& w : sim.walls()) {
+      if (w.name == name) w.removal_time = sim.time();
+    }
+  }
+}
+
+void CompressionTest::start(Simulation& sim) {
+  started_ = true;
+  start_step_ = sim.step_count();
+  if (!released_) release(sim);
+  const ParticleStore& p = sim.particles();
+  double top = -1e300, rho = 0, mass = 0, volume = 0;
+  std::vector<double> d(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    top = std::max(top, p.position[i].z() + p.radius[i]);
+    rho = std::max(rho, std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i]);
+    d[i] = 2.0 * p.radius[i];
+    mass += p.mass[i];
+    volume += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
+  }
+  d50_ = mass_median_diameter(d);
+  density_ = mass / volume;
+  Wall& platen = sim.walls()[top_];
+  const Wall& floor = sim.walls()[bottom_];
+  platen.origin.z() = top;  // on the sample: no idle travel
+  platen.activation_time = std::min(platen.activation_time, sim.time());
+  platen.motion_start_time = sim.time();
+  h0_ = top - floor.origin.z();
+  platen.velocity = Vec3(0, 0, -config_.strain_rate * h0_);
+  const double diameter = config_.sample_diameter > 0 ? config_.sample_diameter : 2.0 * rho;
+  area_ = 0.25 * std::numbers::pi * diameter * diameter;
+}
+
+bool CompressionTest::update(Simulation& sim) {
+  if (done_) return true;
+  if (!started_) {
+    if (!released_ && config_.release_time >= 0 &&
+        sim.time() >= config_.release_time * (1 - 1e-12)) {
+      release(sim);
+    }
+    if (sim.time() >= config_.start_time * (1 - 1e-12)) start(sim);
+    return false;
+  }
+  if ((sim.step_count() - start_step_) % config_.record_interval != 0) return false;
+  const Wall& platen = sim.walls()[top_];
+  const Wall& floor = sim.walls()[bottom_];
+  const double h = platen.origin.z() - floor.origin.z();
+  CompressionRecord r;
+  r.time = sim.time();
+  r.axial_strain = (h0_ - h) / h0_;
+  r.axial_stress = platen.force.z() / area_;
+  r.corrected_stress = r.axial_stress * (1.0 - r.axial_strain);
+  const Eigen::Matrix3d s = love_weber_stress(sim, area_ * h);
+  r.love_weber_zz = s(2, 2);
+  r.love_weber_lateral = 0.5 * (s(0, 0) + s(1, 1));
+  const double pressure = std::max(r.axial_stress / 3.0, 1.0);
+  r.inertial_number = config_.strain_rate * d50_ * std::sqrt(density_ / pressure);
+  const std::size_t made = sim.bonds().size() + sim.wall_bonds().size();
+  r.broken_fraction = made ? static_cast<double>(sim.cracks().size()) / made : 0.0;
+  records_.push_back(r);
+  // Checked once the sample carries load (at zero stress the inertial number is unbounded).
+  if (r.inertial_number > 1e-3 && !warned_ && r.axial_strain > 0.002 &&
+      r.axial_stress > 0.1 * peak_) {
+    fmt::print(stderr,
+               "warning: inertial number {:.2g} > 1e-3 at axial strain {:.3g}: not quasi-static; "
+               "lower [compression] strain_rate\n",
+               r.inertial_number, r.axial_strain);
+    warned_ = true;
+  }
+  peak_ = std::max(peak_, r.axial_stress);
+  if (r.axial_strain >= config_.max_axial_strain) {
+    end_reason_ = "max_axial_strain";
+    done_ = true;
+  } else if (config_.stop_after_drop > 0 && peak_ > 0 && r.axial_strain >= 0.005 &&
+             r.axial_stress < (1.0 - config_.stop_after_drop) * peak_) {
+    end_reason_ = "stress fell after the peak";
+    done_ = true;
+  }
+  return done_;
+}
+
+CompressionSummary CompressionTest::summary() const {
+  CompressionSummary s;
+  s.initial_height = h0_;
+  s.area = area_;
+  if (records_.empty()) return s;
+  std::size_t peak = 0;
+  for (std::size_t k = 0; k < records_.size(); ++k) {
+    if (records_[k].axial_stress > records_[peak].axial_stress) peak = k;
+    s.max_inertial_number = std::max(s.max_inertial_number, records_[k].inertial_number);
+  }
+  s.peak_stress = records_[peak].axial_stress;
+  s.strain_at_peak = records_[peak].axial_strain;
+  s.peak_found = records_.back().axial_stress < 0.95 * s.peak_stress;
+  s.broken_fraction = records_.back().broken_fraction;
+  // Initial stiffness: least squares through the rising branch up to 30 % of the peak.
+  double sxx = 0, sxy = 0, sx = 0, sy = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k <= peak; ++k) {
+    const CompressionRecord& r = records_[k];
+    if (r.axial_stress > 0.3 * s.peak_stress) break;
+    sx += r.axial_strain;
+    sy += r.axial_stress;
+    sxx += r.axial_strain * r.axial_strain;
+    sxy += r.axial_strain * r.axial_stress;
+    ++n;
+  }
+  const double denominator = static_cast<double>(n) * sxx - sx * sx;
+  if (n >= 2 && denominator > 0)
+    s.initial_stiffness = (static_cast<double>(n) * sxy - sx * sy) / denominator;
+  for (std::size_t k = 0; k <= peak; ++k) {
+    const CompressionRecord& r = records_[k];
+    if (r.axial_stress >= 0.5 * s.peak_stress) {
+      s.e50 = r.axial_strain > 0 ? r.axial_stress / r.axial_strain : 0.0;
+      break;
+    }
+  }
+  for (std::size_t k = 0; k <= peak; ++k) {
+    const CompressionRecord& r = records_[k];
+    if (r.axial_stress < 0.2 * s.peak_stress || r.axial_stress > 0.9 * s.peak_stress) continue;
+    s.love_weber_max_difference = std::max(
+        s.love_weber_max_difference, std::abs(r.love_weber_zz - r.axial_stress) / r.axial_stress);
+  }
+  return s;
+}
+
+std::string CompressionTest::csv() const {
+  std::string out =
+      "time [s],axial_strain [-],axial_stress [Pa],area_corrected_stress [Pa],"
+      "love_weber_zz [Pa],love_weber_lateral [Pa],inertial_number [-],broken_bond_fraction [-]\n";
+  for (const CompressionRecord& r : records_) {
+    out += fmt::format("{},{},{},{},{},{},{},{}\n", r.time, r.axial_strain, r.axial_stress,
+                       r.corrected_stress, r.love_weber_zz, r.love_weber_lateral, r.inertial_number,
+                       r.broken_fraction);
+  }
+  return out;
+}
+
+}  // namespace micpdem
