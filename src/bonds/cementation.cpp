@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 
 namespace micpdem {
@@ -23,18 +24,6 @@ struct NumericCsv {
   std::vector<std::size_t> line_of_row;
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    cell.erase(0, cell.find_first_not_of(" \t\r"));
-    cell.erase(cell.find_last_not_of(" \t\r") + 1);
-    out.push_back(cell);
-  }
-  return out;
-}
-
 NumericCsv read_numeric_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: table not found or unreadable", file.string()));
@@ -45,7 +34,7 @@ NumericCsv read_numeric_csv(const std::filesystem::path& file) {
     ++number;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = split_csv_line(line);
     if (csv.header.empty()) {
       csv.header = cells;
       continue;

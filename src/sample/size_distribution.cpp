@@ -11,6 +11,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/csv.hpp"
 #include "core/error.hpp"
 
 namespace micpdem {
@@ -27,19 +28,6 @@ namespace {
 
 std::string mm(double metres) {
   return fmt::format("{:.4g}", metres * 1e3);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    cell.erase(0, cell.find_first_not_of(" \t\r"));
-    cell.erase(cell.find_last_not_of(" \t\r") + 1);
-    out.push_back(cell);
-  }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
 }
 
 // Unbiased draw in [0, bound) by rejection from the raw 64-bit output.
@@ -190,7 +178,7 @@ SizeDistribution SizeDistribution::read_sieve_csv(const std::filesystem::path& f
     ++number;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = split_csv_line(line);
     if (header.empty()) {
       header = cells;
       auto column = [&](const std::string& wanted) {

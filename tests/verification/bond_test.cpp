@@ -15,14 +15,7 @@ constexpr double kDensity = 2500.0;
 
 BondParameters bond(double kn, double ks, double normal_adhesion, double shear_adhesion,
                     double friction) {
-  BondParameters p;
-  p.normal_stiffness = kn;
-  p.shear_stiffness = ks;
-  p.normal_adhesion = normal_adhesion;
-  p.shear_adhesion = shear_adhesion;
-  p.friction_coefficient = friction;
-  p.level = 50;
-  return p;
+  return make_bond(kn, ks, normal_adhesion, shear_adhesion, friction);
 }
 
 // Two spheres on the x axis at centre distance `distance`, both kinematically driven (fixed

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <vector>
 
+#include "bonds/bond_law.hpp"
 #include "materials/material.hpp"
 #include "particles/particle_store.hpp"
 #include "sim/simulation.hpp"
@@ -30,6 +31,19 @@ inline Material make_material(double contact_modulus, double stiffness_ratio,
   m.friction_angle = std::atan(friction_coefficient);
   m.normal_restitution = normal_restitution;
   return m;
+}
+
+// Bond parameters given directly (stiffnesses N/m, adhesions N), level 50 %.
+inline BondParameters make_bond(double kn, double ks, double normal_adhesion, double shear_adhesion,
+                                double friction, double level = 50) {
+  BondParameters p;
+  p.normal_stiffness = kn;
+  p.shear_stiffness = ks;
+  p.normal_adhesion = normal_adhesion;
+  p.shear_adhesion = shear_adhesion;
+  p.friction_coefficient = friction;
+  p.level = level;
+  return p;
 }
 
 inline Wall plane_wall(const Vec3& origin, const Vec3& normal, MaterialIndex material = 0) {

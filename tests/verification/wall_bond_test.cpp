@@ -17,14 +17,7 @@ constexpr double kDensity = 2500.0;
 
 BondParameters wall_bond(double kn, double ks, double normal_adhesion, double shear_adhesion,
                          double friction) {
-  BondParameters p;
-  p.normal_stiffness = kn;
-  p.shear_stiffness = ks;
-  p.normal_adhesion = normal_adhesion;
-  p.shear_adhesion = shear_adhesion;
-  p.friction_coefficient = friction;
-  p.level = 40;
-  return p;
+  return make_bond(kn, ks, normal_adhesion, shear_adhesion, friction, 40);
 }
 
 // One grain with its centre at height z above a floor plane (z = 0, normal +z); `fixed` grains
