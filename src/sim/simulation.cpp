@@ -518,7 +518,31 @@ void Simulation::step() {
 
 namespace {
 constexpr std::uint32_t kNoEntry = 0xffffffffu;
+
+// State of a new bond at overlap `penetration` (negative: a gap), made on the contact `existing`
+// (nullptr: none in touch). The normal-force reference follows BondCreation::Reference;
+// keep_compression and yade keep an existing contact's shear force (YADE 2023.02a bonding does not
+// touch it), stress_free starts from zero.
+BondState initial_bond_state(BondCreation::Reference reference, double penetration,
+                             const ContactHistory* existing) {
+  BondState state;
+  switch (reference) {
+    case BondCreation::Reference::kStressFree:
+      state.reference_penetration = penetration;
+      return state;
+    case BondCreation::Reference::kKeepCompression:
+      state.reference_penetration = std::min(penetration, 0.0);  // unp = min(u_n, 0)
+      break;
+    case BondCreation::Reference::kYade:
+      break;  // unp = 0
+  }
+  if (existing) {
+    state.shear_force = existing->shear_force;
+    state.normal = existing->normal;
+  }
+  return state;
 }
+}  // namespace
 
 std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory& make) {
   if (neighbors_.build_count() == 0) rebuild_neighbors();
@@ -551,24 +575,14 @@ std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory
   for (const NewBond& nb : found) {
     const std::optional<BondParameters> params = make(nb.a, nb.b);
     if (!params) continue;
-    BondState state;
     const double penetration = p.radius[nb.i] + p.radius[nb.j] - nb.distance;
-    if (rule.reference == BondCreation::Reference::kStressFree) {
-      state.reference_penetration = penetration;
-    } else {
-      // keep_compression: unp = min(u_n, 0); yade: unp = 0. Both keep the shear force of an
-      // existing contact (YADE 2023.02a bonding does not touch it).
-      if (rule.reference == BondCreation::Reference::kKeepCompression) {
-        state.reference_penetration = std::min(penetration, 0.0);
-      }
-      const std::uint32_t row = nb.i;
-      for (std::uint32_t e = neighbors_.pair_start[row]; e < neighbors_.pair_start[row + 1]; ++e) {
-        if (neighbors_.pair_partner_id[e] == nb.b && pair_contacts_.active[e]) {
-          state.shear_force = pair_contacts_.history[e].shear_force;
-          state.normal = pair_contacts_.history[e].normal;
-        }
+    const ContactHistory* existing = nullptr;
+    for (std::uint32_t e = neighbors_.pair_start[nb.i]; e < neighbors_.pair_start[nb.i + 1]; ++e) {
+      if (neighbors_.pair_partner_id[e] == nb.b && pair_contacts_.active[e]) {
+        existing = &pair_contacts_.history[e];
       }
     }
+    const BondState state = initial_bond_state(rule.reference, penetration, existing);
     bonds_.id_1.push_back(nb.a);
     bonds_.id_2.push_back(nb.b);
     bonds_.parameters.push_back(*params);
@@ -607,21 +621,13 @@ std::size_t Simulation::create_wall_bonds(const BondCreation& rule, const BondFa
   for (const NewWallBond& nb : found) {
     const std::optional<BondParameters> params = make(nb.id, nb.id);
     if (!params) continue;
-    BondState state;
-    if (rule.reference == BondCreation::Reference::kStressFree) {
-      state.reference_penetration = nb.penetration;
-    } else {
-      if (rule.reference == BondCreation::Reference::kKeepCompression) {
-        state.reference_penetration = std::min(nb.penetration, 0.0);
-      }
-      for (std::uint32_t e = neighbors_.wall_start[nb.i]; e < neighbors_.wall_start[nb.i + 1];
-           ++e) {
-        if (neighbors_.wall_index[e] == nb.wall && wall_contacts_.active[e]) {
-          state.shear_force = wall_contacts_.history[e].shear_force;
-          state.normal = wall_contacts_.history[e].normal;
-        }
+    const ContactHistory* existing = nullptr;
+    for (std::uint32_t e = neighbors_.wall_start[nb.i]; e < neighbors_.wall_start[nb.i + 1]; ++e) {
+      if (neighbors_.wall_index[e] == nb.wall && wall_contacts_.active[e]) {
+        existing = &wall_contacts_.history[e];
       }
     }
+    const BondState state = initial_bond_state(rule.reference, nb.penetration, existing);
     wall_bonds_.id.push_back(nb.id);
     wall_bonds_.wall.push_back(nb.wall);
     wall_bonds_.parameters.push_back(*params);
