@@ -13,6 +13,7 @@
 #include "io/build.hpp"
 #include "io/output.hpp"
 #include "lab/compression_test.hpp"
+#include "lab/triaxial_test.hpp"
 #include "lab/heap_test.hpp"
 #include "micpdem/version.hpp"
 
@@ -186,6 +187,16 @@ int run_command(const RunOptions& options) {
     }
   }
 
+  std::unique_ptr<TriaxialTest> triaxial;
+  if (scenario.triaxial.enabled) {
+    try {
+      triaxial = std::make_unique<TriaxialTest>(scenario.triaxial, sim);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+      return 2;
+    }
+  }
+
   const StopConfig& stop = scenario.stop;
   const OutputConfig& out = scenario.output;
   HistoryWriter history(sim);
@@ -257,6 +268,9 @@ int run_command(const RunOptions& options) {
       if (compression && compression->update(sim)) {
         stop_reason = "compression test: " + compression->end_reason();
       }
+      if (triaxial && triaxial->update(sim)) {
+        stop_reason = "triaxial test: " + triaxial->end_reason();
+      }
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
       if (step % stop.check_interval == 0) {
@@ -294,6 +308,13 @@ int run_command(const RunOptions& options) {
     }
     if (compression) {
       write_file_atomically(options.out / "compression.csv", compression->csv());
+    }
+    if (triaxial) {
+      write_file_atomically(options.out / "triaxial.csv", triaxial->csv());
+      write_file_atomically(options.out / "triaxial_consolidation.csv",
+                            triaxial->consolidation_csv());
+      write_file_atomically(options.out / "triaxial_radius_profile.csv",
+                            triaxial->radius_profile_csv());
     }
     if (heap) {
       if (!heap->measurements().empty()) {
@@ -397,6 +418,37 @@ int run_command(const RunOptions& options) {
           {"area", c.area},
           {"stress_definition", "top platen force / initial area"},
           {"end", compression->end_reason()}};
+    }
+    if (triaxial) {
+      const TriaxialSummary t = triaxial->summary();
+      summary["triaxial"] = {
+          {"confining_pressure", scenario.triaxial.confining_pressure},
+          {"consolidated", t.consolidated},
+          {"consolidation_time", t.consolidation_time},
+          {"porosity_after_consolidation", t.porosity_after_consolidation},
+          {"peak_deviator", t.peak_deviator},
+          {"axial_strain_at_peak", t.axial_strain_at_peak},
+          {"peak_found", t.peak_found},
+          {"deviator_at_end", t.deviator_at_end},
+          {"axial_strain_at_end", t.axial_strain_at_end},
+          {"volumetric_strain_at_end", t.volumetric_strain_at_end},
+          {"initial_stiffness", t.initial_stiffness},
+          {"initial_stiffness_range", "0-30 % of the peak deviator, rising branch"},
+          {"e50", t.e50},
+          {"max_lateral_stress_relative_deviation", t.max_lateral_deviation},
+          {"max_love_weber_lateral_relative_deviation", t.max_love_weber_lateral_deviation},
+          {"max_inertial_number", t.max_inertial_number},
+          {"broken_bond_fraction", t.broken_fraction},
+          {"initial_height", t.initial_height},
+          {"initial_diameter", t.initial_diameter},
+          {"mid_height_radius_change", t.mid_height_radius_change},
+          {"end_radius_change", t.end_radius_change},
+          {"bulging", t.mid_height_radius_change > t.end_radius_change},
+          {"membrane_coverage", t.membrane_coverage},
+          {"stress_definition",
+           "axial: top platen force / (membrane volume / height); lateral: membrane radial force / "
+           "(2 pi R H), R = sqrt(V / (pi H))"},
+          {"end", triaxial->end_reason()}};
     }
     if (heap) {
       json h = {{"converged", heap->converged()},

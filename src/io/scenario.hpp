@@ -10,6 +10,7 @@
 #include "core/types.hpp"
 #include "lab/compression_config.hpp"
 #include "lab/heap_config.hpp"
+#include "lab/triaxial_config.hpp"
 #include "materials/material.hpp"
 #include "sample/packing.hpp"
 #include "walls/wall.hpp"
@@ -142,6 +143,7 @@ struct Scenario {
   SampleConfig sample;
   HeapConfig heap;
   CompressionConfig compression;
+  TriaxialConfig triaxial;
 };
 
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "lab/stress.hpp"
+#include "lab/stress_strain.hpp"
 #include "sample/size_distribution.hpp"
 
 namespace micpdem {
@@ -126,37 +127,20 @@ CompressionSummary CompressionTest::summary() const {
   s.initial_height = h0_;
   s.area = area_;
   if (records_.empty()) return s;
-  std::size_t peak = 0;
-  for (std::size_t k = 0; k < records_.size(); ++k) {
-    if (records_[k].axial_stress > records_[peak].axial_stress) peak = k;
-    s.max_inertial_number = std::max(s.max_inertial_number, records_[k].inertial_number);
+  std::vector<double> strain, stress;
+  for (const CompressionRecord& r : records_) {
+    strain.push_back(r.axial_strain);
+    stress.push_back(r.axial_stress);
+    s.max_inertial_number = std::max(s.max_inertial_number, r.inertial_number);
   }
-  s.peak_stress = records_[peak].axial_stress;
-  s.strain_at_peak = records_[peak].axial_strain;
-  s.peak_found = records_.back().axial_stress < 0.95 * s.peak_stress;
+  const CurveFeatures f = curve_features(strain, stress);
+  const std::size_t peak = f.peak_index;
+  s.peak_stress = f.peak_stress;
+  s.strain_at_peak = f.strain_at_peak;
+  s.peak_found = f.peak_found;
+  s.initial_stiffness = f.initial_stiffness;
+  s.e50 = f.e50;
   s.broken_fraction = records_.back().broken_fraction;
-  // Initial stiffness: least squares through the rising branch up to 30 % of the peak.
-  double sxx = 0, sxy = 0, sx = 0, sy = 0;
-  std::size_t n = 0;
-  for (std::size_t k = 0; k <= peak; ++k) {
-    const CompressionRecord& r = records_[k];
-    if (r.axial_stress > 0.3 * s.peak_stress) break;
-    sx += r.axial_strain;
-    sy += r.axial_stress;
-    sxx += r.axial_strain * r.axial_strain;
-    sxy += r.axial_strain * r.axial_stress;
-    ++n;
-  }
-  const double denominator = static_cast<double>(n) * sxx - sx * sx;
-  if (n >= 2 && denominator > 0)
-    s.initial_stiffness = (static_cast<double>(n) * sxy - sx * sy) / denominator;
-  for (std::size_t k = 0; k <= peak; ++k) {
-    const CompressionRecord& r = records_[k];
-    if (r.axial_stress >= 0.5 * s.peak_stress) {
-      s.e50 = r.axial_strain > 0 ? r.axial_stress / r.axial_strain : 0.0;
-      break;
-    }
-  }
   for (std::size_t k = 0; k <= peak; ++k) {
     const CompressionRecord& r = records_[k];
     if (r.axial_stress < 0.2 * s.peak_stress || r.axial_stress > 0.9 * s.peak_stress) continue;

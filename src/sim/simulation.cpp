@@ -276,6 +276,7 @@ void Simulation::compute_forces() {
     }
     if (bonded) finish_broken_bonds();
     if (wall_bonds_.size() > 0) apply_wall_bonds();
+    apply_external_forces();
     return;
   }
 
@@ -393,6 +394,13 @@ void Simulation::compute_forces() {
   }
   if (bonded) finish_broken_bonds();
   if (wall_bonds_.size() > 0) apply_wall_bonds();
+  apply_external_forces();
+}
+
+void Simulation::apply_external_forces() {
+  for (const ExternalForce& e : external_forces_) {
+    particles_.force[particles_.index_of(e.id)] += e.force;
+  }
 }
 
 void Simulation::integrate() {

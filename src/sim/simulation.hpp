@@ -163,6 +163,18 @@ class Simulation {
   // Sets a clump's velocity and angular velocity (global); its angular momentum follows.
   void set_clump_velocity(std::size_t c, const Vec3& velocity, const Vec3& angular_velocity);
 
+  // Forces applied to given grains (by id) on top of the contact forces, every step until
+  // replaced; for boundary tractions such as a confining pressure (lab/membrane.hpp). Applied
+  // serially in list order after all contact forces, so the bits do not depend on the threads.
+  struct ExternalForce {
+    ParticleId id = 0;
+    Vec3 force = Vec3::Zero();  // N
+  };
+  void set_external_forces(std::vector<ExternalForce> forces) {
+    external_forces_ = std::move(forces);
+  }
+  const std::vector<ExternalForce>& external_forces() const { return external_forces_; }
+
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
   const std::vector<double>& grain_levels() const { return grain_level_; }
@@ -227,6 +239,8 @@ class Simulation {
   };
   std::vector<BondResult> bond_results_;
   WallBondSlots wall_bonds_;
+  std::vector<ExternalForce> external_forces_;
+  void apply_external_forces();
   std::vector<std::uint32_t> wall_bond_index_;   // storage index of each wall bond's grain
   std::vector<std::uint32_t> wall_bond_entry_;   // its wall entry, or kNoEntry
   std::vector<std::uint8_t> wall_entry_bonded_;  // per wall entry: an intact bond acts instead
