@@ -164,17 +164,21 @@ int run_command(const RunOptions& options) {
     }
   }
 
+  // The heap test, or the slump box (the same procedure in a box; they exclude each other):
+  // outputs <heap_name>_profile.csv, <heap_name>_convergence.csv and summary "<heap_name>".
   std::unique_ptr<HeapTest> heap;
-  if (scenario.heap.enabled) {
+  const bool slump = scenario.slump.enabled;
+  const std::string heap_name = slump ? "slump" : "heap";
+  if (scenario.heap.enabled || slump) {
+    const HeapConfig& config = slump ? scenario.slump : scenario.heap;
     try {
-      heap = std::make_unique<HeapTest>(scenario.heap, sim);
+      heap = std::make_unique<HeapTest>(config, sim);
     } catch (const InputError& e) {
       fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
       return 2;
     }
-    fmt::print("  heap test: settle in '{}', then {} it; profile bins {:.3g} mm\n",
-               scenario.heap.mould, scenario.heap.lift_speed > 0 ? "lift" : "remove",
-               heap->bin_width() * 1e3);
+    fmt::print("  {} test: settle in '{}', then {} it; profile bins {:.3g} mm\n", heap_name,
+               config.mould, config.lift_speed > 0 ? "lift" : "remove", heap->bin_width() * 1e3);
   }
 
   std::unique_ptr<CompressionTest> compression;
@@ -264,7 +268,7 @@ int run_command(const RunOptions& options) {
           if (built.bonds) write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
         });
       }
-      if (heap && heap->update(sim)) stop_reason = "heap test: " + heap->end_reason();
+      if (heap && heap->update(sim)) stop_reason = heap_name + " test: " + heap->end_reason();
       if (compression && compression->update(sim)) {
         stop_reason = "compression test: " + compression->end_reason();
       }
@@ -318,10 +322,11 @@ int run_command(const RunOptions& options) {
     }
     if (heap) {
       if (!heap->measurements().empty()) {
-        write_file_atomically(options.out / "heap_profile.csv",
+        write_file_atomically(options.out / (heap_name + "_profile.csv"),
                               heap_profile_csv(heap->profile(), heap->measurements().back().fit));
       }
-      write_file_atomically(options.out / "heap_convergence.csv", heap->convergence_csv());
+      write_file_atomically(options.out / (heap_name + "_convergence.csv"),
+                            heap->convergence_csv());
     }
     write_file_atomically(options.out / "final_particles.txt",
                           particles_text(sim, "micpdem final state of scenario '" + scenario.name +
@@ -468,7 +473,7 @@ int run_command(const RunOptions& options) {
         h["at_unbalanced_force"] = m.threshold;
         h["at_time"] = m.time;
       }
-      summary["heap"] = h;
+      summary[heap_name] = h;
     }
     summary["parameters"] = resolved_parameters(scenario, built);
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");

@@ -529,6 +529,59 @@ static void read_sample(const toml::table& t, const std::string& file,
   r.finish();
 }
 
+// [heap] and [slump] share the procedure and its keys (docs/heap.md, docs/slump.md).
+static void read_heap(TableReader& r, HeapConfig& h, bool slump) {
+  h.enabled = true;
+  if (slump) {
+    // The box's two short walls go at once; the profile runs along x on both sides.
+    std::vector<std::string> walls = {"x_min", "x_max"};
+    if (r.has("walls")) {
+      walls = r.string_list("walls", "must be a non-empty array of wall names (removed at once)");
+      if (walls.empty()) r.fail("walls", "[]", "must be a non-empty array of wall names");
+    }
+    h.mould = walls.front();
+    h.also_removed.assign(walls.begin() + 1, walls.end());
+    h.strip_profile = true;
+    h.axis_at_centroid = true;
+    h.strip_half_width = r.number("strip_half_width", 0.0, non_negative,
+                                  "must be a number >= 0 (m; 0: every grain counts)");
+  } else {
+    h.mould = r.string("mould", h.mould, "must name the [[wall]] (or [sample] wall) to lift");
+  }
+  h.floor = r.string("floor", h.floor, "must name the wall the heap rests on");
+  if (r.has("remove_at_start")) {
+    h.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
+  }
+  const auto ratio = [](double v) { return v > 0.0 && v < 1.0; };
+  const std::string ratio_valid = "must be an unbalanced-force ratio in (0, 1)";
+  h.settle_unbalanced_force =
+      r.number("settle_unbalanced_force", h.settle_unbalanced_force, ratio, ratio_valid);
+  if (!slump) {
+    h.lift_speed = r.number("lift_speed", 0.0, non_negative,
+                            "must be a number >= 0 (m/s; 0: the mould is removed at once)");
+  }
+  h.settle_max_time =
+      r.number("settle_max_time", h.settle_max_time, positive, "must be a number > 0 (s)");
+  h.settle_min_time = r.number(
+      "settle_min_time", h.settle_min_time,
+      [&](double v) { return v >= 0 && v <= h.settle_max_time; },
+      "must be a number in [0, settle_max_time] (s)");
+  h.rest_unbalanced_force =
+      r.number("rest_unbalanced_force", h.rest_unbalanced_force, ratio, ratio_valid);
+  h.measure_interval = r.number("measure_interval", h.measure_interval, positive,
+                                "must be a number > 0 (s between profile fits)");
+  h.max_time_after_removal = r.number("max_time_after_removal", h.max_time_after_removal,
+                                      positive, "must be a number > 0 (s)");
+  h.theta_tolerance = kDegree * r.number("theta_tolerance_deg", h.theta_tolerance / kDegree,
+                                         positive, "must be a number > 0 (degrees)");
+  h.eta_tolerance = r.number("eta_tolerance", h.eta_tolerance, positive, "must be a number > 0");
+  h.check_interval = r.count("check_interval", h.check_interval, "must be an integer >= 1");
+  if (h.check_interval == 0) r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
+  h.max_steps = r.count("max_steps", h.max_steps, "must be an integer >= 1");
+  h.bin_width =
+      r.number("bin_width", 0.0, non_negative, "must be a number >= 0 (m; 0: the grains' d50)");
+}
+
 Scenario load_scenario(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) {
@@ -550,12 +603,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
     static const std::set<std::string> top = {"simulation", "stop", "output",     "material",
                                               "particles",  "wall", "bonds",      "cementation",
                                               "sample",     "heap", "compression",
-                                              "triaxial"};
+                                              "triaxial",   "slump"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
           "[[particles]], [[wall]], [bonds], [cementation], [sample], [heap], [compression], "
-          "[triaxial]",
+          "[triaxial], [slump]",
           file, k));
     }
   }
@@ -599,6 +652,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.stop.min_steps = r.count("min_steps", 0, "must be an integer >= 0 (steps)");
     r.finish();
     if (!root.contains("heap") && !root.contains("compression") && !root.contains("triaxial") &&
+        !root.contains("slump") &&
         s.stop.max_steps == 0 &&
         !std::isfinite(s.stop.max_time) && s.stop.kinetic_energy_below < 0 &&
         s.stop.unbalanced_force_below < 0) {
@@ -908,39 +962,15 @@ Scenario load_scenario(const std::filesystem::path& path) {
   }
   if (const toml::table* t = subtable(root, "heap", file)) {
     TableReader r(*t, file, "[heap]");
-    HeapConfig& h = s.heap;
-    h.enabled = true;
-    h.mould = r.string("mould", h.mould, "must name the [[wall]] (or [sample] wall) to lift");
-    h.floor = r.string("floor", h.floor, "must name the wall the heap rests on");
-    if (r.has("remove_at_start")) {
-      h.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
+    read_heap(r, s.heap, /*slump=*/false);
+    r.finish();
+  }
+  if (const toml::table* t = subtable(root, "slump", file)) {
+    if (root.contains("heap")) {
+      throw InputError(fmt::format("{}: [heap] and [slump] cannot both run: keep one", file));
     }
-    const auto ratio = [](double v) { return v > 0.0 && v < 1.0; };
-    const std::string ratio_valid = "must be an unbalanced-force ratio in (0, 1)";
-    h.settle_unbalanced_force =
-        r.number("settle_unbalanced_force", h.settle_unbalanced_force, ratio, ratio_valid);
-    h.lift_speed = r.number("lift_speed", 0.0, non_negative,
-                            "must be a number >= 0 (m/s; 0: the mould is removed at once)");
-    h.settle_max_time =
-        r.number("settle_max_time", h.settle_max_time, positive, "must be a number > 0 (s)");
-    h.settle_min_time = r.number(
-        "settle_min_time", h.settle_min_time,
-        [&](double v) { return v >= 0 && v <= h.settle_max_time; },
-        "must be a number in [0, settle_max_time] (s)");
-    h.rest_unbalanced_force =
-        r.number("rest_unbalanced_force", h.rest_unbalanced_force, ratio, ratio_valid);
-    h.measure_interval = r.number("measure_interval", h.measure_interval, positive,
-                                  "must be a number > 0 (s between profile fits)");
-    h.max_time_after_removal = r.number("max_time_after_removal", h.max_time_after_removal,
-                                        positive, "must be a number > 0 (s)");
-    h.theta_tolerance = kDegree * r.number("theta_tolerance_deg", h.theta_tolerance / kDegree,
-                                           positive, "must be a number > 0 (degrees)");
-    h.eta_tolerance = r.number("eta_tolerance", h.eta_tolerance, positive, "must be a number > 0");
-    h.check_interval = r.count("check_interval", h.check_interval, "must be an integer >= 1");
-    if (h.check_interval == 0) r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
-    h.max_steps = r.count("max_steps", h.max_steps, "must be an integer >= 1");
-    h.bin_width =
-        r.number("bin_width", 0.0, non_negative, "must be a number >= 0 (m; 0: the grains' d50)");
+    TableReader r(*t, file, "[slump]");
+    read_heap(r, s.slump, /*slump=*/true);
     r.finish();
   }
   if (const toml::table* t = subtable(root, "sample", file)) {

@@ -142,6 +142,7 @@ struct Scenario {
   CementationConfig cementation;
   SampleConfig sample;
   HeapConfig heap;
+  HeapConfig slump;  // [slump]: the heap procedure in a box (docs/slump.md)
   CompressionConfig compression;
   TriaxialConfig triaxial;
 };

@@ -25,6 +25,13 @@ struct HeapConfig {
   std::uint64_t check_interval = 500;  // steps between checks
   std::uint64_t max_steps = 2'000'000;
   double bin_width = 0;  // m; 0: the grains' d50
+  // The slump box ([slump], docs/slump.md) runs the same procedure with these set: more walls
+  // removed with the mould, a two-sided profile along x instead of the radial one, and the heap
+  // axis at the grains' centroid instead of the mould's axis.
+  std::vector<std::string> also_removed;  // walls removed together with the mould
+  bool strip_profile = false;
+  double strip_half_width = 0;  // m; 0: every grain counts
+  bool axis_at_centroid = false;
 };
 
 }  // namespace micpdem

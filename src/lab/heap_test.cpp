@@ -39,8 +39,16 @@ HeapTest::HeapTest(const HeapConfig& config, Simulation& sim) : config_(config) 
       if (w.name == name) w.removal_time = sim.time();
     }
   }
+  for (const std::string& name : config.also_removed) also_removed_.push_back(wall_named(sim, name, "walls"));
   const Wall& mould = sim.walls()[mould_];
   axis_point_ = Vec3(mould.origin.x(), mould.origin.y(), sim.walls()[floor_].origin.z());
+  if (config.axis_at_centroid && sim.particles().size() > 0) {
+    Vec3 sum = Vec3::Zero();
+    for (const Vec3& x : sim.particles().position) sum += x;
+    sum /= static_cast<double>(sim.particles().size());
+    axis_point_.x() = sum.x();
+    axis_point_.y() = sum.y();
+  }
   bin_width_ = config.bin_width > 0 ? config.bin_width : d50(sim.particles());
   start_step_ = sim.step_count();
   settle_start_ = sim.time();
@@ -62,7 +70,14 @@ std::string HeapTest::phase() const {
 
 void HeapTest::measure(Simulation& sim, double threshold) {
   const ParticleStore& p = sim.particles();
-  profile_ = radial_surface_profile(p.position, p.radius, axis_point_, bin_width_);
+  if (config_.strip_profile) {
+    const double half_width = config_.strip_half_width > 0
+                                  ? config_.strip_half_width
+                                  : std::numeric_limits<double>::max();
+    profile_ = strip_surface_profile(p.position, p.radius, axis_point_, bin_width_, half_width);
+  } else {
+    profile_ = radial_surface_profile(p.position, p.radius, axis_point_, bin_width_);
+  }
   HeapMeasurement m;
   m.threshold = threshold;
   m.time = sim.time();
@@ -132,6 +147,7 @@ bool HeapTest::update(Simulation& sim) {
         mould.removal_time = sim.time();
         phase_ = Phase::kRest;
       }
+      for (std::size_t w : also_removed_) sim.walls()[w].removal_time = sim.time();
     }
     return false;
   }

@@ -45,6 +45,7 @@ class HeapTest {
   HeapConfig config_;
   Phase phase_ = Phase::kSettle;
   std::size_t mould_ = 0, floor_ = 0;
+  std::vector<std::size_t> also_removed_;
   Vec3 axis_point_ = Vec3::Zero();
   double bin_width_ = 0;
   double next_measure_ = 0;
