@@ -42,6 +42,11 @@ add_test(NAME triaxial_small_loose_sample
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/triaxial_small.toml)
 set_tests_properties(triaxial_small_loose_sample PROPERTIES LABELS verification
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+add_test(NAME slump_small_box
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/slump_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/slump_small.toml)
+set_tests_properties(slump_small_box PROPERTIES LABELS verification
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 add_test(NAME example_heap_small
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/heap_example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/heap/heap_small.toml)
