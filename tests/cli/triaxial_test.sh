@@ -4,7 +4,8 @@
 #   the last hold_checks checks of consolidation (checked on triaxial_consolidation.csv);
 # - the membrane's lateral stress stays within 2 % of the pressure over the whole shearing;
 # - the deviator rises to a peak;
-# - the sample bulges: the radius at mid-height grows more than at the ends.
+# - the sample bulges: the radius at mid-height grows more than at the ends;
+# - 1 and 2 threads give the same state hash.
 # Usage: triaxial_test.sh MICPDEM SCENARIO
 set -euo pipefail
 work=$(mktemp -d)
@@ -34,4 +35,15 @@ print(f"bulging: mid-height radius {100 * t['mid_height_radius_change']:+.2f} %,
 assert t["mid_height_radius_change"] > t["end_radius_change"] + 0.01, "no bulging"
 assert t["mid_height_radius_change"] > 0
 print("triaxial_test: ok")
+PY
+# Same bits on 1 and 2 threads (membrane forces are applied serially): 20 000 steps, through the
+# consolidation into the shearing.
+"$1" run "$2" --out "$work/t1" --threads 1 --quiet --max-steps 20000 >"$work/log1" 2>&1
+OMP_WAIT_POLICY=PASSIVE "$1" run "$2" --out "$work/t2" --threads 2 --quiet --max-steps 20000 \
+  >"$work/log2" 2>&1
+python3 - "$work/t1/summary.json" "$work/t2/summary.json" <<'PY'
+import json, sys
+a, b = (json.load(open(f))["state_hash"] for f in sys.argv[1:3])
+print(f"state hash 1 thread {a}, 2 threads {b}")
+assert a == b
 PY
