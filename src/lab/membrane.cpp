@@ -37,15 +37,10 @@ void PressureMembrane::select(const Simulation& sim, double z_bottom, double z_t
   for (int k = 0; k < slices_; ++k) {
     if (count[k] > 0) axis_[k] = sum[k] / count[k];
   }
-  // Outermost grain per bin; ties go to the lower id (ids are visited in order), so the choice
-  // does not depend on the storage order. The grain that carried a bin before keeps it unless
-  // another reaches further by more than kHysteresis of its radius: without that, two grains
-  // of nearly equal reach swap the load back and forth at every choice and the sample never
-  // comes to rest (unbalanced force 0.025 instead of 0.002 on the small test sample).
-  constexpr double kHysteresis = 0.1;
+  // Each grain's bin and reach; then per bin the outermost reach and the candidates near it.
+  // Grains are visited in id order, so the lists do not depend on the storage order.
   const std::size_t bins = static_cast<std::size_t>(slices_) * sectors_;
-  std::vector<double> reach(bins, -1.0);
-  std::vector<ParticleId> chosen(bins, 0);
+  std::vector<double> best(bins, -1.0), best_radius(bins, 0.0);
   std::vector<std::int64_t> bin_of(p.size(), -1);
   std::vector<double> reach_of(p.size(), 0.0);
   for (ParticleId id = 0; id < p.size(); ++id) {
@@ -58,35 +53,37 @@ void PressureMembrane::select(const Simulation& sim, double z_bottom, double z_t
     if (angle < 0) angle += 2.0 * std::numbers::pi;
     const int s =
         std::min(sectors_ - 1, static_cast<int>(angle / (2.0 * std::numbers::pi) * sectors_));
-    const double r = std::hypot(dx, dy) + p.radius[i];
     const std::size_t b = static_cast<std::size_t>(k) * sectors_ + s;
+    const double reach = std::hypot(dx, dy) + p.radius[i];
     bin_of[id] = static_cast<std::int64_t>(b);
-    reach_of[id] = r;
-    if (r > reach[b]) {
-      reach[b] = r;
-      chosen[b] = id;
+    reach_of[id] = reach;
+    if (reach > best[b]) {
+      best[b] = reach;
+      best_radius[b] = p.radius[i];
     }
   }
-  if (previous_.size() == bins) {
-    for (std::size_t b = 0; b < bins; ++b) {
-      const std::int64_t old = previous_[b];
-      if (old < 0 || bin_of[old] != static_cast<std::int64_t>(b) || chosen[b] == old) continue;
-      const double margin = kHysteresis * p.radius[p.index_of(static_cast<ParticleId>(old))];
-      if (reach[b] <= reach_of[old] + margin) chosen[b] = static_cast<ParticleId>(old);
-    }
-  }
-  previous_.assign(bins, -1);
+  std::vector<std::int64_t> index(bins, -1);  // bin -> position in bins_
+  bins_.clear();
+  filled_.assign(static_cast<std::size_t>(slices_), 0);
   for (std::size_t b = 0; b < bins; ++b) {
-    if (reach[b] >= 0) previous_[b] = chosen[b];
+    if (best[b] < 0) continue;
+    index[b] = static_cast<std::int64_t>(bins_.size());
+    Bin bin;
+    bin.slice = static_cast<int>(b / sectors_);
+    bin.tau = kSoftness * best_radius[b];
+    bins_.push_back(bin);
+    ++filled_[bin.slice];
   }
-  entries_.clear();
-  for (std::size_t b = 0; b < bins; ++b) {
-    if (reach[b] >= 0) entries_.push_back({chosen[b], static_cast<int>(b / sectors_)});
+  for (ParticleId id = 0; id < p.size(); ++id) {
+    if (bin_of[id] < 0) continue;
+    const std::size_t b = static_cast<std::size_t>(bin_of[id]);
+    Bin& bin = bins_[static_cast<std::size_t>(index[b])];
+    if (reach_of[id] >= best[b] - kCandidateDepth * bin.tau) bin.grains.push_back(id);
   }
 }
 
 double PressureMembrane::coverage() const {
-  return static_cast<double>(entries_.size()) / (static_cast<double>(slices_) * sectors_);
+  return static_cast<double>(bins_.size()) / (static_cast<double>(slices_) * sectors_);
 }
 
 std::vector<Simulation::ExternalForce> PressureMembrane::forces(const Simulation& sim,
@@ -96,40 +93,49 @@ std::vector<Simulation::ExternalForce> PressureMembrane::forces(const Simulation
   const double dz = (z_top - z_bottom) / slices_;
   const double dtheta = 2.0 * std::numbers::pi / sectors_;
   std::vector<Simulation::ExternalForce> out;
-  out.reserve(entries_.size());
   std::vector<double> area(static_cast<std::size_t>(slices_), 0.0);  // sum 1/2 dtheta rho^2
-  std::vector<int> filled(static_cast<std::size_t>(slices_), 0);
-  for (const Entry& e : entries_) ++filled[e.slice];
   total_radial_force_ = 0;
-  loaded_area_ = 0;
   love_weber_term_.setZero();
-  for (const Entry& e : entries_) {
-    const std::uint32_t i = p.index_of(e.id);
-    const Vec3& x = p.position[i];
-    const double dx = x.x() - axis_[e.slice].x(), dy = x.y() - axis_[e.slice].y();
-    const double r = std::hypot(dx, dy);
-    if (!(r > 0)) continue;  // a grain on the axis has no outward direction
-    const Vec3 outward(dx / r, dy / r, 0.0);
-    const double rho = r + p.radius[i];
-    // The pressure on a slice's empty bins goes to its loaded ones, so every slice carries the
-    // full pressure over its whole circumference.
-    const double bin_area =
-        dtheta * rho * dz * static_cast<double>(sectors_) / static_cast<double>(filled[e.slice]);
-    const Vec3 force = -pressure * bin_area * outward;
-    out.push_back({e.id, force});
-    total_radial_force_ += pressure * bin_area;
-    loaded_area_ += bin_area;
-    // Branch from the contact point (on the grain's outer side) to its centre: -R * outward.
-    love_weber_term_ += (-p.radius[i] * outward) * force.transpose();
-    area[e.slice] += 0.5 * dtheta * rho * rho;
+  std::vector<double> reach;
+  std::vector<Vec3> outward;
+  for (const Bin& bin : bins_) {
+    reach.clear();
+    outward.clear();
+    double highest = -1e300;
+    for (const ParticleId id : bin.grains) {
+      const std::uint32_t i = p.index_of(id);
+      const Vec3& x = p.position[i];
+      const double dx = x.x() - axis_[bin.slice].x(), dy = x.y() - axis_[bin.slice].y();
+      const double r = std::max(std::hypot(dx, dy), 1e-300);
+      outward.emplace_back(dx / r, dy / r, 0.0);
+      reach.push_back(r + p.radius[i]);
+      highest = std::max(highest, reach.back());
+    }
+    // Smooth maximum: rho = m + tau log sum exp((rho_i - m) / tau); weights = d rho / d rho_i.
+    double weight_sum = 0;
+    for (const double r : reach) weight_sum += std::exp((r - highest) / bin.tau);
+    const double rho = highest + bin.tau * std::log(weight_sum);
+    // The slice's empty bins count as its mean, so every slice carries the pressure over its
+    // whole circumference: dV/drho_i = (sectors / filled) dtheta rho dz w_i.
+    const double scale = static_cast<double>(sectors_) / filled_[bin.slice];
+    const double bin_force = pressure * scale * dtheta * rho * dz;
+    for (std::size_t k = 0; k < bin.grains.size(); ++k) {
+      const double w = std::exp((reach[k] - highest) / bin.tau) / weight_sum;
+      const Vec3 force = -bin_force * w * outward[k];
+      out.push_back({bin.grains[k], force});
+      const double radius = p.radius[p.index_of(bin.grains[k])];
+      // Branch from the contact point (on the grain's outer side) to its centre.
+      love_weber_term_ += (-radius * outward[k]) * force.transpose();
+    }
+    total_radial_force_ += bin_force;
+    area[bin.slice] += 0.5 * dtheta * rho * rho;
   }
   love_weber_term_ = 0.5 * (love_weber_term_ + love_weber_term_.transpose()).eval();
   slice_radius_.assign(static_cast<std::size_t>(slices_), 0.0);
   volume_ = 0;
   for (int k = 0; k < slices_; ++k) {
-    if (filled[k] == 0) continue;
-    // Empty sectors count with the slice's mean: a missing grain is a gap, not a hole to the axis.
-    const double cross_section = area[k] * sectors_ / filled[k];
+    if (filled_[k] == 0) continue;
+    const double cross_section = area[k] * sectors_ / filled_[k];
     slice_radius_[k] = std::sqrt(cross_section / std::numbers::pi);
     volume_ += cross_section * dz;
   }

@@ -1,6 +1,6 @@
 // The pressure membrane of the triaxial test (lab/membrane.hpp): closed-form force and volume of
-// a ring of grains, redistribution over empty bins, the choice of the outermost grain, and the
-// hysteresis that keeps a bin's grain.
+// a ring of grains, redistribution over empty bins, the load on the outermost grains, and the
+// forces as the gradient of pressure x volume (conservative).
 #include "lab/membrane.hpp"
 
 #include <gtest/gtest.h>
@@ -103,50 +103,77 @@ TEST(PressureMembrane, LoadsTheOutermostGrainOfABin) {
   for (const auto& f : m.forces(sim, 1e5, 0.0, dz)) EXPECT_LT(f.id, static_cast<ParticleId>(sectors));
 }
 
-TEST(PressureMembrane, ABinKeepsItsGrainUnlessAnotherReachesClearlyFurther) {
-  const double r = 0.001, dz = 0.002;
-  // One slice, 4 sectors; in the first sector two grains at nearly the same reach, mirrored in
-  // the third (ids 2, 3) so that the slice's axis stays on the origin when they move.
+// One slice, 4 sectors; in the first sector two grains at nearly the same reach, mirrored in the
+// third (ids 2, 3) so that the slice's axis is the origin.
+Simulation two_grains_per_bin(double y1) {
+  const double r = 0.001;
   ParticleStore p;
-  p.add(Vec3(0.0100, 0.0010, 0.001), r, 2650, 0);    // id 0
-  p.add(Vec3(0.0095, 0.0030, 0.001), r, 2650, 0);    // id 1: reaches a little less far
+  p.add(Vec3(0.0100, 0.0010, 0.001), r, 2650, 0);   // id 0
+  p.add(Vec3(0.0098, y1, 0.001), r, 2650, 0);       // id 1
   p.add(Vec3(-0.0100, -0.0010, 0.001), r, 2650, 0);  // id 2
-  p.add(Vec3(-0.0095, -0.0030, 0.001), r, 2650, 0);  // id 3
+  p.add(Vec3(-0.0098, -y1, 0.001), r, 2650, 0);      // id 3
   p.add(Vec3(-0.001, 0.010, 0.001), r, 2650, 0);
   p.add(Vec3(0.001, -0.010, 0.001), r, 2650, 0);
   SimulationSettings settings;
   settings.time_step = 1e-6;
   settings.gravity = Vec3::Zero();
-  Simulation sim(MaterialTable({grain_material()}), std::move(p), {}, settings);
+  return Simulation(MaterialTable({grain_material()}), std::move(p), {}, settings);
+}
+
+TEST(PressureMembrane, GrainsOfEqualReachShareTheLoadAndDeeperOnesCarryLittle) {
+  const double dz = 0.002, pressure = 1e5;
+  // y1 chosen so that grain 1 reaches exactly as far as grain 0.
+  const double y1 = std::sqrt(0.0100 * 0.0100 + 0.0010 * 0.0010 - 0.0098 * 0.0098);
+  Simulation sim = two_grains_per_bin(y1);
   PressureMembrane m(1, 4);
-  const auto loaded = [&](ParticleId id) {
-    for (const auto& f : m.forces(sim, 1e5, 0.0, dz)) {
-      if (f.id == id) return true;
+  m.select(sim, 0.0, dz);
+  double f0 = 0, f1 = 0;
+  for (const auto& f : m.forces(sim, pressure, 0.0, dz)) {
+    if (f.id == 0) f0 = f.force.norm();
+    if (f.id == 1) f1 = f.force.norm();
+  }
+  EXPECT_GT(f0, 0.0);
+  EXPECT_NEAR(f1, f0, 1e-9 * f0);
+  // Grain 1 half a radius deeper: weight exp(-0.5 / 0.1) relative to grain 0.
+  Simulation deeper = two_grains_per_bin(0.0008);
+  PressureMembrane d(1, 4);
+  d.select(deeper, 0.0, dz);
+  for (const auto& f : d.forces(deeper, pressure, 0.0, dz)) {
+    if (f.id == 0) f0 = f.force.norm();
+    if (f.id == 1) f1 = f.force.norm();
+  }
+  const double gap = (std::hypot(0.0100, 0.0010) - std::hypot(0.0098, 0.0008)) / 0.001;
+  ASSERT_GT(gap, 0.1);
+  EXPECT_NEAR(f1 / f0, std::exp(-gap / PressureMembrane::kSoftness), 1e-9);
+}
+
+TEST(PressureMembrane, ForcesAreMinusThePressureTimesTheGradientOfTheVolume) {
+  // Conservative: f_i = -p dV/dx_i, checked by central differences of the volume in x and y for
+  // the two competing grains (the slice axis is held by the select() before the moves).
+  const double dz = 0.002, pressure = 1e5, h = 1e-9;
+  Simulation sim = two_grains_per_bin(0.0021);
+  PressureMembrane m(1, 4);
+  m.select(sim, 0.0, dz);
+  const auto forces = m.forces(sim, pressure, 0.0, dz);
+  for (ParticleId id : {ParticleId{0}, ParticleId{1}}) {
+    Vec3 f = Vec3::Zero();
+    for (const auto& e : forces) {
+      if (e.id == id) f = e.force;
     }
-    return false;
-  };
-  m.select(sim, 0.0, dz);
-  const double reach0 = std::hypot(0.0100, 0.0010), reach1 = std::hypot(0.0095, 0.0030);
-  ASSERT_GT(reach0, reach1);
-  EXPECT_TRUE(loaded(0));
-  EXPECT_FALSE(loaded(1));
-  // Grain 1 moves out to just beyond grain 0 (by less than 0.1 R): grain 0 keeps the bin.
-  ParticleStore& q = sim.particles();
-  Vec3& x1 = q.position[q.index_of(1)];
-  Vec3& x3 = q.position[q.index_of(3)];
-  const auto move_out = [&](double factor) {
-    x1.head<2>() *= factor;
-    x3.head<2>() *= factor;
-  };
-  move_out((reach0 + 0.05 * r) / reach1);
-  m.select(sim, 0.0, dz);
-  EXPECT_TRUE(loaded(0));
-  EXPECT_FALSE(loaded(1));
-  // ... and beyond it by more than 0.1 R: grain 1 takes over.
-  move_out((reach0 + 0.2 * r) / std::hypot(x1.x(), x1.y()));
-  m.select(sim, 0.0, dz);
-  EXPECT_TRUE(loaded(1));
-  EXPECT_FALSE(loaded(0));
+    ASSERT_GT(f.norm(), 0.0);
+    Vec3& x = sim.particles().position[sim.particles().index_of(id)];
+    for (int axis = 0; axis < 2; ++axis) {
+      x[axis] += h;
+      m.forces(sim, pressure, 0.0, dz);
+      const double plus = m.volume();
+      x[axis] -= 2 * h;
+      m.forces(sim, pressure, 0.0, dz);
+      const double minus = m.volume();
+      x[axis] += h;
+      const double gradient = (plus - minus) / (2 * h);
+      EXPECT_NEAR(f[axis], -pressure * gradient, 1e-5 * f.norm()) << "grain " << id << " axis " << axis;
+    }
+  }
 }
 
 }  // namespace
