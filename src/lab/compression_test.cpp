@@ -7,29 +7,18 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "lab/lab_support.hpp"
 #include "lab/stress.hpp"
 #include "lab/stress_strain.hpp"
 #include "sample/size_distribution.hpp"
 
 namespace micpdem {
 
-namespace {
-std::size_t wall_index(const Simulation& sim, const std::string& name, const std::string& key) {
-  std::string names;
-  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
-    if (sim.walls()[w].name == name) return w;
-    if (!names.empty()) names += ", ";
-    names += sim.walls()[w].name;
-  }
-  throw InputError(fmt::format("[compression] key '{}' = \"{}\": no wall has that name (walls: {})",
-                               key, name, names.empty() ? "none" : names));
-}
-}  // namespace
 
 CompressionTest::CompressionTest(const CompressionConfig& config, Simulation& sim)
     : config_(config) {
-  top_ = wall_index(sim, config.top, "top");
-  bottom_ = wall_index(sim, config.bottom, "bottom");
+  top_ = find_wall(sim, config.top, "compression", "top");
+  bottom_ = find_wall(sim, config.bottom, "compression", "bottom");
   const Wall& t = sim.walls()[top_];
   if (std::abs(std::abs(t.normal.z()) - 1.0) > 1e-12 || t.normal.z() > 0) {
     throw InputError(fmt::format(
@@ -51,23 +40,13 @@ void CompressionTest::start(Simulation& sim) {
   started_ = true;
   start_step_ = sim.step_count();
   if (!released_) release(sim);
-  const ParticleStore& p = sim.particles();
-  double top = -1e300, rho = 0, mass = 0, volume = 0;
-  std::vector<double> d(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    top = std::max(top, p.position[i].z() + p.radius[i]);
-    rho = std::max(rho, std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i]);
-    d[i] = 2.0 * p.radius[i];
-    mass += p.mass[i];
-    volume += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
-  }
-  d50_ = mass_median_diameter(d);
-  density_ = mass / volume;
+  const SampleExtent sample = measure_sample(sim.particles());
+  d50_ = sample.d50;
+  density_ = sample.density;
   Wall& platen = sim.walls()[top_];
   const Wall& floor = sim.walls()[bottom_];
-  platen.origin.z() = top;  // on the sample: no idle travel
-  platen.activation_time = std::min(platen.activation_time, sim.time());
-  platen.motion_start_time = sim.time();
+  place_platen(platen, sample.top, sim.time());
+  const double top = sample.top, rho = sample.reach;
   h0_ = top - floor.origin.z();
   platen.velocity = Vec3(0, 0, -config_.strain_rate * h0_);
   const double diameter = config_.sample_diameter > 0 ? config_.sample_diameter : 2.0 * rho;

@@ -6,40 +6,20 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "sample/size_distribution.hpp"
+#include "lab/lab_support.hpp"
 
 namespace micpdem {
 
-namespace {
-std::size_t wall_named(const Simulation& sim, const std::string& name, const std::string& key) {
-  const std::vector<Wall>& walls = sim.walls();
-  std::string names;
-  for (std::size_t w = 0; w < walls.size(); ++w) {
-    if (walls[w].name == name) return w;
-    if (!names.empty()) names += ", ";
-    names += walls[w].name;
-  }
-  throw InputError(fmt::format("[heap] key '{}' = \"{}\": no wall has that name (walls: {})", key,
-                               name, names.empty() ? "none" : names));
-}
-
-// Mass median diameter of the grains (sphere volumes).
-double d50(const ParticleStore& p) {
-  std::vector<double> d(p.radius.begin(), p.radius.end());
-  for (double& x : d) x *= 2.0;
-  return mass_median_diameter(std::move(d));
-}
-}  // namespace
-
 HeapTest::HeapTest(const HeapConfig& config, Simulation& sim) : config_(config) {
-  mould_ = wall_named(sim, config.mould, "mould");
-  floor_ = wall_named(sim, config.floor, "floor");
+  mould_ = find_wall(sim, config.mould, config.strip_profile ? "slump" : "heap",
+                     config.strip_profile ? "walls" : "mould");
+  floor_ = find_wall(sim, config.floor, config.strip_profile ? "slump" : "heap", "floor");
   for (const std::string& name : config.remove_at_start) {
     for (Wall& w : sim.walls()) {
       if (w.name == name) w.removal_time = sim.time();
     }
   }
-  for (const std::string& name : config.also_removed) also_removed_.push_back(wall_named(sim, name, "walls"));
+  for (const std::string& name : config.also_removed) also_removed_.push_back(find_wall(sim, name, "slump", "walls"));
   const Wall& mould = sim.walls()[mould_];
   axis_point_ = Vec3(mould.origin.x(), mould.origin.y(), sim.walls()[floor_].origin.z());
   if (config.axis_at_centroid && sim.particles().size() > 0) {
@@ -49,7 +29,7 @@ HeapTest::HeapTest(const HeapConfig& config, Simulation& sim) : config_(config) 
     axis_point_.x() = sum.x();
     axis_point_.y() = sum.y();
   }
-  bin_width_ = config.bin_width > 0 ? config.bin_width : d50(sim.particles());
+  bin_width_ = config.bin_width > 0 ? config.bin_width : measure_sample(sim.particles()).d50;
   start_step_ = sim.step_count();
   settle_start_ = sim.time();
 }

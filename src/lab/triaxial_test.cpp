@@ -7,30 +7,16 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "lab/lab_support.hpp"
 #include "lab/stress.hpp"
 #include "lab/stress_strain.hpp"
-#include "sample/size_distribution.hpp"
 
 namespace micpdem {
 
-namespace {
-std::size_t wall_index(const Simulation& sim, const std::string& name, const std::string& key) {
-  for (std::size_t w = 0; w < sim.walls().size(); ++w) {
-    if (sim.walls()[w].name == name) return w;
-  }
-  std::string names;
-  for (const Wall& w : sim.walls()) {
-    if (!names.empty()) names += ", ";
-    names += w.name;
-  }
-  throw InputError(fmt::format("[triaxial] key '{}' = \"{}\": no wall has that name (walls: {})",
-                               key, name, names.empty() ? "none" : names));
-}
-}  // namespace
 
 TriaxialTest::TriaxialTest(const TriaxialConfig& config, Simulation& sim) : config_(config) {
-  top_ = wall_index(sim, config.top, "top");
-  bottom_ = wall_index(sim, config.bottom, "bottom");
+  top_ = find_wall(sim, config.top, "triaxial", "top");
+  bottom_ = find_wall(sim, config.bottom, "triaxial", "bottom");
   const Wall& t = sim.walls()[top_];
   if (std::abs(std::abs(t.normal.z()) - 1.0) > 1e-12 || t.normal.z() > 0) {
     throw InputError(fmt::format(
@@ -54,23 +40,14 @@ void TriaxialTest::start(Simulation& sim) {
       if (w.name == name) w.removal_time = sim.time();
     }
   }
-  const ParticleStore& p = sim.particles();
-  double top = -1e300, rho = 0, mass = 0;
-  std::vector<double> d(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    top = std::max(top, p.position[i].z() + p.radius[i]);
-    rho = std::max(rho, std::hypot(p.position[i].x(), p.position[i].y()) + p.radius[i]);
-    d[i] = 2.0 * p.radius[i];
-    mass += p.mass[i];
-    solid_volume_ += 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius[i], 3);
-  }
-  d50_ = mass_median_diameter(d);
-  density_ = mass / solid_volume_;
+  const SampleExtent sample = measure_sample(sim.particles());
+  d50_ = sample.d50;
+  density_ = sample.density;
+  solid_volume_ = sample.solid_volume;
+  const double top = sample.top, rho = sample.reach;
   Wall& platen = sim.walls()[top_];
   const Wall& floor = sim.walls()[bottom_];
-  platen.origin.z() = top;  // on the sample: no idle travel
-  platen.activation_time = std::min(platen.activation_time, sim.time());
-  platen.motion_start_time = sim.time();
+  place_platen(platen, top, sim.time());
   platen.velocity.setZero();
   const double height = top - floor.origin.z();
   const int sectors = config_.membrane_sectors > 0
