@@ -99,6 +99,22 @@ TEST_F(ScenarioFiles, UnknownTopLevelTable) {
   expect_error(kValid + "\n[simulaton]\nx = 1\n", {"unknown top-level key 'simulaton'"});
 }
 
+TEST_F(ScenarioFiles, TriaxialNeedsAPressureAndExcludesCompression) {
+  expect_error(kValid + "\n[triaxial]\nstrain_rate = 1.0\n", {"[triaxial]", "'confining_pressure'"});
+  expect_error(kValid + "\n[triaxial]\nconfining_pressure = -5\n",
+               {"[triaxial]", "'confining_pressure'", "-5", "> 0"});
+  expect_error(kValid + "\n[triaxial]\nconfining_pressure = 1e5\nmembrane_sectors = 2\n",
+               {"'membrane_sectors'", "2", ">= 3"});
+  expect_error(kValid + "\n[compression]\n[triaxial]\nconfining_pressure = 1e5\n",
+               {"[triaxial] and [compression]"});
+}
+
+TEST_F(ScenarioFiles, SlumpNeedsWallsAndExcludesHeap) {
+  expect_error(kValid + "\n[slump]\nwalls = []\n", {"[slump]", "'walls'", "non-empty"});
+  expect_error(kValid + "\n[slump]\nlift_speed = 0.1\n", {"[slump]", "lift_speed"});
+  expect_error(kValid + "\n[heap]\n[slump]\n", {"[heap] and [slump]"});
+}
+
 TEST_F(ScenarioFiles, WrongType) {
   std::string toml = kValid;
   toml.replace(toml.find("density = 2650.0"), 16, "density = \"heavy\"");
