@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/plot_command.hpp"
 #include "app/run_command.hpp"
 #include "micpdem/version.hpp"
 
@@ -41,7 +42,23 @@ int main(int argc, char** argv) {
       "[[wall]] (plane / plate / cylinder, velocity, removal_time). Every key with units and "
       "defaults: docs/scenario-format.md. Example: examples/pour/pour.toml.");
 
+  micpdem::PlotCommandOptions plot;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot",
+      "Plot a result folder with gnuplot: stress-strain curves (compression.csv, triaxial.csv), "
+      "heap and slump profiles with the fitted cubic, the run history. Writes STEM.gp (edit and "
+      "re-run with gnuplot), STEM.png and STEM.svg next to the data (docs/plots.md).");
+  plot_cmd->add_option("folder", plot.folder, "Result folder (the --out of micpdem run)")
+      ->required();
+  plot_cmd->add_option("--experiment,-e", plot.experiments,
+                       "Experimental CSV to overlay on the stress-strain plots (repeatable): "
+                       "rows of axial strain [-], stress [Pa], or a table with the columns "
+                       "peak_stress_kpa, strain_at_peak_percent (peak markers)");
+  plot_cmd->add_option("--width", plot.width, "PNG width in pixels")->default_val(1000);
+  plot_cmd->add_option("--height", plot.height, "PNG height in pixels")->default_val(700);
+
   CLI11_PARSE(app, argc, argv);
+  if (plot_cmd->parsed()) return micpdem::plot_command(plot);
   if (run_cmd->parsed()) {
     if (run_cmd->count("--max-steps")) run.max_steps = max_steps;
     return micpdem::run_command(run);

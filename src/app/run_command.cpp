@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "app/plot_command.hpp"
 #include "app/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -424,6 +425,7 @@ int run_command(const RunOptions& options) {
     fmt::print(stderr, "error: writing results to {}: {}\n", options.out.string(), e.what());
     return 1;
   }
+  if (scenario.output.plots) plot_results_after_run(options.out);  // docs/plots.md
   if (!error.empty()) {
     fmt::print(stderr, "error: the run stopped at step {}: {}\n", sim.step_count(), error);
     return 1;

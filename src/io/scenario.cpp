@@ -616,6 +616,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
         r.count("snapshot_interval", 0, "must be an integer >= 0 (steps; 0: first and last only)");
     s.output.particles_vtk = r.boolean("particles_vtk", true);
     s.output.contacts_vtk = r.boolean("contacts_vtk", true);
+    s.output.plots = r.boolean("plots", true);
     r.finish();
   }
   const auto materials = table_array(root, "material", file);

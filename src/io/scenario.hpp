@@ -56,6 +56,7 @@ struct OutputConfig {
   std::uint64_t snapshot_interval = 0;   // steps between ParaView snapshots; 0: first and last
   bool particles_vtk = true;
   bool contacts_vtk = true;
+  bool plots = true;  // PNG/SVG plots with gnuplot at the end of the run (docs/plots.md)
 };
 
 // [bonds]: when and which pairs are bonded, and where their parameters come from.
