@@ -2,8 +2,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/mohr_coulomb_command.hpp"
 #include "app/plot_command.hpp"
 #include "app/run_command.hpp"
+#include "app/sweep_command.hpp"
 #include "micpdem/version.hpp"
 
 int main(int argc, char** argv) {
@@ -57,8 +59,42 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--width", plot.width, "PNG width in pixels")->default_val(1000);
   plot_cmd->add_option("--height", plot.height, "PNG height in pixels")->default_val(700);
 
+  micpdem::SweepOptions sweep;
+  std::uint64_t sweep_max_steps = 0;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep",
+      "Run every combination of the values in a scenario's [sweep] table (\"table.key\" = "
+      "[values]) as its own case (--out/case_NNN/ with scenario.toml and the results), several at "
+      "once, and collect the headline numbers in sweep.csv, sweep.json and sweep.png "
+      "(docs/sweep.md). A bad sweep gives a one-line error and exit code 2 before anything is "
+      "written; a failed case is recorded and gives exit code 1.");
+  sweep_cmd->add_option("scenario", sweep.scenario, "Scenario file with a [sweep] table")
+      ->required();
+  sweep_cmd->add_option("--out,-o", sweep.out, "Folder for the cases and the tables")->required();
+  sweep_cmd->add_option("--jobs,-J", sweep.jobs, "Cases run at once")->default_val(1);
+  sweep_cmd->add_option("--threads-per-job", sweep.threads_per_job, "OpenMP threads per case")
+      ->default_val(1);
+  sweep_cmd->add_option("--max-steps", sweep_max_steps, "Override [stop] max_steps in every case");
+
+  micpdem::MohrCoulombOptions mohr;
+  CLI::App* mohr_cmd = app.add_subcommand(
+      "mohr-coulomb",
+      "Cohesion and friction angle from triaxial tests at several confining pressures: reads "
+      "each folder's summary.json (triaxial: confining_pressure, peak_deviator), fits sigma_1 = "
+      "a + b sigma_3, prints a table and writes --out (JSON) and a Mohr-circle plot next to it "
+      "(docs/mohr-coulomb.md).");
+  mohr_cmd->add_option("folders", mohr.folders, "Result folders of triaxial runs (two or more)")
+      ->required();
+  mohr_cmd->add_option("--out,-o", mohr.out, "JSON file for the fit")
+      ->default_val("mohr_coulomb.json");
+
   CLI11_PARSE(app, argc, argv);
   if (plot_cmd->parsed()) return micpdem::plot_command(plot);
+  if (mohr_cmd->parsed()) return micpdem::mohr_coulomb_command(mohr);
+  if (sweep_cmd->parsed()) {
+    if (sweep_cmd->count("--max-steps")) sweep.max_steps = sweep_max_steps;
+    return micpdem::sweep_command(sweep);
+  }
   if (run_cmd->parsed()) {
     if (run_cmd->count("--max-steps")) run.max_steps = max_steps;
     return micpdem::run_command(run);

@@ -542,6 +542,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
                                  e.source().begin.column, std::string(e.description())));
   }
+  if (root.contains("sweep")) {
+    throw InputError(fmt::format(
+        "{}: has a [sweep] table: run its cases with 'micpdem sweep {} --out DIR' (micpdem run "
+        "takes a single case; docs/sweep.md)",
+        file, file));
+  }
   Scenario s;
   s.file = path;
   const std::filesystem::path folder = path.parent_path();

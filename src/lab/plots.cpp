@@ -93,6 +93,26 @@ std::optional<std::string> column_variables(
   return out;
 }
 
+// Whether a column holds a finite value > 0 (a log axis needs one).
+bool any_positive(const std::filesystem::path& file, const std::string& name) {
+  std::ifstream in(file);
+  std::string line;
+  int column = 0;
+  while (std::getline(in, line)) {
+    if (is_comment_or_blank(line)) continue;
+    const std::vector<std::string> cells = split_csv_line(line);
+    if (column == 0) {
+      column = column_of(cells, name);
+      if (column == 0) return false;
+      continue;
+    }
+    if (static_cast<int>(cells.size()) < column) continue;
+    const double v = std::strtod(cells[column - 1].c_str(), nullptr);
+    if (std::isfinite(v) && v > 0) return true;
+  }
+  return false;
+}
+
 std::optional<json> read_summary(const std::filesystem::path& result_dir) {
   std::ifstream in(result_dir / "summary.json");
   if (!in) return std::nullopt;
@@ -281,7 +301,27 @@ std::optional<PlotScript> history_plot(const std::filesystem::path& dir,
   p.stem = "history";
   p.description = "Kinetic energy and unbalanced-force ratio vs time";
   p.setup = *vars;
-  // Zeros (a system at rest) cannot be drawn on a log scale: gnuplot leaves those points out.
+  // Zeros (a system at rest) and NaN (no contacts yet) cannot be drawn on a log scale: gnuplot
+  // leaves those points out, and fails on a curve without any point, so such a curve is dropped.
+  const bool kinetic = any_positive(dir / "history.csv", "kinetic_energy [J]");
+  const bool unbalanced = any_positive(dir / "history.csv", "unbalanced_force_ratio [-]");
+  if (!kinetic && !unbalanced) {
+    report.warnings.push_back(
+        fmt::format("{}: no positive kinetic energy or unbalanced-force ratio: not plotted",
+                    (dir / "history.csv").string()));
+    return std::nullopt;
+  }
+  std::string curves;
+  if (kinetic) {
+    curves +=
+        "'history.csv' using (column(c_time)):(column(c_kinetic)) with lines lw 2 "
+        "title 'kinetic energy (left axis)'";
+  }
+  if (unbalanced) {
+    curves += std::string(kinetic ? ", \\\n     " : "") +
+              "'history.csv' using (column(c_time)):(column(c_unbalanced)) axes x1y2 with lines "
+              "title 'unbalanced force ratio (right axis)'";
+  }
   p.body = title_line("Run history", scenario_name(summary)) +
            "set xlabel 'time [s]'\n"
            "set ylabel 'kinetic energy [J]'\n"
@@ -294,10 +334,8 @@ std::optional<PlotScript> history_plot(const std::filesystem::path& dir,
            "set y2tics\n"
            "set grid\n"
            "set key top right\n"
-           "plot 'history.csv' using (column(c_time)):(column(c_kinetic)) with lines lw 2 "
-           "title 'kinetic energy (left axis)', \\\n"
-           "     '' using (column(c_time)):(column(c_unbalanced)) axes x1y2 with lines "
-           "title 'unbalanced force ratio (right axis)'\n";
+           "plot " +
+           curves + "\n";
   return p;
 }
 

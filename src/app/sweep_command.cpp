@@ -1,0 +1,350 @@
+#include "app/sweep_command.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <deque>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/process.hpp"
+#include "io/sweep.hpp"
+#include "lab/plots.hpp"
+
+namespace micpdem {
+
+namespace {
+
+using json = nlohmann::json;
+
+// Summary sections whose numbers are a case's headline results, in column order.
+const std::vector<std::string> kHeadlineSections = {"heap", "compression", "triaxial", "slump"};
+// The headline drawn in the sweep plot: the first of these that the cases have, else the first.
+const std::vector<std::string> kPlottedHeadlines = {
+    "heap.theta_deg", "slump.theta_deg", "compression.peak_stress", "triaxial.peak_deviator"};
+
+struct CaseResult {
+  std::string name;  // case_000
+  std::filesystem::path folder;
+  int exit_code = -1;
+  double seconds = 0;  // wall time of the child process
+  json summary;        // null when the case wrote none
+  bool completed() const {
+    return exit_code == 0 && summary.is_object() && summary.value("status", "") == "completed";
+  }
+};
+
+json to_json(const toml::node& v) {
+  if (auto* s = v.as_string()) return s->get();
+  if (auto* i = v.as_integer()) return i->get();
+  if (auto* f = v.as_floating_point()) return f->get();
+  if (auto* b = v.as_boolean()) return b->get();
+  if (auto* a = v.as_array()) {
+    json out = json::array();
+    for (const toml::node& e : *a) out.push_back(to_json(e));
+    return out;
+  }
+  return toml_value_text(v);
+}
+
+std::string cell(const json& v) {
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return fmt::format("{}", v.get<std::int64_t>());
+  if (v.is_number_unsigned()) return fmt::format("{}", v.get<std::uint64_t>());
+  if (v.is_number()) return fmt::format("{}", v.get<double>());
+  return "";
+}
+
+// The headline numbers of one case: every number (and yes/no) of the headline sections, as
+// "section.key", plus steps and wall_seconds.
+std::vector<std::pair<std::string, json>> headlines(const json& summary) {
+  std::vector<std::pair<std::string, json>> out;
+  if (!summary.is_object()) return out;
+  for (const std::string& section : kHeadlineSections) {
+    if (!summary.contains(section) || !summary[section].is_object()) continue;
+    for (const auto& [key, value] : summary[section].items()) {
+      if (value.is_number() || value.is_boolean()) out.emplace_back(section + "." + key, value);
+    }
+  }
+  return out;
+}
+
+bool all_numbers(const toml::array& values) {
+  for (const toml::node& v : values) {
+    if (!v.is_integer() && !v.is_floating_point()) return false;
+  }
+  return true;
+}
+
+PlotScript sweep_plot(const SweepPlan& plan, const std::vector<std::string>& headline_columns,
+                      std::size_t first_headline_column) {
+  // Columns of sweep.csv: case, the swept keys, status, exit_code, steps, wall_seconds, headlines.
+  std::string y_name;
+  for (const std::string& preferred : kPlottedHeadlines) {
+    if (std::find(headline_columns.begin(), headline_columns.end(), preferred) !=
+        headline_columns.end()) {
+      y_name = preferred;
+      break;
+    }
+  }
+  if (y_name.empty()) y_name = headline_columns.front();
+  const std::size_t y =
+      first_headline_column +
+      static_cast<std::size_t>(std::find(headline_columns.begin(), headline_columns.end(), y_name) -
+                               headline_columns.begin());
+  const SweepParameter& first = plan.parameters.front();
+  const bool numeric_x = all_numbers(first.values);
+  PlotScript p;
+  p.stem = "sweep";
+  p.description = fmt::format("Sweep: {} vs {}", y_name, first.path);
+  p.setup =
+      fmt::format("c_x = 2  # column \"{}\"\nc_y = {}  # column \"{}\"\n", first.path, y, y_name);
+  const std::string x_using = numeric_x ? "column(c_x)" : "$0";
+  const std::string tics = numeric_x ? "" : ":xticlabels(c_x)";
+  p.body = fmt::format("set title {}\n", gnuplot_string(plan.file.filename().string() +
+                                                        ": one point per completed case")) +
+           fmt::format("set xlabel {}\nset ylabel {}\n", gnuplot_string(first.path),
+                       gnuplot_string(y_name)) +
+           "set grid\nset key top left\nset offsets graph 0.05, graph 0.05, graph 0.05, graph "
+           "0.05\nplot ";
+  if (plan.parameters.size() == 1) {
+    p.body += fmt::format(
+        "'sweep.csv' using ({}):(column(c_y)){} with linespoints pt 7 lw 2 "
+        "title {}\n",
+        x_using, tics, gnuplot_string(y_name));
+  } else {
+    const SweepParameter& second = plan.parameters[1];
+    for (std::size_t i = 0; i < second.values.size(); ++i) {
+      const std::string value = csv_value_text(*second.values.get(i));
+      p.body += fmt::format(
+          "{}'sweep.csv' using (strcol(3) eq {} ? {} : NaN):(column(c_y)){} with linespoints "
+          "pt 7 lw 2 title {}",
+          i ? ", \\\n     " : "", gnuplot_string(value), x_using, tics,
+          gnuplot_string(second.path + " = " + value));
+    }
+    p.body += "\n";
+  }
+  return p;
+}
+
+}  // namespace
+
+int sweep_command(const SweepOptions& options) {
+  SweepPlan plan;
+  try {
+    if (options.jobs < 1) {
+      throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
+    }
+    if (options.threads_per_job < 1) {
+      throw InputError(
+          fmt::format("--threads-per-job {}: must be an integer >= 1", options.threads_per_job));
+    }
+    plan = load_sweep(options.scenario);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  std::filesystem::path self;
+  try {
+    self = own_executable();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(options.out, ec);
+  if (ec) {
+    fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
+               ec.message());
+    return 2;
+  }
+  const std::size_t n = plan.cases.size();
+  const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
+  std::vector<CaseResult> results(n);
+  try {
+    for (std::size_t c = 0; c < n; ++c) {
+      results[c].name = fmt::format("case_{:0{}}", c, width);
+      results[c].folder = options.out / results[c].name;
+      std::filesystem::create_directories(results[c].folder);
+      write_file_atomically(results[c].folder / "scenario.toml", case_scenario_text(plan, c));
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: writing the cases in {}: {}\n", options.out.string(), e.what());
+    return 1;
+  }
+  fmt::print("micpdem sweep: {} cases of {} in {} ({} at once, {} thread(s) each)\n", n,
+             options.scenario.string(), options.out.string(), options.jobs,
+             options.threads_per_job);
+
+  using clock = std::chrono::steady_clock;
+  const auto sweep_start = clock::now();
+  std::deque<std::size_t> waiting;
+  for (std::size_t c = 0; c < n; ++c) waiting.push_back(c);
+  std::vector<ChildProcess> running;
+  std::vector<std::size_t> running_case;
+  std::vector<clock::time_point> started;
+  std::size_t finished = 0;
+  while (!waiting.empty() || !running.empty()) {
+    while (!waiting.empty() && running.size() < static_cast<std::size_t>(options.jobs)) {
+      const std::size_t c = waiting.front();
+      waiting.pop_front();
+      std::vector<std::string> argv = {self.string(),
+                                       "run",
+                                       (results[c].folder / "scenario.toml").string(),
+                                       "--out",
+                                       results[c].folder.string(),
+                                       "--quiet",
+                                       "--threads",
+                                       std::to_string(options.threads_per_job)};
+      if (options.max_steps) {
+        argv.push_back("--max-steps");
+        argv.push_back(std::to_string(*options.max_steps));
+      }
+      try {
+        running.push_back(start_process(argv, {}, results[c].folder / "log.txt"));
+        running_case.push_back(c);
+        started.push_back(clock::now());
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "error: {}: {}\n", results[c].name, e.what());
+        results[c].exit_code = 1;
+        ++finished;
+      }
+    }
+    if (running.empty()) continue;
+    const auto [i, code] = wait_for_any(running);
+    const std::size_t c = running_case[i];
+    results[c].exit_code = code;
+    results[c].seconds = std::chrono::duration<double>(clock::now() - started[i]).count();
+    running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+    running_case.erase(running_case.begin() + static_cast<std::ptrdiff_t>(i));
+    started.erase(started.begin() + static_cast<std::ptrdiff_t>(i));
+    std::ifstream in(results[c].folder / "summary.json");
+    if (in) {
+      try {
+        results[c].summary = json::parse(in);
+      } catch (const json::exception&) {
+        results[c].summary = nullptr;
+      }
+    }
+    ++finished;
+    std::string values;
+    for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
+      values += fmt::format("{}{} = {}", k ? ", " : "", plan.parameters[k].path,
+                            toml_value_text(*plan.parameters[k].values.get(plan.cases[c][k])));
+    }
+    if (results[c].completed()) {
+      fmt::print("  [{}/{}] {} ({}): completed in {:.1f} s\n", finished, n, results[c].name, values,
+                 results[c].seconds);
+    } else {
+      fmt::print(stderr, "  [{}/{}] {} ({}): FAILED (exit code {}), see {}\n", finished, n,
+                 results[c].name, values, code, (results[c].folder / "log.txt").string());
+    }
+  }
+  const double sweep_seconds = std::chrono::duration<double>(clock::now() - sweep_start).count();
+
+  // Headline columns: the union over the cases, in case order, so that the table does not depend
+  // on which case finished first.
+  std::vector<std::string> columns;
+  std::set<std::string> known;
+  for (const CaseResult& r : results) {
+    for (const auto& [name, value] : headlines(r.summary)) {
+      if (known.insert(name).second) columns.push_back(name);
+    }
+  }
+  std::string csv = "case";
+  for (const SweepParameter& p : plan.parameters) csv += "," + p.path;
+  csv += ",status,exit_code,steps,wall_seconds";
+  for (const std::string& c : columns) csv += "," + c;
+  csv += "\n";
+  json cases = json::array();
+  std::size_t failed = 0;
+  for (std::size_t c = 0; c < n; ++c) {
+    const CaseResult& r = results[c];
+    const bool ok = r.completed();
+    failed += !ok;
+    csv += r.name;
+    json values = json::object();
+    for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
+      const toml::node& v = *plan.parameters[k].values.get(plan.cases[c][k]);
+      csv += "," + csv_value_text(v);
+      values[plan.parameters[k].path] = to_json(v);
+    }
+    const json steps = r.summary.is_object() ? r.summary.value("steps", json()) : json();
+    const json wall = r.summary.is_object() ? r.summary.value("wall_seconds", json()) : json();
+    csv += fmt::format(",{},{},{},{}", ok ? "completed" : "failed", r.exit_code, cell(steps),
+                       cell(wall));
+    json headline = json::object();
+    const auto h = headlines(r.summary);
+    for (const std::string& name : columns) {
+      const auto it =
+          std::find_if(h.begin(), h.end(), [&](const auto& e) { return e.first == name; });
+      csv += "," + (it == h.end() ? std::string() : cell(it->second));
+      if (it != h.end()) headline[name] = it->second;
+    }
+    csv += "\n";
+    cases.push_back({{"case", r.name},
+                     {"folder", r.name},
+                     {"values", values},
+                     {"status", ok ? "completed" : "failed"},
+                     {"exit_code", r.exit_code},
+                     {"process_seconds", r.seconds},
+                     {"steps", steps},
+                     {"wall_seconds", wall},
+                     {"headline", headline}});
+  }
+  json parameters = json::array();
+  for (const SweepParameter& p : plan.parameters) {
+    json values = json::array();
+    for (const toml::node& v : p.values) values.push_back(to_json(v));
+    parameters.push_back({{"key", p.path}, {"values", values}});
+  }
+  const json summary = {{"program", "micpdem sweep"},
+                        {"scenario", options.scenario.string()},
+                        {"parameters", parameters},
+                        {"case_order",
+                         "lexicographic in the value indices; the first key varies "
+                         "slowest"},
+                        {"cases", cases},
+                        {"completed", n - failed},
+                        {"failed", failed},
+                        {"jobs", options.jobs},
+                        {"threads_per_job", options.threads_per_job},
+                        {"seconds", sweep_seconds}};
+  try {
+    write_file_atomically(options.out / "sweep.csv", csv);
+    write_file_atomically(options.out / "sweep.json", summary.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: writing the sweep results in {}: {}\n", options.out.string(),
+               e.what());
+    return 1;
+  }
+  std::string plotted;
+  if (!columns.empty()) {
+    PlotReport report;
+    try {
+      render_plot(options.out, sweep_plot(plan, columns, 5 + plan.parameters.size() + 1), {},
+                  report);
+    } catch (const std::exception& e) {
+      report.warnings.push_back(e.what());
+    }
+    if (report.gnuplot_missing) {
+      report.warnings.push_back(
+          "gnuplot not found (Debian package gnuplot-nox): wrote sweep.gp but no image");
+    }
+    for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
+    if (!report.images.empty()) plotted = ", sweep.png";
+  }
+  fmt::print("results: {} (sweep.csv, sweep.json{}); {} of {} cases completed in {:.1f} s\n",
+             options.out.string(), plotted, n - failed, n, sweep_seconds);
+  if (failed) {
+    fmt::print(stderr, "error: {} of {} cases failed (status 'failed' in sweep.csv)\n", failed, n);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace micpdem
