@@ -47,10 +47,14 @@ set_tests_properties(example_sample_small_column example_sample_column_triads
 set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_NUM_THREADS=1")
 
-# Sweeps (docs/sweep.md): the mechanics on a tiny scenario, and the friction sweep example (issue
-# acceptance test: the heap angle rises with friction).
+# Lab tools: plots (docs/plots.md), the Mohr-Coulomb fit (docs/mohr-coulomb.md), sweeps
+# (docs/sweep.md) on a tiny scenario, and the friction sweep example (issue acceptance test: the
+# heap angle rises with friction).
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_sweep PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME cli_mohr_coulomb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mohr_coulomb_test.sh $<TARGET_FILE:micpdem>)
+add_test(NAME cli_plot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_test.sh $<TARGET_FILE:micpdem>)
+set_tests_properties(cli_mohr_coulomb cli_plot PROPERTIES LABELS unit)
 add_test(NAME example_sweep_heap_friction
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_heap_friction_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/sweep/heap_friction_sweep.toml)

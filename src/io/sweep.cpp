@@ -342,10 +342,10 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
       throw InputError(fmt::format("{}: cannot sweep the [sweep] table itself", where));
     }
     const toml::array* values = leaf.node->as_array();
-    if (values == nullptr || leaf.node->is_array_of_tables()) {
+    if (values == nullptr) {
       throw InputError(
           fmt::format("{} = {}: must be an array of the values to try, e.g. [0.1, 0.4, 0.8]", where,
-                      values ? "an array of tables" : toml_value_text(*leaf.node)));
+                      toml_value_text(*leaf.node)));
     }
     if (values->empty()) {
       throw InputError(fmt::format("{} = []: must list at least one value", where));
@@ -353,8 +353,9 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
     for (const toml::node& v : *values) {
       if (v.is_table()) {
         throw InputError(fmt::format(
-            "{} = {}: must list plain values (numbers, strings, booleans, arrays), not tables",
-            where, toml_value_text(*leaf.node)));
+            "{} = [{{...}}]: must list plain values (numbers, strings, booleans, arrays), not "
+            "tables",
+            where));
       }
     }
     plan.parameters.push_back({leaf.path, *values});
