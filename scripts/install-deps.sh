@@ -6,9 +6,12 @@ packages=(
   g++ cmake ninja-build git python3
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do
+  # Any gnuplot will do for the plots (docs/plots.md): an installed gnuplot-qt or -x11 counts.
+  if [ "$p" = gnuplot-nox ] && command -v gnuplot >/dev/null; then continue; fi
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
