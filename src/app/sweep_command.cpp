@@ -102,28 +102,48 @@ PlotScript sweep_plot(const SweepPlan& plan, const std::vector<std::string>& hea
   p.description = fmt::format("Sweep: {} vs {}", y_name, first.path);
   p.setup =
       fmt::format("c_x = 2  # column \"{}\"\nc_y = {}  # column \"{}\"\n", first.path, y, y_name);
-  const std::string x_using = numeric_x ? "column(c_x)" : "$0";
-  const std::string tics = numeric_x ? "" : ":xticlabels(c_x)";
-  p.body = fmt::format("set title {}\n", gnuplot_string(plan.file.filename().string() +
-                                                        ": one point per completed case")) +
+  // A non-numeric first key (strings, arrays) is drawn at the position of its value in the list.
+  std::string x_using = "column(c_x)", xtics;
+  if (!numeric_x) {
+    x_using.clear();
+    for (std::size_t i = 0; i < first.values.size(); ++i) {
+      const std::string v = gnuplot_string(csv_value_text(*first.values.get(i)));
+      x_using += fmt::format("strcol(c_x) eq {} ? {} : ", v, i);
+      xtics += fmt::format("{}{} {}", i ? ", " : "", v, i);
+    }
+    x_using += "NaN";
+    xtics = "set xtics (" + xtics + ")\n";
+  }
+  // One line per value of the second key. With two keys the cases of one such value are every
+  // n2-th row of sweep.csv (the second key varies fastest), so `every` picks them (gnuplot counts
+  // the header as line 0) and the line joins them; with more keys the other keys vary along such a
+  // line too, so points only.
+  const std::string style =
+      plan.parameters.size() <= 2 ? "with linespoints pt 7 lw 2" : "with points pt 7";
+  p.body = fmt::format("set title {}\n",
+                       gnuplot_string(plan.file.filename().string() +
+                                      (plan.parameters.size() <= 2
+                                           ? ": one point per completed case"
+                                           : ": one point per completed case, all values of the "
+                                             "keys after the second"))) +
            fmt::format("set xlabel {}\nset ylabel {}\n", gnuplot_string(first.path),
-                       gnuplot_string(y_name)) +
+                       gnuplot_string(y_name + " (SI units, as in summary.json)")) +
+           xtics +
            "set grid\nset key top left\nset offsets graph 0.05, graph 0.05, graph 0.05, graph "
            "0.05\nplot ";
   if (plan.parameters.size() == 1) {
-    p.body += fmt::format(
-        "'sweep.csv' using ({}):(column(c_y)){} with linespoints pt 7 lw 2 "
-        "title {}\n",
-        x_using, tics, gnuplot_string(y_name));
+    p.body += fmt::format("'sweep.csv' using ({}):(column(c_y)) {} title {}\n", x_using, style,
+                          gnuplot_string(y_name));
   } else {
     const SweepParameter& second = plan.parameters[1];
     for (std::size_t i = 0; i < second.values.size(); ++i) {
       const std::string value = csv_value_text(*second.values.get(i));
-      p.body += fmt::format(
-          "{}'sweep.csv' using (strcol(3) eq {} ? {} : NaN):(column(c_y)){} with linespoints "
-          "pt 7 lw 2 title {}",
-          i ? ", \\\n     " : "", gnuplot_string(value), x_using, tics,
-          gnuplot_string(second.path + " = " + value));
+      const std::string rows =
+          plan.parameters.size() == 2
+              ? fmt::format("every {}::{} using ({})", second.values.size(), i + 1, x_using)
+              : fmt::format("using (strcol(3) eq {} ? ({}) : NaN)", gnuplot_string(value), x_using);
+      p.body += fmt::format("{}'sweep.csv' {}:(column(c_y)) {} title {}", i ? ", \\\n     " : "",
+                            rows, style, gnuplot_string(second.path + " = " + value));
     }
     p.body += "\n";
   }
