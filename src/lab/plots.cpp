@@ -141,17 +141,22 @@ std::optional<double> number_in(const std::optional<json>& summary, const std::s
 // The plot clauses that draw the experiments over a stress-strain plot in % and kPa.
 std::string experiment_clauses(const PlotOptions& options) {
   std::string out;
+  // Experiments in black (simulations in colour), told apart by their point shapes.
+  int point_type = 4;
   for (const ExperimentData& e : options.experiments) {
+    point_type += 2;
     const std::string file = gnuplot_string(e.file.string());
     const std::string name = e.file.filename().string();
     if (e.kind == ExperimentData::Kind::kCurve) {
       out += fmt::format(
-          ", \\\n     {} using (100*$1):($2/1000) with linespoints pt 6 ps 0.7 lw 1.5 title {}",
-          file, gnuplot_string(name + " (experiment)"));
+          ", \\\n     {} using (100*$1):($2/1000) with linespoints lc rgb 'black' pt {} ps 0.7 "
+          "lw 1.5 title {}",
+          file, point_type, gnuplot_string(name + " (experiment)"));
     } else {
-      out += fmt::format(", \\\n     {} using {}:{} with points pt 7 ps 1.6 title {}", file,
-                         e.strain_column, e.stress_column,
-                         gnuplot_string(name + " (experimental peaks)"));
+      out +=
+          fmt::format(", \\\n     {} using {}:{} with points lc rgb 'black' pt {} ps 1.6 title {}",
+                      file, e.strain_column, e.stress_column, point_type + 1,
+                      gnuplot_string(name + " (experimental peaks)"));
       if (e.label_column > 0) {
         out += fmt::format(
             ", \\\n     {} using {}:{}:(strcol({}).' %') with labels offset char 0,1 notitle", file,
@@ -222,7 +227,11 @@ std::optional<PlotScript> triaxial_plot(const std::filesystem::path& dir,
   p.stem = "triaxial";
   p.description = "Triaxial compression: deviator and volumetric strain vs axial strain";
   p.setup = *vars;
+  // Both panels share the strain axis: the lower one reuses the range of the upper one.
   p.body = "set multiplot layout 2,1\n" + title_line(what, scenario_name(summary)) +
+           "set xrange [*:*] writeback\n"
+           "set lmargin 12\n"
+           "set rmargin 10\n"
            "set xlabel 'axial strain [%]'\n"
            "set ylabel 'deviator stress [kPa]'\n"
            "set y2label 'broken bonds [%]'\n"
@@ -244,6 +253,7 @@ std::optional<PlotScript> triaxial_plot(const std::filesystem::path& dir,
            "unset y2label\n"
            "set ytics mirror\n"
            "set ylabel 'volumetric strain [%] (compression +)'\n"
+           "set xrange restore\n"
            "plot 'triaxial.csv' using (100*column(c_strain)):(100*column(c_volumetric)) "
            "with lines lw 2 title 'volumetric strain'\n"
            "unset multiplot\n";
