@@ -113,6 +113,20 @@ bool any_positive(const std::filesystem::path& file, const std::string& name) {
   return false;
 }
 
+// The right axis with the broken-bond fraction, only when a bond broke: an unbonded sample would
+// get an empty axis. `settings` come before the plot command, `clause` ends its list of curves.
+struct BrokenBondAxis {
+  std::string settings, clause;
+};
+BrokenBondAxis broken_bond_axis(const std::filesystem::path& csv) {
+  if (!any_positive(csv, "broken_bond_fraction [-]")) {
+    return {"unset y2tics\nunset y2label\nset ytics mirror\n", ""};
+  }
+  return {"set y2label 'broken bonds [%]'\nset ytics nomirror\nset y2tics\nset y2range [0:*]\n",
+          ", \\\n     '' using (100*column(c_strain)):(100*column(c_broken)) axes x1y2 with lines "
+          "lc rgb 'gray50' title 'broken bonds (right axis)'"};
+}
+
 std::optional<json> read_summary(const std::filesystem::path& result_dir) {
   std::ifstream in(result_dir / "summary.json");
   if (!in) return std::nullopt;
@@ -186,24 +200,20 @@ std::optional<PlotScript> compression_plot(const std::filesystem::path& dir,
   p.stem = "compression";
   p.description = "Unconfined compression: stress and broken bonds vs axial strain";
   p.setup = *vars;
+  const BrokenBondAxis bonds = broken_bond_axis(dir / "compression.csv");
   p.body = title_line("Unconfined compression", scenario_name(summary)) +
            "set xlabel 'axial strain [%]'\n"
-           "set ylabel 'axial stress [kPa]'\n"
-           "set y2label 'broken bonds [%]'\n"
-           "set ytics nomirror\n"
-           "set y2tics\n"
-           "set y2range [0:*]\n"
+           "set ylabel 'axial stress [kPa]'\n" +
+           bonds.settings +
            "set grid\n"
-           "set key top left\n"
+           "set key bottom right opaque box\n"
            "plot 'compression.csv' using (100*column(c_strain)):(column(c_stress)/1000) "
            "with lines lw 2 title 'platen force / initial area', \\\n"
            "     '' using (100*column(c_strain)):(column(c_corrected)/1000) with lines dt 2 "
            "title 'area-corrected', \\\n"
            "     '' using (100*column(c_strain)):(column(c_love_weber)/1000) with lines "
-           "title 'Love-Weber sigma_zz', \\\n"
-           "     '' using (100*column(c_strain)):(100*column(c_broken)) axes x1y2 with lines "
-           "lc rgb 'gray50' title 'broken bonds (right axis)'" +
-           experiment_clauses(options) + "\n";
+           "title 'Love-Weber sigma_zz'" +
+           bonds.clause + experiment_clauses(options) + "\n";
   return p;
 }
 
@@ -227,26 +237,22 @@ std::optional<PlotScript> triaxial_plot(const std::filesystem::path& dir,
   p.stem = "triaxial";
   p.description = "Triaxial compression: deviator and volumetric strain vs axial strain";
   p.setup = *vars;
+  const BrokenBondAxis bonds = broken_bond_axis(dir / "triaxial.csv");
   // Both panels share the strain axis: the lower one reuses the range of the upper one.
   p.body = "set multiplot layout 2,1\n" + title_line(what, scenario_name(summary)) +
            "set xrange [*:*] writeback\n"
            "set lmargin 12\n"
            "set rmargin 10\n"
            "set xlabel 'axial strain [%]'\n"
-           "set ylabel 'deviator stress [kPa]'\n"
-           "set y2label 'broken bonds [%]'\n"
-           "set ytics nomirror\n"
-           "set y2tics\n"
-           "set y2range [0:*]\n"
+           "set ylabel 'deviator stress [kPa]'\n" +
+           bonds.settings +
            "set grid\n"
-           "set key top left\n"
+           "set key bottom right opaque box\n"
            "plot 'triaxial.csv' using (100*column(c_strain)):(column(c_deviator)/1000) "
            "with lines lw 2 title 'deviator (platen - membrane)', \\\n"
            "     '' using (100*column(c_strain)):((column(c_lw_axial)-column(c_lw_lateral))/1000) "
-           "with lines dt 2 title 'Love-Weber deviator', \\\n"
-           "     '' using (100*column(c_strain)):(100*column(c_broken)) axes x1y2 with lines "
-           "lc rgb 'gray50' title 'broken bonds (right axis)'" +
-           experiment_clauses(options) +
+           "with lines dt 2 title 'Love-Weber deviator'" +
+           bonds.clause + experiment_clauses(options) +
            "\n"
            "unset title\n"
            "unset y2tics\n"

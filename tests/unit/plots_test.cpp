@@ -151,3 +151,22 @@ TEST_F(PlotFolder, WithoutGnuplotTheScriptsAreWrittenAndOneWarningSaysSo) {
   EXPECT_NE(report.warnings[0].find("gnuplot-nox"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(folder_ / "compression.png"));
 }
+
+TEST_F(PlotFolder, TriaxialScriptFollowsTheContractHeaderAndDropsAnEmptyBondAxis) {
+  write("triaxial.csv",
+        "time [s],axial_strain [-],radial_strain [-],volumetric_strain [-],axial_stress [Pa],"
+        "lateral_stress [Pa],deviator_stress [Pa],love_weber_zz [Pa],love_weber_lateral [Pa],"
+        "inertial_number [-],broken_bond_fraction [-]\n"
+        "0,0,0,0,1e5,1e5,0,1e5,1e5,0,0\n0.1,0.01,-0.004,0.002,1.6e5,1e5,6e4,1.6e5,1e5,1e-4,0\n");
+  write("summary.json", R"({"triaxial": {"confining_pressure": 100000.0}})");
+  PlotReport report;
+  const std::vector<PlotScript> plots = result_plot_scripts(folder_, {}, report);
+  ASSERT_EQ(plots.size(), 1u);
+  const std::string text = gnuplot_script_text(plots[0], {});
+  EXPECT_NE(text.find("c_deviator = 7"), std::string::npos);
+  EXPECT_NE(text.find("c_volumetric = 4"), std::string::npos);
+  EXPECT_NE(text.find("at 100 kPa"), std::string::npos);
+  EXPECT_NE(text.find("set multiplot layout 2,1"), std::string::npos);
+  // No bond broke (or there are none): no right axis for them.
+  EXPECT_EQ(text.find("broken bonds"), std::string::npos);
+}
