@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
                        "peak_stress_kpa, strain_at_peak_percent (peak markers)");
   plot_cmd->add_option("--width", plot.width, "PNG width in pixels")->default_val(1000);
   plot_cmd->add_option("--height", plot.height, "PNG height in pixels")->default_val(700);
+  bool plot_no_svg = false;
+  plot_cmd->add_flag("--no-svg", plot_no_svg, "PNG only");
 
   micpdem::SweepOptions sweep;
   std::uint64_t sweep_max_steps = 0;
@@ -89,7 +91,10 @@ int main(int argc, char** argv) {
       ->default_val("mohr_coulomb.json");
 
   CLI11_PARSE(app, argc, argv);
-  if (plot_cmd->parsed()) return micpdem::plot_command(plot);
+  if (plot_cmd->parsed()) {
+    plot.svg = !plot_no_svg;
+    return micpdem::plot_command(plot);
+  }
   if (mohr_cmd->parsed()) return micpdem::mohr_coulomb_command(mohr);
   if (sweep_cmd->parsed()) {
     if (sweep_cmd->count("--max-steps")) sweep.max_steps = sweep_max_steps;
