@@ -295,11 +295,11 @@ std::optional<PlotScript> profile_plot(const std::filesystem::path& dir, const s
            fmt::format("set xlabel {}\n", gnuplot_string(xlabel)) +
            "set ylabel 'height above the floor [mm]'\n"
            "set grid\n"
-           "set key top right\n"
+           "set key top right opaque box\n"
            "plot '" +
            file +
            "' using (1000*column(c_x)):(1000*column(c_height)) with points pt 7 ps 0.8 "
-           "title 'surface (top of the highest grain per bin)', \\\n"
+           "title 'surface', \\\n"
            "     '' using (1000*column(c_x)):(1000*column(c_fitted)) with lines lw 2 "
            "title 'fitted cubic'\n";
   return p;
