@@ -149,11 +149,11 @@ file = "sieve.csv"
 [simulation]
 name = "relative/looking"
 )");
-  make_scenario_paths_absolute(t, "/work/case");
-  EXPECT_EQ(t["particles"][0]["file"].value<std::string>(), "/work/case/data/grains.txt");
+  make_scenario_paths_absolute(t, "/srv/study/case");
+  EXPECT_EQ(t["particles"][0]["file"].value<std::string>(), "/srv/study/case/data/grains.txt");
   EXPECT_EQ(t["particles"][1]["file"].value<std::string>(), "/abs/grains.txt");
-  EXPECT_EQ(t["bonds"]["table"].value<std::string>(), "/work/shared/bonds.csv");
-  EXPECT_EQ(t["sample"]["distribution"]["file"].value<std::string>(), "/work/case/sieve.csv");
+  EXPECT_EQ(t["bonds"]["table"].value<std::string>(), "/srv/study/shared/bonds.csv");
+  EXPECT_EQ(t["sample"]["distribution"]["file"].value<std::string>(), "/srv/study/case/sieve.csv");
   EXPECT_EQ(t["simulation"]["name"].value<std::string>(), "relative/looking");
 }
 
