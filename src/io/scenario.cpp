@@ -595,6 +595,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
     throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
                                  e.source().begin.column, std::string(e.description())));
   }
+  if (root.contains("sweep")) {
+    throw InputError(fmt::format(
+        "{}: has a [sweep] table: run its cases with 'micpdem sweep {} --out DIR' (micpdem run "
+        "takes a single case; docs/sweep.md)",
+        file, file));
+  }
   Scenario s;
   s.file = path;
   const std::filesystem::path folder = path.parent_path();
@@ -673,6 +679,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
         r.count("snapshot_interval", 0, "must be an integer >= 0 (steps; 0: first and last only)");
     s.output.particles_vtk = r.boolean("particles_vtk", true);
     s.output.contacts_vtk = r.boolean("contacts_vtk", true);
+    s.output.plots = r.boolean("plots", true);
     r.finish();
   }
   const auto materials = table_array(root, "material", file);
