@@ -56,3 +56,8 @@ set_tests_properties(example_sample_small_column example_sample_column_triads
                      PROPERTIES LABELS examples ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME damage_ucs_small
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/damage_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_damage_small.toml)
+set_tests_properties(damage_ucs_small PROPERTIES LABELS verification
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

@@ -10,6 +10,7 @@
 #include "app/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "damage/damage_tracker.hpp"
 #include "io/build.hpp"
 #include "io/output.hpp"
 #include "lab/compression_test.hpp"
@@ -206,6 +207,13 @@ int run_command(const RunOptions& options) {
   HistoryWriter history(sim);
   VtkWriter vtk(options.out, out.particles_vtk, out.contacts_vtk);
   Progress progress(!options.quiet, stop.max_steps, stop.max_time);
+  // [damage]: strain and pair-distance arrays in the ParaView output, maps at load levels.
+  std::unique_ptr<DamageTracker> damage;
+  if (scenario.damage.enabled) {
+    damage = std::make_unique<DamageTracker>(scenario.damage);
+    vtk.add_point_arrays([&](const Simulation& s) { return damage->point_arrays(s); });
+    vtk.add_collection("damage_pairs", [&](const Simulation& s) { return damage->pairs_vtu(s); });
+  }
   std::string stop_reason;
   std::string error;
   double output_seconds = 0;
@@ -275,6 +283,7 @@ int run_command(const RunOptions& options) {
       if (triaxial && triaxial->update(sim)) {
         stop_reason = "triaxial test: " + triaxial->end_reason();
       }
+      if (damage) observe_loading(*damage, sim, compression.get(), triaxial.get());
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
       if (step % stop.check_interval == 0) {
@@ -474,6 +483,11 @@ int run_command(const RunOptions& options) {
         h["at_time"] = m.time;
       }
       summary[heap_name] = h;
+    }
+    if (damage) {
+      std::vector<std::string> warnings;
+      summary["damage"] = damage->finish(sim, options.out, warnings);
+      for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
     }
     summary["parameters"] = resolved_parameters(scenario, built);
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");

@@ -90,7 +90,7 @@ const char* kVtuFooter = "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
 
 }  // namespace
 
-std::string particles_vtu(const Simulation& sim) {
+std::string particles_vtu(const Simulation& sim, const std::vector<PointArray>& extra) {
   const ParticleStore& p = sim.particles();
   const std::size_t n = p.size();
   // Written in id order, so that snapshots line up row by row in ParaView's spreadsheet.
@@ -116,6 +116,17 @@ std::string particles_vtu(const Simulation& sim) {
   append_vector_array(out, "angular_velocity", w);
   append_scalar_array(out, "Int32", "material", material);
   if (level.size() == n) append_scalar_array(out, "Float64", "cementation_level", level);
+  for (const PointArray& a : extra) {
+    if (a.values.size() != n * static_cast<std::size_t>(a.components)) continue;
+    out += fmt::format(
+        "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" "
+        "format=\"ascii\">\n",
+        a.name, a.components);
+    for (std::size_t k = 0; k < a.values.size(); ++k) {
+      out += fmt::format("{}{}", a.values[k], (k + 1) % a.components ? ' ' : '\n');
+    }
+    out += "        </DataArray>\n";
+  }
   out += "      </PointData>\n      <Points>\n";
   append_vector_array(out, "position", x);
   out += "      </Points>\n";
@@ -287,8 +298,19 @@ void VtkWriter::snapshot(const Simulation& sim) {
   if (!times_.empty() && times_.back().second == suffix) return;
   times_.emplace_back(sim.time(), suffix);
   if (particles_) {
-    write_file_atomically(folder_ / ("particles_" + suffix + ".vtu"), particles_vtu(sim));
+    std::vector<PointArray> extra;
+    for (const auto& source : point_sources_) {
+      for (PointArray& a : source(sim)) extra.push_back(std::move(a));
+    }
+    write_file_atomically(folder_ / ("particles_" + suffix + ".vtu"), particles_vtu(sim, extra));
     write_collection("particles", times_);
+    for (Extra& e : extra_) {
+      const std::string file = e.make(sim);
+      if (file.empty()) continue;
+      write_file_atomically(folder_ / (e.prefix + "_" + suffix + ".vtu"), file);
+      e.times.emplace_back(sim.time(), suffix);
+      write_collection(e.prefix, e.times);
+    }
   }
   if (contacts_) {
     write_file_atomically(folder_ / ("contacts_" + suffix + ".vtu"), contacts_vtu(sim));

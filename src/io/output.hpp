@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,14 +22,38 @@ class HistoryWriter {
   std::size_t rows_ = 0;
 };
 
+// Extra per-particle data for particles_NNNNNN.vtu (id order, `components` values per particle),
+// e.g. the damage analysis's strain.
+struct PointArray {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;
+};
+
 // ParaView output: particles_NNNNNN.vtu and contacts_NNNNNN.vtu snapshots plus .pvd collections.
 class VtkWriter {
  public:
   VtkWriter(std::filesystem::path folder, bool particles, bool contacts);
   void snapshot(const Simulation& sim);
   std::size_t count() const { return times_.size(); }
+  // Arrays added to every particles snapshot from now on.
+  void add_point_arrays(std::function<std::vector<PointArray>(const Simulation&)> source) {
+    point_sources_.push_back(std::move(source));
+  }
+  // A further collection <prefix>.pvd of <prefix>_NNNNNN.vtu, written with the particles at each
+  // snapshot where `make` returns a non-empty file.
+  void add_collection(std::string prefix, std::function<std::string(const Simulation&)> make) {
+    extra_.push_back({std::move(prefix), std::move(make), {}});
+  }
 
  private:
+  struct Extra {
+    std::string prefix;
+    std::function<std::string(const Simulation&)> make;
+    std::vector<std::pair<double, std::string>> times;
+  };
+  std::vector<std::function<std::vector<PointArray>(const Simulation&)>> point_sources_;
+  std::vector<Extra> extra_;
   void write_collection(const std::string& prefix,
                         const std::vector<std::pair<double, std::string>>& times) const;
   std::filesystem::path folder_;
@@ -37,7 +62,7 @@ class VtkWriter {
   std::vector<std::pair<double, std::string>> bond_times_;  // snapshots that had bonds
 };
 
-std::string particles_vtu(const Simulation& sim);
+std::string particles_vtu(const Simulation& sim, const std::vector<PointArray>& extra = {});
 // The final sphere positions as a particle file ("x y z r" per line, id order) that a scenario
 // can read back with [[particles]] type = "file"; metadata in '#' comment lines.
 std::string particles_text(const Simulation& sim, const std::string& comment);

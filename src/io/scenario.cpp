@@ -603,12 +603,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
     static const std::set<std::string> top = {"simulation", "stop", "output",     "material",
                                               "particles",  "wall", "bonds",      "cementation",
                                               "sample",     "heap", "compression",
-                                              "triaxial",   "slump"};
+                                              "triaxial",   "slump",      "damage"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
           "[[particles]], [[wall]], [bonds], [cementation], [sample], [heap], [compression], "
-          "[triaxial], [slump]",
+          "[triaxial], [slump], [damage]",
           file, k));
     }
   }
@@ -958,6 +958,54 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     c.record_interval = r.count("record_interval", c.record_interval, "must be an integer >= 1");
     if (c.record_interval == 0) r.fail("record_interval", "0", "must be an integer >= 1 (steps)");
+    r.finish();
+  }
+  if (const toml::table* t = subtable(root, "damage", file)) {
+    if (!root.contains("compression") && !root.contains("triaxial")) {
+      throw InputError(fmt::format(
+          "{}: [damage] needs a loading test to follow: add [compression] or [triaxial]", file));
+    }
+    TableReader r(*t, file, "[damage]");
+    DamageConfig& d = s.damage;
+    d.enabled = r.boolean("enabled", true);
+    if (const toml::node* node = r.get("levels")) {
+      const std::string valid = "must be an array of fractions of the peak load in (0, 1]";
+      const toml::array* array = node->as_array();
+      if (!array || array->empty()) r.fail("levels", describe(*node), valid);
+      d.levels.clear();
+      for (const toml::node& e : *array) {
+        d.levels.push_back(r.number_of(
+            "levels", e, [](double v) { return v > 0 && v <= 1; }, valid));
+      }
+    }
+    const std::string branch =
+        r.string("branch", "before",
+                 "must be \"before\" (rising branch), \"after\" (post-peak) or "
+                 "\"both\"");
+    if (branch == "before") {
+      d.branch = DamageConfig::Branch::kBefore;
+    } else if (branch == "after") {
+      d.branch = DamageConfig::Branch::kAfter;
+    } else if (branch == "both") {
+      d.branch = DamageConfig::Branch::kBoth;
+    } else {
+      r.fail("branch", "\"" + branch + "\"",
+             "must be \"before\" (rising branch), \"after\" (post-peak) or \"both\"");
+    }
+    d.separation_fraction =
+        r.number("separation_fraction", d.separation_fraction, positive,
+                 "must be a number > 0 (fraction of the mean initial inter-grain distance)");
+    d.strain_neighbour_factor = r.number(
+        "strain_neighbour_factor", d.strain_neighbour_factor, [](double v) { return v >= 1; },
+        "must be a number >= 1 (neighbours within this factor x (R_i + R_j))");
+    d.map_cell_size = r.number("map_cell_size", d.map_cell_size, non_negative,
+                               "must be a number >= 0 (m; 0: 1.5 mean grain diameters)");
+    d.snapshot_every_rows = r.count("snapshot_every_rows", d.snapshot_every_rows,
+                                    "must be an integer >= 1 (rows of the lab test)");
+    if (d.snapshot_every_rows == 0) {
+      r.fail("snapshot_every_rows", "0", "must be an integer >= 1 (rows of the lab test)");
+    }
+    d.images = r.boolean("images", d.images);
     r.finish();
   }
   if (const toml::table* t = subtable(root, "heap", file)) {

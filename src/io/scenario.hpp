@@ -8,6 +8,7 @@
 
 #include "bonds/cementation.hpp"
 #include "core/types.hpp"
+#include "damage/damage_config.hpp"
 #include "lab/compression_config.hpp"
 #include "lab/heap_config.hpp"
 #include "lab/triaxial_config.hpp"
@@ -145,6 +146,7 @@ struct Scenario {
   HeapConfig slump;  // [slump]: the heap procedure in a box (docs/slump.md)
   CompressionConfig compression;
   TriaxialConfig triaxial;
+  DamageConfig damage;  // [damage]: crack and strain maps, failure mode (docs/damage.md)
 };
 
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the
