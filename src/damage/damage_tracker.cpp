@@ -363,12 +363,10 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
     }
     const std::string pairs_file = "damage_pairs_" + level.tag + ".csv";
     write_file_atomically(folder / pairs_file, csv);
-    double mean_equivalent = 0;
-    std::size_t valid = 0;
+    // Median, not mean: a grain that falls off the column has a huge strain of its own.
+    std::vector<double> equivalent;
     for (const GrainStrain& g : strains) {
-      if (!g.valid) continue;
-      mean_equivalent += equivalent_strain(g.green_lagrange);
-      ++valid;
+      if (g.valid) equivalent.push_back(equivalent_strain(g.green_lagrange));
     }
     json j = {{"fraction_of_peak", level.fraction},
               {"branch", level.after ? "after" : "before"},
@@ -382,7 +380,7 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
               {"separated_pair_fraction",
                pairs_.empty() ? 0.0 : static_cast<double>(separated_count) / pairs_.size()},
               {"broken_bonds_since_reference", level.state->cracks - reference_cracks_},
-              {"mean_equivalent_strain", valid ? mean_equivalent / valid : 0.0},
+              {"median_equivalent_strain", quantile(equivalent, 0.5)},
               {"pairs_csv", pairs_file}};
     j["metrics"] = metrics_json(metrics(sim, x, level.state->cracks));
     level_json.push_back(j);
