@@ -407,7 +407,7 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
                             surface_grid_csv(*m.layout, m.grids[k], m.quantity + " [-]"));
       MapPlot p;
       p.csv = stem + ".csv";
-      p.png = stem + ".png.part";
+      p.png = stem + ".png";
       p.title =
           fmt::format("{} {}: {:.0f} % of peak ({} peak), axial strain {:.3g} %",
                       view_name(m.layout->view), m.quantity, 100 * levels[k].fraction,
@@ -427,11 +427,19 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
   }
   bool images_written = false;
   if (config_.images && !levels.empty()) {
-    std::string script;
-    for (const auto& [layout, list] : plots) script += map_gnuplot_script(*layout, list);
+    // damage_maps.gp names the final PNGs, so that a user can edit and rerun it in the folder
+    // (it holds no paths). The run itself draws into "<name>.part" files and renames them, so
+    // that a PNG only ever appears complete.
+    std::string script, run_script;
+    for (auto [layout, list] : plots) {
+      script += map_gnuplot_script(*layout, list);
+      for (MapPlot& p : list) p.png += ".part";
+      run_script += map_gnuplot_script(*layout, list);
+    }
     write_file_atomically(folder / "damage_maps.gp", script);
-    // gnuplot runs in the output folder, so the script holds no paths and can be rerun there.
-    const std::string problem = run_gnuplot(folder, "damage_maps.gp");
+    write_file_atomically(folder / "damage_maps.gp.part", run_script);
+    const std::string problem = run_gnuplot(folder, "damage_maps.gp.part");
+    std::filesystem::remove(folder / "damage_maps.gp.part");
     if (!problem.empty()) {
       warnings.push_back("damage maps: no PNG images (" + problem + "); the CSV grids and " +
                          (folder / "damage_maps.gp").string() + " are written");
@@ -439,10 +447,7 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
       images_written = true;
       for (const auto& [layout, list] : plots) {
         for (const MapPlot& p : list) {
-          std::filesystem::path part = folder / p.png;
-          std::filesystem::path final_name = part;
-          final_name.replace_extension();  // drop ".part": the PNG appears complete
-          std::filesystem::rename(part, final_name);
+          std::filesystem::rename(folder / (p.png.string() + ".part"), folder / p.png);
         }
       }
     }

@@ -37,6 +37,9 @@ if d["images_written"]:
         assert data[12:16] == b"IHDR"
         w, h = struct.unpack(">II", data[16:24])
         assert (w, h) == (m["width"], m["height"]), (m["png"], w, h)
+    # The script names the final PNGs (rerunnable in the folder); no partial file is left.
+    assert ".part" not in open(os.path.join(out, "damage_maps.gp")).read()
+    assert not [f for f in os.listdir(out) if f.endswith(".part")]
 else:
     assert "no PNG images" in open(log).read()
 vtu = sorted(f for f in os.listdir(out) if f.startswith("particles_") and f.endswith(".vtu"))[-1]
