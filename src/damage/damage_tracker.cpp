@@ -261,6 +261,7 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
   out["column"] = {{"radius", column_.radius},
                    {"height", column_.height()},
                    {"mean_grain_diameter", column_.mean_grain_diameter}};
+  out["load"] = load_name_;
   out["peak_load"] = peak_.load;
   out["peak_time"] = peak_.time;
   out["peak_axial_strain"] = peak_.axial_strain;
@@ -466,10 +467,14 @@ void observe_loading(DamageTracker& damage, const Simulation& sim, const Compres
                      const TriaxialTest* triaxial) {
   if (ucs && !ucs->records().empty()) {
     const CompressionRecord& r = ucs->records().back();
+    if (!damage.has_reference()) {
+      damage.set_load_name("UCS axial stress (top platen force / initial area) [Pa]");
+    }
     damage.observe(sim, ucs->records().size(), r.axial_stress, r.axial_strain);
   }
   if (triaxial && !triaxial->records().empty()) {
     const TriaxialRecord& r = triaxial->records().back();
+    if (!damage.has_reference()) damage.set_load_name("triaxial deviator stress q [Pa]");
     damage.observe(sim, triaxial->records().size(), r.deviator, r.axial_strain);
   }
 }

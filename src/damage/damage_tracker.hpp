@@ -29,6 +29,8 @@ class DamageTracker {
   // axial stress, triaxial deviator) and axial strain.
   void observe(const Simulation& sim, std::size_t rows, double load, double axial_strain);
   bool has_reference() const { return !reference_.empty(); }
+  // What the load is, for the summary (e.g. "UCS axial stress [Pa]").
+  void set_load_name(std::string name) { load_name_ = std::move(name); }
   // ParaView point data for the current state (id order): strain, residual, distance change.
   std::vector<PointArray> point_arrays(const Simulation& sim) const;
   // The reference pairs as lines: relative distance change, separated, bonded ("" before the
@@ -50,6 +52,7 @@ class DamageTracker {
   FailureMetrics metrics(const Simulation& sim, const std::vector<Vec3>& position,
                          std::size_t cracks) const;
   DamageConfig config_;
+  std::string load_name_ = "load";
   std::vector<Vec3> reference_;
   std::vector<double> radius_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> reference_bonds_;
