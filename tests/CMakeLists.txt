@@ -70,3 +70,8 @@ add_test(NAME example_sweep_heap_friction
                  ${CMAKE_SOURCE_DIR}/examples/sweep/heap_friction_sweep.toml)
 set_tests_properties(example_sweep_heap_friction PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+add_test(NAME damage_ucs_small
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/damage_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_damage_small.toml)
+set_tests_properties(damage_ucs_small PROPERTIES LABELS verification
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
