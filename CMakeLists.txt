@@ -42,9 +42,24 @@ target_link_libraries(micpdem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlp
                                           nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(micpdem_core PRIVATE -Wall -Wextra -Wpedantic)
 
+# The unit cell (src/unitcell/): finite elements of two grains and their calcite bridge. Debian's
+# libgmsh-dev and libsuitesparse-dev ship no CMake configs, hence find_path/find_library.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(lib cholmod umfpack amd colamd suitesparseconfig)
+  find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
+endforeach()
+file(GLOB MICPDEM_UNITCELL_SOURCES CONFIGURE_DEPENDS src/unitcell/*.cpp)
+add_library(micpdem_unitcell STATIC ${MICPDEM_UNITCELL_SOURCES})
+target_include_directories(micpdem_unitcell PUBLIC src ${GMSH_INCLUDE_DIR} ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(micpdem_unitcell PUBLIC micpdem_core ${GMSH_LIBRARY} ${SUITESPARSE_LIBRARIES})
+target_compile_options(micpdem_unitcell PRIVATE -Wall -Wextra -Wpedantic)
+
 file(GLOB MICPDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(micpdem ${MICPDEM_APP_SOURCES})
-target_link_libraries(micpdem PRIVATE micpdem_core CLI11::CLI11)
+target_link_libraries(micpdem PRIVATE micpdem_core micpdem_unitcell CLI11::CLI11)
 target_compile_options(micpdem PRIVATE -Wall -Wextra -Wpedantic)
 # The program sits at build/micpdem, where the README and the scripts expect it.
 set_target_properties(micpdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

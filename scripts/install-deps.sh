@@ -6,6 +6,8 @@ packages=(
   g++ cmake ninja-build git python3
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # unit cell (src/unitcell): mesher, sparse direct solvers with a fast BLAS, reference solver, plots
+  libgmsh-dev libsuitesparse-dev libopenblas0-pthread calculix-ccx gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(micpdem_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE micpdem_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE micpdem_core micpdem_unitcell GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MICPDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One OpenMP thread unless a test asks for more (ctest -j2 runs two tests at once); passive
   # waiting so that a multi-threaded test does not spin against its neighbour.

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/run_command.hpp"
+#include "app/unitcell_command.hpp"
 #include "micpdem/version.hpp"
 
 int main(int argc, char** argv) {
@@ -41,7 +42,20 @@ int main(int argc, char** argv) {
       "[[wall]] (plane / plate / cylinder, velocity, removal_time). Every key with units and "
       "defaults: docs/scenario-format.md. Example: examples/pour/pour.toml.");
 
+  micpdem::UnitCellOptions unitcell;
+  CLI::App* unitcell_cmd = app.add_subcommand(
+      "unitcell",
+      "Bond parameters from the finite-element unit cell (two grains and their calcite bridge, "
+      "docs/unitcell.md). Writes to --out: bond_params.csv (a level table for [bonds] table), "
+      "curves.csv and curves_*.png, fe_results.csv, summary.json.");
+  unitcell_cmd->add_option("config", unitcell.config, "Unit-cell file (.toml)")->required();
+  unitcell_cmd->add_option("--out,-o", unitcell.out, "Folder for the results")->required();
+  unitcell_cmd->add_option("--threads,-j", unitcell.threads, "OpenMP threads for the assembly")
+      ->default_val(1);
+  unitcell_cmd->add_flag("--quiet,-q", unitcell.quiet, "No progress lines");
+
   CLI11_PARSE(app, argc, argv);
+  if (unitcell_cmd->parsed()) return micpdem::unitcell_command(unitcell);
   if (run_cmd->parsed()) {
     if (run_cmd->count("--max-steps")) run.max_steps = max_steps;
     return micpdem::run_command(run);

@@ -1,0 +1,345 @@
+#include "unitcell/fe_model.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "unitcell/element.hpp"
+#include "unitcell/linear_solver.hpp"
+
+namespace micpdem::unitcell {
+
+namespace {
+using Matrix30 = Eigen::Matrix<double, 30, 30>;
+using Vector30 = Eigen::Matrix<double, 30, 1>;
+
+// Strain-displacement matrix (engineering shear) from the physical shape-function gradients.
+Eigen::Matrix<double, 6, 30> b_matrix(const Eigen::Matrix<double, 10, 3>& g) {
+  Eigen::Matrix<double, 6, 30> b = Eigen::Matrix<double, 6, 30>::Zero();
+  for (int a = 0; a < 10; ++a) {
+    const int c = 3 * a;
+    b(0, c) = g(a, 0);
+    b(1, c + 1) = g(a, 1);
+    b(2, c + 2) = g(a, 2);
+    b(3, c) = g(a, 1);
+    b(3, c + 1) = g(a, 0);
+    b(4, c + 1) = g(a, 2);
+    b(4, c + 2) = g(a, 1);
+    b(5, c) = g(a, 2);
+    b(5, c + 2) = g(a, 0);
+  }
+  return b;
+}
+}  // namespace
+
+FeModel::FeModel(const Mesh& mesh, std::vector<MaterialParameters> region_materials)
+    : mesh_(mesh), materials_(std::move(region_materials)) {
+  const std::size_t n = mesh.nodes.size();
+  node_target_.assign(n, {0, 0, 0});
+  node_prescribed_.assign(n, {false, false, false});
+  node_body_.assign(n, -1);
+  for (int r : mesh.region) {
+    if (r < 0 || r >= static_cast<int>(materials_.size())) {
+      throw std::invalid_argument("mesh region without a material");
+    }
+  }
+}
+
+FeModel::~FeModel() = default;
+
+int FeModel::add_rigid_body(const std::vector<int>& nodes, const Vec3& reference_point) {
+  if (built_) throw std::logic_error("add_rigid_body after the first solve");
+  const int b = static_cast<int>(body_nodes_.size());
+  for (int node : nodes) {
+    if (node_body_[node] >= 0) throw std::invalid_argument("node coupled to two rigid bodies");
+    node_body_[node] = b;
+  }
+  body_nodes_.push_back(nodes);
+  body_reference_.push_back(reference_point);
+  body_control_.push_back({1, 1, 1, 1, 1, 1});
+  body_target_.push_back({0, 0, 0, 0, 0, 0});
+  return b;
+}
+
+void FeModel::set_rigid_dof_free(int body, int k) {
+  if (built_) throw std::logic_error("the control pattern is fixed at the first solve");
+  body_control_[body][k] = 0;
+}
+
+void FeModel::set_rigid_dof_target(int body, int k, double value) {
+  if (!body_control_[body][k]) throw std::logic_error("target on a free rigid-body DOF");
+  body_target_[body][k] = value;
+}
+
+void FeModel::set_node_target(int node, int component, double value) {
+  if (node_body_[node] >= 0) throw std::invalid_argument("node is coupled to a rigid body");
+  if (!node_prescribed_[node][component] && built_) {
+    throw std::logic_error("the control pattern is fixed at the first solve");
+  }
+  node_prescribed_[node][component] = true;
+  node_target_[node][component] = value;
+}
+
+void FeModel::build_dof_map() {
+  const int n = static_cast<int>(mesh_.nodes.size());
+  node_dof_.assign(n, {-1, -1, -1});
+  body_dof_.assign(body_nodes_.size(), {-1, -1, -1, -1, -1, -1});
+  // Free DOFs first, in node order, then the free rigid-body DOFs; then the prescribed ones.
+  int next = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    const bool want_prescribed = pass == 1;
+    for (int i = 0; i < n; ++i) {
+      if (node_body_[i] >= 0) continue;
+      for (int c = 0; c < 3; ++c) {
+        if (node_prescribed_[i][c] == want_prescribed) node_dof_[i][c] = next++;
+      }
+    }
+    for (std::size_t b = 0; b < body_nodes_.size(); ++b) {
+      for (int k = 0; k < 6; ++k) {
+        if ((body_control_[b][k] == 1) == want_prescribed) body_dof_[b][k] = next++;
+      }
+    }
+    if (pass == 0) free_count_ = next;
+  }
+  dof_count_ = next;
+  full_dof_map_.assign(3 * n, {});
+  for (int i = 0; i < n; ++i) {
+    const int b = node_body_[i];
+    if (b < 0) {
+      for (int c = 0; c < 3; ++c) full_dof_map_[3 * i + c] = {{node_dof_[i][c], 1.0}};
+      continue;
+    }
+    const Vec3 d = mesh_.nodes[i] - body_reference_[b];
+    const auto& bd = body_dof_[b];
+    // u = U + theta x d
+    full_dof_map_[3 * i + 0] = {{bd[0], 1.0}, {bd[4], d.z()}, {bd[5], -d.y()}};
+    full_dof_map_[3 * i + 1] = {{bd[1], 1.0}, {bd[5], d.x()}, {bd[3], -d.z()}};
+    full_dof_map_[3 * i + 2] = {{bd[2], 1.0}, {bd[3], d.y()}, {bd[4], -d.x()}};
+  }
+  const std::size_t ne = mesh_.elements.size();
+  gradients_.assign(ne, std::vector<Eigen::Matrix<double, 10, 3>>(kGaussPoints));
+  det_j_.assign(ne, {});
+  for (std::size_t e = 0; e < ne; ++e) {
+    for (int q = 0; q < kGaussPoints; ++q) {
+      const GaussGeometry g = gauss_geometry(mesh_, mesh_.elements[e], q);
+      if (g.det_j <= 0) throw std::runtime_error("inverted element in the FE model");
+      gradients_[e][q] = g.gradients;
+      det_j_[e][q] = g.det_j;
+    }
+  }
+  elastic_stiffness_.assign(ne, Matrix30::Zero());
+  for (std::size_t e = 0; e < ne; ++e) {
+    const MaterialParameters& mat = materials_[mesh_.region[e]];
+    if (mat.model != MaterialModel::kElastic) continue;
+    const Matrix6 c = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
+    for (int q = 0; q < kGaussPoints; ++q) {
+      const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][q]);
+      elastic_stiffness_[e].noalias() += kGaussWeight * det_j_[e][q] * b.transpose() * c * b;
+    }
+  }
+  committed_.assign(ne * kGaussPoints, PointState{});
+  trial_ = committed_;
+  q_ = Eigen::VectorXd::Zero(dof_count_);
+  residual_ = Eigen::VectorXd::Zero(dof_count_);
+  // Force scale for the convergence test: E L^2 with the largest modulus and the model size.
+  double e_max = 0;
+  for (const auto& m : materials_) e_max = std::max(e_max, m.young_modulus);
+  Eigen::AlignedBox3d box;
+  for (const Vec3& x : mesh_.nodes) box.extend(x);
+  force_scale_ = e_max * box.sizes().squaredNorm();
+  solver_ = std::make_unique<SparseSolver>();
+  built_ = true;
+}
+
+void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
+  const auto start = std::chrono::steady_clock::now();
+  struct Timer {
+    std::chrono::steady_clock::time_point start;
+    double& total;
+    ~Timer() {
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  } timer{start, assembly_seconds_};
+  const std::size_t ne = mesh_.elements.size();
+  residual_.setZero(dof_count_);
+  // Element contributions are computed in parallel into per-element slots and summed in element
+  // order, so the result does not depend on the thread count.
+  std::vector<std::vector<int>> element_dofs(ne);
+  std::vector<Eigen::MatrixXd> element_k(with_matrix ? ne : 0);
+  std::vector<Eigen::VectorXd> element_r(ne);
+  const int ne_int = static_cast<int>(ne);
+  bool assembly_failed = false;
+#pragma omp parallel for schedule(static) reduction(|| : assembly_failed)
+  for (int e = 0; e < ne_int; ++e) {
+    const Tet10& t = mesh_.elements[e];
+    const MaterialParameters& mat = materials_[mesh_.region[e]];
+    // Reduced DOFs of this element and the 30 x m transformation.
+    std::vector<int>& dofs = element_dofs[e];
+    Eigen::MatrixXd tr = Eigen::MatrixXd::Zero(30, 36);
+    for (int a = 0; a < 10; ++a) {
+      for (int c = 0; c < 3; ++c) {
+        for (const DofEntry& entry : full_dof_map_[3 * t[a] + c]) {
+          auto it = std::find(dofs.begin(), dofs.end(), entry.dof);
+          int col = static_cast<int>(it - dofs.begin());
+          if (it == dofs.end()) {
+            dofs.push_back(entry.dof);
+            if (col >= tr.cols()) tr.conservativeResize(30, 2 * tr.cols());
+            tr.col(col).setZero();
+          }
+          tr(3 * a + c, col) += entry.coefficient;
+        }
+      }
+    }
+    const int m = static_cast<int>(dofs.size());
+    Eigen::VectorXd qe(m);
+    for (int j = 0; j < m; ++j) qe[j] = q[dofs[j]];
+    const Vector30 ue = tr.leftCols(m) * qe;
+    Matrix30 ke = Matrix30::Zero();
+    Vector30 fe = Vector30::Zero();
+    if (mat.model == MaterialModel::kElastic) {
+      // Linear elastic elements (the grains, most of the mesh): stiffness computed once.
+      ke = elastic_stiffness_[e];
+      fe = ke * ue;
+    } else {
+      for (int gp = 0; gp < kGaussPoints; ++gp) {
+        const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][gp]);
+        const Vector6 strain = b * ue;
+        Matrix6 tangent;
+        const std::size_t p = static_cast<std::size_t>(e) * kGaussPoints + gp;
+        Vector6 stress;
+        try {
+          stress = update_stress(mat, strain, committed_[p], trial_[p], tangent);
+        } catch (const std::runtime_error&) {
+          // A wildly diverging iterate: the increment is cut back by the caller.
+          assembly_failed = true;
+          stress.setZero();
+          tangent = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
+        }
+        const double w = kGaussWeight * det_j_[e][gp];
+        fe.noalias() += w * b.transpose() * stress;
+        if (with_matrix) ke.noalias() += w * b.transpose() * tangent * b;
+      }
+    }
+    element_r[e] = tr.leftCols(m).transpose() * fe;
+    if (with_matrix) {
+      element_k[e] = tr.leftCols(m).transpose() * ke * tr.leftCols(m);
+    }
+  }
+  assembly_failed_ = assembly_failed;
+  if (with_matrix) triplets_.clear();
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& dofs = element_dofs[e];
+    const int m = static_cast<int>(dofs.size());
+    for (int i = 0; i < m; ++i) residual_[dofs[i]] += element_r[e][i];
+    if (!with_matrix) continue;
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) {
+        if (dofs[i] < free_count_) triplets_.emplace_back(dofs[i], dofs[j], element_k[e](i, j));
+      }
+    }
+  }
+  if (!with_matrix) return;
+  // Rows of free DOFs only: K_FF and K_FP.
+  std::vector<Eigen::Triplet<double>> ff, fp;
+  ff.reserve(triplets_.size());
+  for (const auto& t : triplets_) {
+    if (t.col() < free_count_) {
+      ff.push_back(t);
+    } else {
+      fp.emplace_back(t.row(), t.col() - free_count_, t.value());
+    }
+  }
+  k_free_.resize(free_count_, free_count_);
+  k_free_.setFromTriplets(ff.begin(), ff.end());
+  k_coupling_.resize(free_count_, dof_count_ - free_count_);
+  k_coupling_.setFromTriplets(fp.begin(), fp.end());
+}
+
+bool FeModel::solve(int max_iterations) {
+  if (!built_) build_dof_map();
+  const int np = dof_count_ - free_count_;
+  Eigen::VectorXd target(np);
+  for (std::size_t i = 0; i < mesh_.nodes.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      if (node_prescribed_[i][c]) target[node_dof_[i][c] - free_count_] = node_target_[i][c];
+    }
+  }
+  for (std::size_t b = 0; b < body_nodes_.size(); ++b) {
+    for (int k = 0; k < 6; ++k) {
+      if (body_control_[b][k]) target[body_dof_[b][k] - free_count_] = body_target_[b][k];
+    }
+  }
+  Eigen::VectorXd q = q_;
+  // First iteration: tangent at the committed state, prescribed increment applied through K_FP.
+  assemble(q, true);
+  const Eigen::VectorXd dqp = target - q.tail(np);
+  Eigen::VectorXd rhs = -residual_.head(free_count_);
+  if (np > 0) rhs -= k_coupling_ * dqp;
+  last_iterations_ = 0;
+  for (int it = 0; it < max_iterations; ++it) {
+    ++last_iterations_;
+    if (free_count_ > 0) {
+      const auto start = std::chrono::steady_clock::now();
+      const bool factorized = solver_->factorize(k_free_);
+      const Eigen::VectorXd dq = factorized ? solver_->solve(rhs) : Eigen::VectorXd();
+      solve_seconds_ +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (!factorized) return false;
+      if (!dq.allFinite()) return false;
+      q.head(free_count_) += dq;
+    }
+    if (it == 0) q.tail(np) = target;
+    assemble(q, true);
+    if (assembly_failed_) break;
+    const double reaction = np > 0 ? residual_.tail(np).cwiseAbs().maxCoeff() : 0.0;
+    const double unbalance =
+        free_count_ > 0 ? residual_.head(free_count_).cwiseAbs().maxCoeff() : 0.0;
+    // Converged when the unbalanced force is negligible against the reactions (relative 1e-9),
+    // or against the model's force scale when nothing is loaded.
+    if (unbalance <= 1e-9 * reaction + 1e-15 * force_scale_) {
+      q_ = q;
+      committed_ = trial_;
+      return true;
+    }
+    rhs = -residual_.head(free_count_);
+  }
+  // Restore the committed residual so that reactions still describe the committed state.
+  assemble(q_, false);
+  return false;
+}
+
+Eigen::Matrix<double, 6, 1> FeModel::rigid_body_reaction(int body) const {
+  Eigen::Matrix<double, 6, 1> r;
+  for (int k = 0; k < 6; ++k) r[k] = built_ ? residual_[body_dof_[body][k]] : 0.0;
+  return r;
+}
+
+Eigen::Matrix<double, 6, 1> FeModel::rigid_body_displacement(int body) const {
+  Eigen::Matrix<double, 6, 1> u;
+  for (int k = 0; k < 6; ++k) u[k] = built_ ? q_[body_dof_[body][k]] : 0.0;
+  return u;
+}
+
+double FeModel::nodal_reaction_sum(const std::vector<int>& nodes, int component) const {
+  double s = 0;
+  for (int n : nodes) s += residual_[node_dof_[n][component]];
+  return s;
+}
+
+Vec3 FeModel::node_displacement(int node) const {
+  Vec3 u = Vec3::Zero();
+  for (int c = 0; c < 3; ++c) {
+    for (const DofEntry& e : full_dof_map_[3 * node + c]) u[c] += e.coefficient * q_[e.dof];
+  }
+  return u;
+}
+
+int FeModel::plastic_points() const {
+  int n = 0;
+  for (const auto& p : committed_) n += p.plastic ? 1 : 0;
+  return n;
+}
+
+}  // namespace micpdem::unitcell

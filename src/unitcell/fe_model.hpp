@@ -1,0 +1,94 @@
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "unitcell/material.hpp"
+#include "unitcell/mesh.hpp"
+
+namespace micpdem::unitcell {
+
+class SparseSolver;  // CHOLMOD, with UMFPACK when the tangent is indefinite (linear_solver.cpp)
+
+// Small-strain finite-element model on a tet10 mesh with rigid bodies (kinematic coupling:
+// u = U + theta x (x - x_ref) for the coupled nodes, 6 DOF at a reference point) and nodal
+// constraints. Every DOF of the reduced system is either prescribed (displacement control) or
+// free with zero external force, so mixed control (e.g. normal force held at zero while a shear
+// displacement is driven) is a matter of declaring which is which.
+class FeModel {
+ public:
+  // One material per region index of the mesh.
+  FeModel(const Mesh& mesh, std::vector<MaterialParameters> region_materials);
+  ~FeModel();
+
+  // Couples the nodes to a rigid body with reference point x_ref; its DOFs (Ux, Uy, Uz, theta_x,
+  // theta_y, theta_z) start prescribed at zero. Returns the body index. Call before solving.
+  int add_rigid_body(const std::vector<int>& nodes, const Vec3& reference_point);
+  // DOF k of body b: free (force zero) or prescribed at `value` (m or rad).
+  void set_rigid_dof_free(int body, int k);
+  void set_rigid_dof_target(int body, int k, double value);
+  // Prescribes one displacement component of a node that is not in a rigid body.
+  void set_node_target(int node, int component, double value);
+
+  // Newton iterations from the committed state to the current targets; on success the state is
+  // committed and true returned; on failure the committed state is kept.
+  bool solve(int max_iterations = 30);
+
+  // Reaction (F, M about the reference point) that holds body b at its current displacement.
+  Eigen::Matrix<double, 6, 1> rigid_body_reaction(int body) const;
+  Eigen::Matrix<double, 6, 1> rigid_body_displacement(int body) const;
+  // Reaction force on prescribed nodal components summed over the given nodes (component c).
+  double nodal_reaction_sum(const std::vector<int>& nodes, int component) const;
+  Vec3 node_displacement(int node) const;
+
+  int free_dof_count() const { return free_count_; }
+  int last_iterations() const { return last_iterations_; }
+  int plastic_points() const;
+  double assembly_seconds() const { return assembly_seconds_; }
+  double solve_seconds() const {
+    return solve_seconds_;
+  }  // Gauss points that yielded in the last committed step
+
+ private:
+  struct DofEntry {
+    int dof;
+    double coefficient;
+  };
+  void build_dof_map();
+  void assemble(const Eigen::VectorXd& q, bool with_matrix);
+
+  const Mesh& mesh_;
+  std::vector<MaterialParameters> materials_;
+  std::vector<std::vector<int>> body_nodes_;
+  std::vector<Vec3> body_reference_;
+  std::vector<std::array<int, 6>> body_control_;  // 1 prescribed, 0 free
+  std::vector<std::array<double, 6>> body_target_;
+  std::vector<std::array<double, 3>> node_target_;
+  std::vector<std::array<bool, 3>> node_prescribed_;
+  std::vector<int> node_body_;  // -1: not coupled
+
+  // Reduced system: free DOFs first (0 .. free_count_-1), then prescribed ones.
+  bool built_ = false;
+  int free_count_ = 0, dof_count_ = 0;
+  std::vector<std::array<int, 3>> node_dof_;  // -1 for coupled nodes
+  std::vector<std::array<int, 6>> body_dof_;
+  std::vector<std::vector<DofEntry>> full_dof_map_;  // (node, component) -> reduced DOFs
+  std::vector<std::vector<Eigen::Matrix<double, 10, 3>>> gradients_;  // per element, Gauss point
+  std::vector<std::array<double, 4>> det_j_;
+  std::vector<Eigen::Matrix<double, 30, 30>> elastic_stiffness_;  // elastic elements only
+  std::vector<PointState> committed_, trial_;
+
+  Eigen::VectorXd q_;         // committed reduced displacements
+  Eigen::VectorXd residual_;  // internal force in reduced DOFs at the last assembly
+  Eigen::SparseMatrix<double> k_free_, k_coupling_;  // K_FF, K_FP
+  std::vector<Eigen::Triplet<double>> triplets_;
+  std::unique_ptr<SparseSolver> solver_;
+  double force_scale_ = 0;
+  int last_iterations_ = 0;
+  bool assembly_failed_ = false;
+  double assembly_seconds_ = 0, solve_seconds_ = 0;
+};
+
+}  // namespace micpdem::unitcell

@@ -1,0 +1,24 @@
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+
+namespace micpdem::unitcell {
+
+// Sparse direct solver: CHOLMOD supernodal Cholesky (SuiteSparse, with the system BLAS) while the
+// matrix is positive definite; UMFPACK LU once a softening tangent makes it indefinite. The
+// symbolic analysis is done once per sparsity pattern.
+class SparseSolver {
+ public:
+  SparseSolver();
+  ~SparseSolver();
+  // Factorises; returns false if neither factorisation succeeded.
+  bool factorize(const Eigen::SparseMatrix<double>& matrix);
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace micpdem::unitcell

@@ -1,0 +1,169 @@
+#include "unitcell/load_cases.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace micpdem::unitcell {
+
+UnitCell make_unit_cell(const CellGeometry& geometry, const MeshSizes& sizes,
+                        double coupling_offset_ratio) {
+  const auto start = std::chrono::steady_clock::now();
+  UnitCell cell;
+  cell.geometry = geometry;
+  cell.mesh = mesh_unit_cell(geometry, sizes);
+  const double r = geometry.grain_radius, zc = geometry.centre_z();
+  for (std::size_t i = 0; i < cell.mesh.nodes.size(); ++i) {
+    const Vec3& x = cell.mesh.nodes[i];
+    for (int g = 0; g < 2; ++g) {
+      const double sign = g == 0 ? -1.0 : 1.0;
+      const Vec3 centre(0, 0, sign * zc);
+      const bool on_surface = std::abs((x - centre).norm() - r) < 1e-6 * r;
+      if (on_surface && sign * (x.z() - centre.z()) >= coupling_offset_ratio * r) {
+        cell.coupled_nodes[g].push_back(static_cast<int>(i));
+      }
+    }
+  }
+  cell.mesh_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return cell;
+}
+
+std::string to_string(LoadCase c) {
+  switch (c) {
+    case LoadCase::kTension:
+      return "tension";
+    case LoadCase::kCompression:
+      return "compression";
+    case LoadCase::kShear:
+      return "shear";
+    case LoadCase::kBending:
+      return "bending";
+    case LoadCase::kTwist:
+      return "twist";
+  }
+  return "?";
+}
+
+double strength_estimate(LoadCase load_case, const CellGeometry& g,
+                         const MaterialParameters& cement) {
+  const double a = g.bridge_radius_ratio * g.grain_radius;
+  const double st = cement.tensile_yield_stress > 0 ? cement.tensile_yield_stress
+                                                    : 0.1 * cement.compressive_yield_stress;
+  switch (load_case) {
+    case LoadCase::kTension:
+    case LoadCase::kShear:
+      return st * M_PI * a * a;
+    case LoadCase::kCompression:
+      return cement.compressive_yield_stress * M_PI * a * a;
+    case LoadCase::kBending:
+      return 2.59 * st * a * a * a;
+    case LoadCase::kTwist:
+      return st * 2.0 / 3.0 * M_PI * a * a * a;
+  }
+  return 0;
+}
+
+LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialParameters>& materials,
+                             LoadCase load_case, const LoadCaseOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  FeModel model(cell.mesh, materials);
+  model.add_rigid_body(cell.coupled_nodes[0], Vec3::Zero());
+  const int body = model.add_rigid_body(cell.coupled_nodes[1], Vec3::Zero());
+  int driven = 2;
+  double sign = 1.0;
+  switch (load_case) {
+    case LoadCase::kTension:
+    case LoadCase::kCompression:
+      model.set_rigid_dof_free(body, 0);
+      model.set_rigid_dof_free(body, 1);
+      driven = 2;
+      sign = load_case == LoadCase::kTension ? 1.0 : -1.0;
+      break;
+    case LoadCase::kShear:
+      model.set_rigid_dof_free(body, 2);
+      driven = 0;
+      break;
+    case LoadCase::kBending:
+      model.set_rigid_dof_free(body, 2);
+      driven = 4;
+      break;
+    case LoadCase::kTwist:
+      model.set_rigid_dof_free(body, 2);
+      driven = 5;
+      break;
+  }
+  LoadCaseResult result;
+  result.load_case = load_case;
+  result.curve.push_back({});
+  auto record = [&](double u) {
+    const auto reaction = model.rigid_body_reaction(body);
+    const auto displacement = model.rigid_body_displacement(body);
+    CurvePoint p;
+    p.displacement = u;
+    p.force = reaction[driven] * sign;
+    p.normal_force = reaction[2];
+    p.normal_displacement = displacement[2];
+    p.iterations = model.last_iterations();
+    p.plastic_points = model.plastic_points();
+    result.curve.push_back(p);
+    result.newton_iterations += p.iterations;
+  };
+  // A probe far inside the elastic range gives the stiffness and scales the increments.
+  const MaterialParameters& cement =
+      materials[std::min<std::size_t>(kCement, materials.size() - 1)];
+  const bool rotation = driven >= 3;
+  const double probe = (rotation ? 1e-6 : 1e-6 * cell.geometry.grain_radius) * 1e-2;
+  model.set_rigid_dof_target(body, driven, sign * probe);
+  if (!model.solve()) return result;
+  record(probe);
+  result.stiffness = result.curve.back().force / probe;
+  result.free_dofs = model.free_dof_count();
+  const double final_displacement = options.final_multiple *
+                                    strength_estimate(load_case, cell.geometry, cement) /
+                                    std::max(result.stiffness, 1e-300);
+  double u = probe;
+  double step = (final_displacement - probe) / options.steps;
+  int cutbacks = 0;
+  while (u < final_displacement * (1 - 1e-12)) {
+    const double next = std::min(u + step, final_displacement);
+    model.set_rigid_dof_target(body, driven, sign * next);
+    if (!model.solve()) {
+      if (++cutbacks > options.max_cutbacks) break;
+      step *= 0.5;
+      continue;
+    }
+    u = next;
+    record(u);
+    const double f = result.curve.back().force;
+    if (std::abs(f) > result.peak) {
+      result.peak = std::abs(f);
+      result.peak_displacement = u;
+    }
+    if (result.peak > 0 && std::abs(f) < options.stop_fraction * result.peak) {
+      result.reached_end = true;
+      break;
+    }
+  }
+  if (u >= final_displacement * (1 - 1e-12)) result.reached_end = true;
+  // Elastic limit: where the secant stiffness first drops 2 % below the initial stiffness
+  // (interpolated linearly in the secant ratio between the bracketing points).
+  for (std::size_t i = 2; i < result.curve.size(); ++i) {
+    const CurvePoint& p0 = result.curve[i - 1];
+    const CurvePoint& p1 = result.curve[i];
+    const double s0 = p0.force / p0.displacement / result.stiffness;
+    const double s1 = p1.force / p1.displacement / result.stiffness;
+    if (s1 < 0.98) {
+      const double t = (s0 - 0.98) / (s0 - s1);
+      const double d = p0.displacement + t * (p1.displacement - p0.displacement);
+      result.elastic_limit = 0.98 * result.stiffness * d;
+      break;
+    }
+  }
+  result.assembly_seconds = model.assembly_seconds();
+  result.solve_seconds = model.solve_seconds();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace micpdem::unitcell

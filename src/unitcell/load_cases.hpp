@@ -1,0 +1,70 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "unitcell/fe_model.hpp"
+#include "unitcell/material.hpp"
+#include "unitcell/mesh.hpp"
+
+namespace micpdem::unitcell {
+
+// The two grains and the bridge, meshed, with the grain surface nodes that are tied to each
+// grain's rigid reference node (kinematic coupling).
+struct UnitCell {
+  CellGeometry geometry;
+  Mesh mesh;
+  std::vector<int> coupled_nodes[2];  // grain 1 (fixed), grain 2 (driven)
+  double mesh_seconds = 0;
+};
+
+// Couples the surface nodes of each grain that lie beyond its centre plane by more than
+// coupling_offset_ratio * R (the far cap): at a -> R the bridge reaches the equator, so the
+// coupled cap must stay clear of it.
+UnitCell make_unit_cell(const CellGeometry& geometry, const MeshSizes& sizes,
+                        double coupling_offset_ratio);
+
+enum class LoadCase { kTension, kCompression, kShear, kBending, kTwist };
+std::string to_string(LoadCase c);
+
+struct CurvePoint {
+  double displacement = 0;         // driven DOF of grain 2: m (translation) or rad (rotation)
+  double force = 0;                // conjugate reaction: N or N m (about the contact point)
+  double normal_force = 0;         // F_z on grain 2 (held at zero in shear, bending, twist), N
+  double normal_displacement = 0;  // U_z of grain 2 (dilatancy in shear), m
+  int iterations = 0;
+  int plastic_points = 0;
+};
+
+struct LoadCaseOptions {
+  int steps = 20;              // increments to the final displacement (after a small first one)
+  double final_multiple = 4;   // final displacement = this x (strength estimate / stiffness)
+  double stop_fraction = 0.3;  // stop once the force has fallen below this fraction of the peak
+  int max_cutbacks = 4;
+};
+
+struct LoadCaseResult {
+  LoadCase load_case = LoadCase::kTension;
+  std::vector<CurvePoint> curve;  // starts at (0, 0)
+  double stiffness = 0;           // initial slope, N/m or N m/rad
+  double peak = 0;                // largest |force| on the curve
+  double peak_displacement = 0;
+  double elastic_limit = 0;  // compression: force where the secant stiffness is 2 % below k
+  bool reached_end = false;  // final displacement or post-peak stop reached (else Newton failed)
+  int newton_iterations = 0;
+  int free_dofs = 0;
+  double seconds = 0;
+  double assembly_seconds = 0, solve_seconds = 0;  // of which assembly / factorise+solve
+};
+
+// One load case on grain 2 (grain 1 fixed), mixed control: tension/compression drive U_z with
+// U_x, U_y free; shear drives U_x with U_z free (F_z = 0); bending drives theta_y about the
+// contact point and twist theta_z, with U_z free. All other DOFs are held at zero.
+LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialParameters>& materials,
+                             LoadCase load_case, const LoadCaseOptions& options);
+
+// Strength estimate used to size the increments: sigma_t pi a^2 (tension, shear), sigma_c pi a^2
+// (compression), the plastic moment 2.59 sigma_t a^3 (bending), sigma_t 2/3 pi a^3 (twist).
+double strength_estimate(LoadCase load_case, const CellGeometry& g,
+                         const MaterialParameters& cement);
+
+}  // namespace micpdem::unitcell

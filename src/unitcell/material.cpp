@@ -1,0 +1,317 @@
+#include "unitcell/material.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace micpdem::unitcell {
+
+namespace {
+
+// At most 4 surfaces + 3 stresses: fixed-capacity storage, no heap allocation per Gauss point.
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 7, 7>;
+
+Eigen::Matrix3d to_tensor(const Vector6& v, double shear_factor) {
+  Eigen::Matrix3d t;
+  t << v[0], shear_factor * v[3], shear_factor * v[5], shear_factor * v[3], v[1],
+      shear_factor * v[4], shear_factor * v[5], shear_factor * v[4], v[2];
+  return t;
+}
+
+Vector6 to_voigt(const Eigen::Matrix3d& t, double shear_factor) {
+  Vector6 v;
+  v << t(0, 0), t(1, 1), t(2, 2), shear_factor * t(0, 1), shear_factor * t(1, 2),
+      shear_factor * t(2, 0);
+  return v;
+}
+
+// Von Mises radial return (perfect plasticity) with the consistent tangent of Simo & Taylor.
+Vector6 j2_return(const MaterialParameters& m, const Vector6& strain, const PointState& committed,
+                  PointState& trial, Matrix6& tangent) {
+  const Matrix6 c = elastic_matrix(m.young_modulus, m.poisson_ratio);
+  const double shear_modulus = m.young_modulus / (2.0 * (1.0 + m.poisson_ratio));
+  Vector6 stress = c * (strain - committed.plastic_strain);
+  trial = committed;
+  trial.plastic = false;
+  tangent = c;
+  const double mean = (stress[0] + stress[1] + stress[2]) / 3.0;
+  Vector6 dev = stress;
+  for (int i = 0; i < 3; ++i) dev[i] -= mean;
+  const double norm =
+      std::sqrt(dev.head<3>().squaredNorm() + 2.0 * dev.tail<3>().squaredNorm());  // |s|
+  const double q = std::sqrt(1.5) * norm;
+  if (q <= m.compressive_yield_stress) return stress;
+  const double dgamma = (q - m.compressive_yield_stress) / (3.0 * shear_modulus);
+  const Vector6 n_stress = dev / norm;  // unit deviatoric direction (tensor components)
+  Vector6 n_strain = n_stress;
+  n_strain.tail<3>() *= 2.0;  // engineering shear
+  const double scale = m.compressive_yield_stress / q;
+  stress.head<3>() = dev.head<3>() * scale + Vector6::Constant(mean).head<3>();
+  stress.tail<3>() = dev.tail<3>() * scale;
+  trial.plastic_strain += std::sqrt(1.5) * dgamma * n_strain;
+  trial.plastic = true;
+  // Consistent tangent of the radial return (perfect plasticity, Simo & Hughes 1998, 3.3):
+  // K 1(x)1 + 2G (sigma_y / q_trial) (I_dev - n(x)n).
+  const double bulk = m.young_modulus / (3.0 * (1.0 - 2.0 * m.poisson_ratio));
+  Matrix6 i_dev = Matrix6::Zero();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) i_dev(i, j) = (i == j ? 1.0 : 0.0) - 1.0 / 3.0;
+    i_dev(3 + i, 3 + i) = 0.5;  // engineering shear strain -> tensor shear stress
+  }
+  Matrix6 one = Matrix6::Zero();
+  one.topLeftCorner<3, 3>().setOnes();
+  tangent = bulk * one + 2.0 * shear_modulus * scale * (i_dev - n_stress * n_stress.transpose());
+  return stress;
+}
+
+// Multi-surface closest-point return in principal stress space for von Mises (compression
+// limit) + three Rankine planes (tension cut-off) sharing one softening variable. The principal
+// directions of the trial stress are kept (isotropic elasticity and coaxial flow).
+struct PrincipalReturn {
+  Eigen::Vector3d stress;
+  double tensile_plastic_strain;
+  Eigen::Vector3d plastic_strain_increment;
+  bool plastic;
+};
+
+double tensile_strength(const MaterialParameters& m, double kappa) {
+  if (!m.tension_softening) return m.tensile_yield_stress;
+  const double kappa_ultimate =
+      m.tensile_ultimate_strain - m.tensile_yield_stress / m.young_modulus;
+  if (kappa_ultimate <= 0.0) return m.tensile_yield_stress;
+  return m.tensile_yield_stress * std::max(0.0, 1.0 - kappa / kappa_ultimate);
+}
+
+double softening_slope(const MaterialParameters& m, double kappa) {
+  if (!m.tension_softening) return 0.0;
+  const double kappa_ultimate =
+      m.tensile_ultimate_strain - m.tensile_yield_stress / m.young_modulus;
+  if (kappa_ultimate <= 0.0 || kappa >= kappa_ultimate) return 0.0;
+  return -m.tensile_yield_stress / kappa_ultimate;
+}
+
+PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vector3d& trial,
+                                 double kappa_committed) {
+  const double e = m.young_modulus, nu = m.poisson_ratio;
+  Eigen::Matrix3d d;  // principal elastic matrix
+  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+  d.setConstant(lambda);
+  d.diagonal().array() += 2 * mu;
+  const Eigen::Matrix3d compliance = d.inverse();  // for the plastic strain increment
+  auto von_mises = [](const Eigen::Vector3d& s) {
+    const Eigen::Vector3d dev = s.array() - s.mean();
+    return std::sqrt(1.5) * dev.norm();
+  };
+  // Surfaces: 0 = von Mises, 1..3 = Rankine on principal 0..2.
+  bool fully_softened = false;  // strength held at zero: the convex fallback below
+  auto value = [&](int k, const Eigen::Vector3d& s, double kappa) {
+    return k == 0 ? von_mises(s) - m.compressive_yield_stress
+                  : s[k - 1] - (fully_softened ? 0.0 : tensile_strength(m, kappa));
+  };
+  const double tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
+  std::vector<int> active;
+  for (int k = 0; k < 4; ++k) {
+    if (value(k, trial, kappa_committed) > tol) active.push_back(k);
+  }
+  PrincipalReturn out{trial, kappa_committed, Eigen::Vector3d::Zero(), false};
+  if (active.empty()) return out;
+  // Closest point on the surfaces of one active set; true if Newton converged.
+  auto solve_set = [&](const std::vector<int>& active, Eigen::Vector3d& s, SmallVector& dl,
+                       double& kappa) {
+    const int na = static_cast<int>(active.size());
+    s = trial;
+    dl = SmallVector::Zero(na);
+    bool converged = false;
+    for (int it = 0; it < 60; ++it) {
+      kappa = kappa_committed;
+      for (int i = 0; i < na; ++i) {
+        if (active[i] > 0) kappa += dl[i];
+      }
+      // Residual in stress units, multipliers scaled by E, so that every Jacobian entry is O(1)
+      // (with the raw compliance the LU sees 20 orders of magnitude): s - trial + D sum dl_k a_k
+      // = 0 and f_k = 0.
+      SmallVector r(3 + na);
+      SmallMatrix jac = SmallMatrix::Zero(3 + na, 3 + na);
+      r.head<3>() = s - trial;
+      jac.topLeftCorner<3, 3>().setIdentity();
+      for (int i = 0; i < na; ++i) {
+        const int k = active[i];
+        Eigen::Vector3d a;
+        Eigen::Matrix3d da = Eigen::Matrix3d::Zero();
+        if (k == 0) {
+          const Eigen::Vector3d dev = s.array() - s.mean();
+          const double q = std::max(std::sqrt(1.5) * dev.norm(), 1e-30);
+          a = 1.5 * dev / q;
+          Eigen::Matrix3d p = Eigen::Matrix3d::Identity();
+          p.array() -= 1.0 / 3.0;
+          da = 1.5 / q * p - a * a.transpose() / q;
+        } else {
+          a = Eigen::Vector3d::Unit(k - 1);
+        }
+        r.head<3>() += dl[i] * (d * a);
+        jac.topLeftCorner<3, 3>() += dl[i] * (d * da);
+        jac.block(0, 3 + i, 3, 1) = d * a / e;
+        r[3 + i] = value(k, s, kappa);
+        jac.block(3 + i, 0, 1, 3) = a.transpose();
+        if (k > 0) {
+          const double h = fully_softened ? 0.0 : softening_slope(m, kappa);
+          for (int j = 0; j < na; ++j) {
+            if (active[j] > 0) jac(3 + i, 3 + j) = -h / e;
+          }
+        }
+      }
+      // Relative to the trial stress too: far outside the surface 1e-13 of the yield stress is
+      // below round-off.
+      const double scale =
+          std::max({m.compressive_yield_stress, m.tensile_yield_stress, trial.norm()});
+      const double res = r.norm() / scale;
+      if (res < 1e-13) {
+        converged = true;
+        break;
+      }
+      const SmallVector step = jac.partialPivLu().solve(-r);
+      s += step.head<3>();
+      dl += step.tail(na) / e;
+    }
+    kappa = kappa_committed;
+    for (int i = 0; i < na; ++i) {
+      if (active[i] > 0) kappa += dl[i];
+    }
+    return converged;
+  };
+  // Admissible: converged, no negative multiplier, no inactive surface violated.
+  auto admissible = [&](const std::vector<int>& active, const Eigen::Vector3d& s,
+                        const SmallVector& dl, double kappa, int& drop, int& add) {
+    drop = add = -1;
+    for (int i = 0; i < static_cast<int>(active.size()); ++i) {
+      if (dl[i] < 0 && (drop < 0 || dl[i] < dl[drop])) drop = i;
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (std::find(active.begin(), active.end(), k) == active.end() && value(k, s, kappa) > tol) {
+        add = k;
+      }
+    }
+    return drop < 0 && add < 0;
+  };
+  auto accept = [&](const Eigen::Vector3d& s, double kappa) {
+    out.stress = s;
+    out.tensile_plastic_strain = kappa;
+    out.plastic_strain_increment = compliance * (trial - s);
+    out.plastic = true;
+    return out;
+  };
+  Eigen::Vector3d s;
+  SmallVector dl;
+  double kappa = 0;
+  // Active-set iteration from the surfaces violated at the trial state...
+  for (int attempt = 0; attempt < 8 && !active.empty(); ++attempt) {
+    if (!solve_set(active, s, dl, kappa)) break;
+    int drop, add;
+    if (admissible(active, s, dl, kappa, drop, add)) return accept(s, kappa);
+    if (drop >= 0) {
+      active.erase(active.begin() + drop);
+    } else {
+      active.push_back(add);
+      std::sort(active.begin(), active.end());
+    }
+  }
+  // ... and if that cycles or fails, every set of up to three surfaces (four gradients in a
+  // three-dimensional stress space are linearly dependent). Softening makes the projection
+  // non-unique far outside the surfaces (trial states of early Newton iterations, strains of
+  // per cent): if no set is admissible, the point is taken as fully cracked (tensile strength
+  // zero, a convex problem with a unique projection).
+  for (int pass = 0; pass < 2; ++pass) {
+    fully_softened = pass == 1 && m.tension_softening;
+    for (int mask = 1; mask < 15; ++mask) {
+      std::vector<int> set;
+      for (int k = 0; k < 4; ++k) {
+        if (mask & (1 << k)) set.push_back(k);
+      }
+      int drop, add;
+      if (solve_set(set, s, dl, kappa) && admissible(set, s, dl, kappa, drop, add)) {
+        if (fully_softened) {
+          kappa =
+              std::max(kappa, m.tensile_ultimate_strain - m.tensile_yield_stress / m.young_modulus);
+        }
+        return accept(s, kappa);
+      }
+    }
+  }
+  char buffer[200];
+  std::snprintf(buffer, sizeof buffer,
+                "J2-Rankine return mapping did not converge (trial principal stresses %.17g %.17g "
+                "%.17g Pa, kappa %.17g)",
+                trial[0], trial[1], trial[2], kappa_committed);
+  throw std::runtime_error(buffer);
+}
+
+Vector6 j2_rankine_stress(const MaterialParameters& m, const Vector6& strain,
+                          const PointState& committed, PointState& trial) {
+  const Matrix6 c = elastic_matrix(m.young_modulus, m.poisson_ratio);
+  const Vector6 trial_stress = c * (strain - committed.plastic_strain);
+  trial = committed;
+  trial.plastic = false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(to_tensor(trial_stress, 1.0));
+  const Eigen::Vector3d principal = eig.eigenvalues();
+  const PrincipalReturn r = principal_return(m, principal, committed.tensile_plastic_strain);
+  if (!r.plastic) return trial_stress;
+  const Eigen::Matrix3d& v = eig.eigenvectors();
+  const Eigen::Matrix3d stress = v * r.stress.asDiagonal() * v.transpose();
+  const Eigen::Matrix3d dep = v * r.plastic_strain_increment.asDiagonal() * v.transpose();
+  trial.plastic_strain += to_voigt(dep, 2.0);
+  trial.tensile_plastic_strain = r.tensile_plastic_strain;
+  trial.plastic = true;
+  return to_voigt(stress, 1.0);
+}
+
+}  // namespace
+
+Matrix6 elastic_matrix(double young_modulus, double poisson_ratio) {
+  const double e = young_modulus, nu = poisson_ratio;
+  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+  Matrix6 c = Matrix6::Zero();
+  c.topLeftCorner<3, 3>().setConstant(lambda);
+  for (int i = 0; i < 3; ++i) {
+    c(i, i) += 2 * mu;
+    c(3 + i, 3 + i) = mu;
+  }
+  return c;
+}
+
+Vector6 update_stress(const MaterialParameters& m, const Vector6& strain,
+                      const PointState& committed, PointState& trial, Matrix6& tangent) {
+  switch (m.model) {
+    case MaterialModel::kElastic:
+      trial = committed;
+      tangent = elastic_matrix(m.young_modulus, m.poisson_ratio);
+      return tangent * strain;
+    case MaterialModel::kJ2:
+      return j2_return(m, strain, committed, trial, tangent);
+    case MaterialModel::kJ2Rankine: {
+      const Vector6 stress = j2_rankine_stress(m, strain, committed, trial);
+      tangent = elastic_matrix(m.young_modulus, m.poisson_ratio);
+      if (!trial.plastic) return stress;
+      // The multi-surface tangent in principal space plus the spin of the principal axes is
+      // long to write and easy to get wrong: a forward difference of the same update is exact to
+      // ~1e-7 and keeps Newton's convergence practically quadratic.
+      const double h =
+          1e-7 * std::max(strain.cwiseAbs().maxCoeff(), m.tensile_yield_stress / m.young_modulus);
+      for (int j = 0; j < 6; ++j) {
+        Vector6 perturbed = strain;
+        perturbed[j] += h;
+        PointState scratch;
+        tangent.col(j) = (j2_rankine_stress(m, perturbed, committed, scratch) - stress) / h;
+      }
+      return stress;
+    }
+  }
+  return Vector6::Zero();
+}
+
+}  // namespace micpdem::unitcell

@@ -1,0 +1,196 @@
+#include "unitcell/mesh.hpp"
+
+#include <fmt/format.h>
+#include <gmsh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "unitcell/element.hpp"
+
+namespace micpdem::unitcell {
+
+namespace {
+
+constexpr int kGmshTet10 = 11;
+
+// Gmsh is a process-wide singleton: initialise it once, start every mesh from an empty model,
+// and fix the options that make meshing reproducible (one thread) and quiet.
+void start_model(const char* name) {
+  static bool initialized = false;  // Gmsh 4.8 has no isInitialized()
+  if (!initialized) {
+    gmsh::initialize();
+    initialized = true;
+  }
+  gmsh::clear();
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::option::setNumber("General.Verbosity", 1);
+  gmsh::option::setNumber("General.NumThreads", 1);
+  gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
+  gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay
+  gmsh::option::setNumber("Mesh.RandomSeed", 1);
+  gmsh::option::setNumber("Mesh.ElementOrder", 1);
+  gmsh::option::setNumber("Mesh.HighOrderOptimize", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+  gmsh::model::add(name);
+}
+
+// Reads the tet10 elements of the given volumes (region per volume) into a Mesh, scaled by
+// `scale`; nodes are numbered in the order of Gmsh's node tags (deterministic on one thread).
+Mesh read_mesh(const std::vector<std::pair<int, int>>& volume_regions, double scale) {
+  std::vector<std::size_t> tags;
+  std::vector<double> coords, parametric;
+  gmsh::model::mesh::getNodes(tags, coords, parametric, -1, -1, true, false);
+  std::vector<std::size_t> order(tags.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return tags[a] < tags[b]; });
+  Mesh mesh;
+  std::unordered_map<std::size_t, int> index;
+  for (std::size_t k : order) {
+    if (index.count(tags[k])) continue;
+    index[tags[k]] = static_cast<int>(mesh.nodes.size());
+    mesh.nodes.emplace_back(scale * coords[3 * k], scale * coords[3 * k + 1],
+                            scale * coords[3 * k + 2]);
+  }
+  for (const auto& [volume, region] : volume_regions) {
+    std::vector<std::size_t> element_tags, node_tags;
+    gmsh::model::mesh::getElementsByType(kGmshTet10, element_tags, node_tags, volume);
+    for (std::size_t e = 0; e < element_tags.size(); ++e) {
+      Tet10 t;
+      for (int a = 0; a < 10; ++a) t[a] = index.at(node_tags[10 * e + a]);
+      mesh.elements.push_back(t);
+      mesh.region.push_back(region);
+    }
+  }
+  // Used nodes only (the OCC model can carry orphan points): renumber compactly.
+  std::vector<int> used(mesh.nodes.size(), -1);
+  std::vector<Vec3> nodes;
+  for (auto& t : mesh.elements) {
+    for (int& n : t) {
+      if (used[n] < 0) {
+        used[n] = static_cast<int>(nodes.size());
+        nodes.push_back(mesh.nodes[n]);
+      }
+      n = used[n];
+    }
+  }
+  mesh.nodes = std::move(nodes);
+  return mesh;
+}
+
+// Second order, then the Jacobian check; curved elements that came out inverted are repaired by
+// Gmsh's high-order optimisation (needed near a = R, where the bridge meets the equator).
+Mesh finish_second_order(const std::vector<std::pair<int, int>>& volume_regions, double scale) {
+  gmsh::model::mesh::setOrder(2);
+  Mesh mesh = read_mesh(volume_regions, scale);
+  mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
+  if (mesh.min_jacobian_ratio <= 0.0) {
+    gmsh::option::setNumber("Mesh.HighOrderOptimize", 2);
+    gmsh::model::mesh::optimize("HighOrder");
+    mesh = read_mesh(volume_regions, scale);
+    mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
+  }
+  if (mesh.min_jacobian_ratio <= 0.0) {
+    throw std::runtime_error(
+        fmt::format("mesh has an inverted element (min det J ratio {:.3g}) even after high-order "
+                    "optimisation; refine the mesh or lower max_bridge_radius_ratio",
+                    mesh.min_jacobian_ratio));
+  }
+  return mesh;
+}
+
+}  // namespace
+
+double min_jacobian_ratio(const Mesh& mesh) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const Tet10& t : mesh.elements) {
+    double det[kGaussPoints], mean = 0;
+    for (int q = 0; q < kGaussPoints; ++q) {
+      det[q] = gauss_geometry(mesh, t, q).det_j;
+      mean += det[q] / kGaussPoints;
+    }
+    for (double d : det) worst = std::min(worst, mean > 0 ? d / mean : -1.0);
+  }
+  return worst;
+}
+
+double region_volume(const Mesh& mesh, int region) {
+  double v = 0;
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    if (mesh.region[e] != region) continue;
+    for (int q = 0; q < kGaussPoints; ++q) {
+      v += kGaussWeight * gauss_geometry(mesh, mesh.elements[e], q).det_j;
+    }
+  }
+  return v;
+}
+
+Mesh mesh_unit_cell(const CellGeometry& geometry, const MeshSizes& sizes) {
+  const double zc = 1.0 + 0.5 * geometry.gap_ratio;  // in units of R
+  const double a = geometry.bridge_radius_ratio;
+  const double g = geometry.gap_ratio;
+  if (!(a > 0.0 && a <= 1.0)) throw std::invalid_argument("bridge radius ratio must be in (0, 1]");
+  start_model("unitcell");
+  namespace occ = gmsh::model::occ;
+  const int s1 = occ::addSphere(0, 0, -zc, 1.0);
+  const int s2 = occ::addSphere(0, 0, zc, 1.0);
+  const int cylinder = occ::addCylinder(0, 0, -zc, 0, 0, 2 * zc, a);
+  gmsh::vectorpair bridge, fragments;
+  std::vector<gmsh::vectorpair> map;
+  occ::cut({{3, cylinder}}, {{3, s1}, {3, s2}}, bridge, map, -1, true, false);
+  gmsh::vectorpair all = {{3, s1}, {3, s2}};
+  all.insert(all.end(), bridge.begin(), bridge.end());
+  occ::fragment(all, {}, fragments, map);
+  occ::synchronize();
+
+  // Classify the volumes by their centre of mass: below -R/2 grain 1, above +R/2 grain 2.
+  std::vector<std::pair<int, int>> volume_regions;
+  gmsh::vectorpair volumes;
+  gmsh::model::getEntities(volumes, 3);
+  for (const auto& [dim, tag] : volumes) {
+    double x, y, z;
+    occ::getCenterOfMass(dim, tag, x, y, z);
+    volume_regions.emplace_back(tag, z < -0.5 ? kGrain1 : (z > 0.5 ? kGrain2 : kCement));
+  }
+
+  // Size field: ~ neck_factor x the local cement thickness g + r^2/R near the neck, refined at
+  // the rim circles (r = a, |z| = z_rim), growing away from both, capped by size_max.
+  const double z_rim = zc - std::sqrt(std::max(0.0, 1.0 - a * a));
+  const std::string neck = fmt::format("max({}, {}*({} + x*x + y*y) + {}*abs(z))", sizes.size_min,
+                                       sizes.neck_factor, g, sizes.growth);
+  const std::string rim = fmt::format("{} + {}*sqrt((sqrt(x*x + y*y) - {})^2 + (abs(z) - {})^2)",
+                                      sizes.rim_size, sizes.growth, a, z_rim);
+  const int field = gmsh::model::mesh::field::add("MathEval");
+  gmsh::model::mesh::field::setString(
+      field, "F", fmt::format("min({}, min({}, {}))", sizes.size_max, neck, rim));
+  gmsh::model::mesh::field::setAsBackgroundMesh(field);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", sizes.size_max);
+  gmsh::model::mesh::generate(3);
+  return finish_second_order(volume_regions, geometry.grain_radius);
+}
+
+Mesh mesh_cylinder(double radius, double length, double element_size) {
+  start_model("cylinder");
+  const int c = gmsh::model::occ::addCylinder(0, 0, 0, 0, 0, length, radius);
+  gmsh::model::occ::synchronize();
+  gmsh::option::setNumber("Mesh.MeshSizeMax", element_size);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", element_size);
+  gmsh::model::mesh::generate(3);
+  return finish_second_order({{c, 0}}, 1.0);
+}
+
+Mesh mesh_box(double lx, double ly, double lz, double element_size) {
+  start_model("box");
+  const int b = gmsh::model::occ::addBox(0, 0, 0, lx, ly, lz);
+  gmsh::model::occ::synchronize();
+  gmsh::option::setNumber("Mesh.MeshSizeMax", element_size);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", element_size);
+  gmsh::model::mesh::generate(3);
+  return finish_second_order({{b, 0}}, 1.0);
+}
+
+}  // namespace micpdem::unitcell
