@@ -296,9 +296,12 @@ bool FeModel::solve(int max_iterations) {
     const double reaction = np > 0 ? residual_.tail(np).cwiseAbs().maxCoeff() : 0.0;
     const double unbalance =
         free_count_ > 0 ? residual_.head(free_count_).cwiseAbs().maxCoeff() : 0.0;
-    // Converged when the unbalanced force is negligible against the reactions (relative 1e-9),
-    // or against the model's force scale when nothing is loaded.
-    if (unbalance <= 1e-9 * reaction + 1e-15 * force_scale_) {
+    // Converged when the unbalanced force is negligible against the reactions, or the largest
+    // reaction so far (a cracked bridge carries almost nothing), or the model's force scale when
+    // nothing is loaded.
+    const double reference = std::max(reaction, peak_reaction_);
+    if (unbalance <= tolerance_ * reference + 1e-15 * force_scale_) {
+      peak_reaction_ = reference;
       q_ = q;
       committed_ = trial_;
       return true;

@@ -34,7 +34,9 @@ class FeModel {
 
   // Newton iterations from the committed state to the current targets; on success the state is
   // committed and true returned; on failure the committed state is kept.
-  bool solve(int max_iterations = 30);
+  bool solve(int max_iterations = 25);
+  // Largest unbalanced force on a free DOF, relative to the largest reaction (default 1e-9).
+  void set_tolerance(double relative) { tolerance_ = relative; }
 
   // Reaction (F, M about the reference point) that holds body b at its current displacement.
   Eigen::Matrix<double, 6, 1> rigid_body_reaction(int body) const;
@@ -88,6 +90,8 @@ class FeModel {
   double force_scale_ = 0;
   int last_iterations_ = 0;
   bool assembly_failed_ = false;
+  double tolerance_ = 1e-9;
+  double peak_reaction_ = 0;
   double assembly_seconds_ = 0, solve_seconds_ = 0;
 };
 

@@ -68,6 +68,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
                              LoadCase load_case, const LoadCaseOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   FeModel model(cell.mesh, materials);
+  model.set_tolerance(options.tolerance);
   model.add_rigid_body(cell.coupled_nodes[0], Vec3::Zero());
   const int body = model.add_rigid_body(cell.coupled_nodes[1], Vec3::Zero());
   int driven = 2;

@@ -40,6 +40,7 @@ struct LoadCaseOptions {
   double final_multiple = 4;   // final displacement = this x (strength estimate / stiffness)
   double stop_fraction = 0.3;  // stop once the force has fallen below this fraction of the peak
   int max_cutbacks = 4;
+  double tolerance = 1e-7;  // Newton: unbalanced force / reaction (1e-7 N per N is plenty)
 };
 
 struct LoadCaseResult {
