@@ -14,10 +14,11 @@ void write_calculix_deck(const CalculixProblem& p, const std::filesystem::path& 
   std::ofstream out(folder / "job.inp");
   if (!out) throw std::runtime_error("cannot write " + (folder / "job.inp").string());
   out << "** micpdem unit cell: reference deck for CalculiX (C3D10 = Gmsh tet10, nodes 9/10 "
-         "swapped)\n*NODE, NSET=NALL\n";
+         "swapped)\n*NODE\n";
   const Mesh& m = *p.mesh;
   for (std::size_t i = 0; i < m.nodes.size(); ++i) {
-    out << fmt::format("{}, {:.17g}, {:.17g}, {:.17g}\n", i + 1, m.nodes[i].x(), m.nodes[i].y(),
+    // CalculiX reads at most 20 characters per number: 14 significant digits.
+    out << fmt::format("{}, {:.13e}, {:.13e}, {:.13e}\n", i + 1, m.nodes[i].x(), m.nodes[i].y(),
                        m.nodes[i].z());
   }
   // Gmsh's mid-edge nodes 8 (edge 3-2) and 9 (edge 3-1) are C3D10's 10 and 9.
@@ -37,20 +38,20 @@ void write_calculix_deck(const CalculixProblem& p, const std::filesystem::path& 
   }
   for (std::size_t r = 0; r < p.region_materials.size(); ++r) {
     const MaterialParameters& mat = p.region_materials[r];
-    out << fmt::format("*MATERIAL, NAME=M{}\n*ELASTIC\n{:.17g}, {:.17g}\n", r, mat.young_modulus,
+    out << fmt::format("*MATERIAL, NAME=M{}\n*ELASTIC\n{:.13e}, {:.13e}\n", r, mat.young_modulus,
                        mat.poisson_ratio);
     if (mat.model == MaterialModel::kJ2) {
-      out << fmt::format("*PLASTIC\n{:.17g}, 0.\n", mat.compressive_yield_stress);
+      out << fmt::format("*PLASTIC\n{:.13e}, 0.\n", mat.compressive_yield_stress);
     } else if (mat.model != MaterialModel::kElastic) {
       throw std::invalid_argument("CalculiX reference: only elastic and J2 materials");
     }
     out << fmt::format("*SOLID SECTION, ELSET=E{}, MATERIAL=M{}\n", r, r);
   }
   const double dt = 1.0 / p.increments;
-  out << fmt::format("*STEP, INC={}\n*STATIC, DIRECT\n{:.17g}, 1.0\n*BOUNDARY\n", p.increments + 10,
+  out << fmt::format("*STEP, INC={}\n*STATIC, DIRECT\n{:.13e}, 1.0\n*BOUNDARY\n", p.increments + 10,
                      dt);
   for (const auto& c : p.constraints) {
-    out << fmt::format("{}, {}, {}, {:.17g}\n", c.node + 1, c.component + 1, c.component + 1,
+    out << fmt::format("{}, {}, {}, {:.13e}\n", c.node + 1, c.component + 1, c.component + 1,
                        c.value);
   }
   out << "*NODE PRINT, NSET=NOUT, TOTALS=ONLY\nRF\n*END STEP\n";
