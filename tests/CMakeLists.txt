@@ -46,3 +46,14 @@ set_tests_properties(example_sample_small_column example_sample_column_triads
                      PROPERTIES LABELS examples ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# Unit cell mesh convergence: minutes, label validation (not in the default -LE validation run).
+micpdem_test(unitcell_validation_tests validation validation/unitcell_mesh_convergence_test.cpp)
+add_test(NAME cli_unitcell_bad_config
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_bad_config_test.sh $<TARGET_FILE:micpdem>)
+set_tests_properties(cli_unitcell_bad_config PROPERTIES LABELS unit)
+# A DEM scenario with the unit-cell bond table instead of the default one (smoke test).
+add_test(NAME example_unitcell_table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_table_example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/unitcell/ucs_unitcell_table.toml)
+set_tests_properties(example_unitcell_table PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1")

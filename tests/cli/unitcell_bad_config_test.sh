@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# micpdem unitcell with bad input: a one-line error naming the file, key and value, exit code 2,
+# nothing written. Usage: unitcell_bad_config_test.sh MICPDEM
+set -u
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+check() {  # $1: config text, $2: text the error must contain
+  printf '%s\n' "$1" > "$work/bad.toml"
+  "$MICPDEM" unitcell "$work/bad.toml" --out "$work/out" > "$work/stdout" 2> "$work/stderr"
+  rc=$?
+  [ "$rc" -eq 2 ] || { echo "FAIL: exit code $rc for: $1"; cat "$work/stderr"; exit 1; }
+  [ "$(wc -l < "$work/stderr")" -eq 1 ] || { echo "FAIL: not one line:"; cat "$work/stderr"; exit 1; }
+  grep -q "bad.toml" "$work/stderr" && grep -q -- "$2" "$work/stderr" ||
+    { echo "FAIL: message lacks '$2':"; cat "$work/stderr"; exit 1; }
+  [ ! -e "$work/out" ] || { echo "FAIL: output written"; exit 1; }
+}
+MICPDEM="$1"
+check '[geometry]
+gap_ratio = 0.5' "gap_ratio"
+check '[levels]
+mapping = "volume"' '"volume"'
+check '[cement]
+yung_modulus = 1e9' "yung_modulus"
+check '[levels]
+percent = [40, 20]' "percent"
+check '[load]
+cases = ["pull"]' "cases"
+echo "unitcell_bad_config_test: ok"
