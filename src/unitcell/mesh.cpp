@@ -90,7 +90,11 @@ Mesh finish_second_order(const std::vector<std::pair<int, int>>& volume_regions,
   mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
   if (mesh.min_jacobian_ratio <= 0.0) {
     gmsh::option::setNumber("Mesh.HighOrderOptimize", 2);
-    gmsh::model::mesh::optimize("HighOrder");
+    try {
+      gmsh::model::mesh::optimize("HighOrder");
+    } catch (const std::string&) {
+      // "Failed to reach critical value": the mesh may still be valid; the check below decides.
+    }
     mesh = read_mesh(volume_regions, scale);
     mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
   }
@@ -129,7 +133,32 @@ double region_volume(const Mesh& mesh, int region) {
   return v;
 }
 
+namespace {
+Mesh mesh_unit_cell_gmsh(const CellGeometry& geometry, const MeshSizes& sizes);
+}  // namespace
+
 Mesh mesh_unit_cell(const CellGeometry& geometry, const MeshSizes& sizes) {
+  // A curved element at the rim can come out inverted for some a/R at coarse sizes: retry with
+  // the rim and neck refined (twice at most) before giving up. Gmsh throws std::string.
+  MeshSizes s = sizes;
+  for (int attempt = 0;; ++attempt) {
+    try {
+      return mesh_unit_cell_gmsh(geometry, s);
+    } catch (const std::string& message) {
+      if (attempt == 2) {
+        throw std::runtime_error(
+            fmt::format("Gmsh failed for a/R = {}: {}", geometry.bridge_radius_ratio, message));
+      }
+    } catch (const std::runtime_error&) {
+      if (attempt == 2) throw;
+    }
+    s.rim_size *= 0.6;
+    s.neck_factor *= 0.7;
+  }
+}
+
+namespace {
+Mesh mesh_unit_cell_gmsh(const CellGeometry& geometry, const MeshSizes& sizes) {
   const double zc = 1.0 + 0.5 * geometry.gap_ratio;  // in units of R
   const double a = geometry.bridge_radius_ratio;
   const double g = geometry.gap_ratio;
@@ -172,6 +201,7 @@ Mesh mesh_unit_cell(const CellGeometry& geometry, const MeshSizes& sizes) {
   gmsh::model::mesh::generate(3);
   return finish_second_order(volume_regions, geometry.grain_radius);
 }
+}  // namespace
 
 Mesh mesh_cylinder(double radius, double length, double element_size) {
   start_model("cylinder");
