@@ -70,6 +70,8 @@ TEST(UnitCellCalculix, ElasticReactionAgrees) {
   const Comparison c = axial_pull(cell, {grain, grain, cement}, 1e-7, 1, "elastic");
   ASSERT_EQ(c.reference.size(), 1u);
   EXPECT_NEAR(c.ours[0], c.reference[0], 1e-4 * std::abs(c.reference[0]));
+  std::printf("micpdem %.9g N, CalculiX %.9g N, relative difference %.2g\n", c.ours[0],
+              c.reference[0], c.ours[0] / c.reference[0] - 1);
 }
 
 TEST(UnitCellCalculix, VonMisesCompressionCurveAgrees) {
@@ -99,4 +101,6 @@ TEST(UnitCellCalculix, FullWidthBridgeOfGrainMaterialAgrees) {
   const Comparison c = axial_pull(cell, {grain, grain, grain}, 1e-7, 1, "full");
   ASSERT_EQ(c.reference.size(), 1u);
   EXPECT_NEAR(c.ours[0], c.reference[0], 1e-4 * std::abs(c.reference[0]));
+  std::printf("micpdem %.9g N, CalculiX %.9g N, relative difference %.2g\n", c.ours[0],
+              c.reference[0], c.ours[0] / c.reference[0] - 1);
 }
