@@ -62,3 +62,15 @@ TEST(UnitCellSymmetry, RigidMotionOfBothGrainsIsForceFree) {
   // Against the force of the same translation applied to one grain only (~1 N).
   for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(model.rigid_body_reaction(b2)[k]), 1e-6);
 }
+
+TEST(UnitCellScaling, ModulusPerRadiusDoesNotDependOnTheGrainRadius) {
+  // Geometric similarity: k_n ~ E R, so the table's elastic_modulus_pa = k_n / R is the same for
+  // R = 1 mm and R = 0.2125 mm (and the cohesions F / R^2 likewise, F ~ sigma R^2).
+  double modulus[2];
+  const double radius[2] = {1e-3, 2.125e-4};
+  for (int i = 0; i < 2; ++i) {
+    const UnitCell cell = make_unit_cell({radius[i], 0.02, 0.4}, kCoarse, 0.3);
+    modulus[i] = respond(cell, 2, 1e-5 * radius[i], false)[2] / (1e-5 * radius[i]) / radius[i];
+  }
+  EXPECT_NEAR(modulus[1], modulus[0], 1e-6 * modulus[0]);
+}
