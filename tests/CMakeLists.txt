@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(micpdem_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE micpdem_core GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE micpdem_core micpdem_unitcell GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MICPDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One OpenMP thread unless a test asks for more (ctest -j2 runs two tests at once); passive
   # waiting so that a multi-threaded test does not spin against its neighbour.
@@ -75,3 +75,13 @@ add_test(NAME damage_ucs_small
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_damage_small.toml)
 set_tests_properties(damage_ucs_small PROPERTIES LABELS verification
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# Unit cell mesh convergence: minutes, label validation (not in the default -LE validation run).
+micpdem_test(unitcell_validation_tests validation validation/unitcell_mesh_convergence_test.cpp)
+add_test(NAME cli_unitcell_bad_config
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_bad_config_test.sh $<TARGET_FILE:micpdem>)
+set_tests_properties(cli_unitcell_bad_config PROPERTIES LABELS unit)
+# A DEM scenario with the unit-cell bond table instead of the default one (smoke test).
+add_test(NAME example_unitcell_table
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_table_example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/unitcell/ucs_unitcell_table.toml)
+set_tests_properties(example_unitcell_table PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1")
