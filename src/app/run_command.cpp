@@ -233,11 +233,15 @@ int run_command(const RunOptions& options) {
       bonds_created = sim.create_bonds(built.bond_creation, built.bond_factory);
       bonded = true;
       fmt::print("  t = {:.6g} s: {} bonds created\n", sim.time(), bonds_created);
+      if (built.bond_time_step > 0) {
+        sim.set_time_step(built.bond_time_step);
+        fmt::print("  time step from now on {:.4g} s ([bonds] time_step)\n", sim.time_step());
+      }
       const double bond_dt = estimate_bond_critical_time_step(sim);
       if (sim.time_step() > bond_dt) {
         const std::string message = fmt::format(
-            "{}: [simulation] time step {:g} s is above the critical time step {:.4g} s of the "
-            "bonds (stiffer than the grain contacts); lower time_step{}",
+            "{}: time step {:g} s is above the critical time step {:.4g} s of the bonds (stiffer "
+            "than the grain contacts); lower [simulation] time_step or set [bonds] time_step{}",
             options.scenario.string(), sim.time_step(), bond_dt,
             scenario.allow_time_step_above_critical ? " (allowed by allow_time_step_above_critical)"
                                                     : "");

@@ -371,6 +371,7 @@ BuiltScenario build_simulation(const Scenario& s) {
   if (s.bonds.enabled) {
     built.bonds = true;
     built.bond_time = s.bonds.create_at_time;
+    built.bond_time_step = s.bonds.time_step;
     built.bond_creation.distance_factor = s.bonds.distance_factor;
     built.bond_creation.reference =
         s.bonds.reference == "stress_free"

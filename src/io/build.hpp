@@ -41,6 +41,7 @@ struct BuiltScenario {
   // bond_creation, bond_factory) at bond_time.
   bool bonds = false;
   double bond_time = 0;
+  double bond_time_step = 0;  // s: [bonds] time_step, set when the bonds are created; 0: keep
   BondCreation bond_creation;
   BondFactory bond_factory;
   std::pair<double, double> bond_table_range{0, 100};  // levels outside use the nearest row

@@ -718,6 +718,11 @@ Scenario load_scenario(const std::filesystem::path& path) {
     BondConfig& b = s.bonds;
     b.enabled = true;
     b.create_at_time = r.number("create_at_time", 0.0, non_negative, "must be a number >= 0 (s)");
+    // Stiff bonds (e.g. from the unit cell) need a step far below what the loose grains need
+    // while they are poured; this lets the pour run at the grains' step.
+    b.time_step = r.number(
+        "time_step", 0.0, [](double v) { return v > 0.0; },
+        "must be a number > 0 (s): the time step from the creation of the bonds on");
     b.distance_factor = r.number(
         "interaction_distance_factor", 1.0, [](double v) { return v >= 1.0 && v <= 3.0; },
         "must be a number in [1, 3] (pairs closer than factor * (R1 + R2) are bonded)");
@@ -1033,13 +1038,19 @@ Scenario load_scenario(const std::filesystem::path& path) {
     TableReader r(*t, file, "[sample]");
     check_material(r, s.sample.material);
   }
+  // The walls a bond may name: the [[wall]]s and the [sample]'s container walls.
+  std::vector<std::string> wall_names;
+  for (const WallConfig& w : s.walls) wall_names.push_back(w.wall.name);
+  if (s.sample.enabled && s.sample.container_walls) {
+    for (const Wall& w : s.sample.container.walls(0)) wall_names.push_back(w.name);
+  }
   for (const std::string& name : s.bonds.walls) {
     bool found = false;
     std::string names;
-    for (const WallConfig& w : s.walls) {
-      found = found || w.wall.name == name;
+    for (const std::string& w : wall_names) {
+      found = found || w == name;
       if (!names.empty()) names += ", ";
-      names += w.wall.name;
+      names += w;
     }
     if (!found) {
       throw InputError(

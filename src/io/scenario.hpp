@@ -65,6 +65,7 @@ struct OutputConfig {
 struct BondConfig {
   bool enabled = false;
   double create_at_time = 0.0;  // s
+  double time_step = 0.0;       // s: the time step from bond creation on; 0 keeps [simulation]'s
   double distance_factor = 1.0;
   std::string reference = "keep_compression";  // or "stress_free" or "yade" (BondCreation)
   bool moment_breakage = false;

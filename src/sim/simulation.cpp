@@ -521,7 +521,14 @@ void Simulation::step() {
   integrate();
   advance_walls();
   ++step_count_;
-  time_ = static_cast<double>(step_count_) * settings_.time_step;
+  time_ = time_origin_ + static_cast<double>(step_count_ - step_origin_) * settings_.time_step;
+}
+
+void Simulation::set_time_step(double time_step) {
+  if (!(time_step > 0)) throw std::invalid_argument("Simulation::set_time_step: must be > 0");
+  time_origin_ = time_;
+  step_origin_ = step_count_;
+  settings_.time_step = time_step;
 }
 
 namespace {

@@ -121,6 +121,11 @@ class Simulation {
   double time() const { return time_; }
   std::uint64_t step_count() const { return step_count_; }
   double time_step() const { return settings_.time_step; }
+  // Changes the time step from now on; time stays continuous (it runs on from the current time
+  // at the new step). The half-step velocities are kept as they are: leapfrog then takes one
+  // step whose velocity update is first-order in the change, harmless when it is made, as it is
+  // meant to be, in a state near rest (e.g. when stiff bonds are created in a settled packing).
+  void set_time_step(double time_step);
   const SimulationSettings& settings() const { return settings_; }
   const MaterialTable& materials() const { return materials_; }
   ParticleStore& particles() { return particles_; }
@@ -225,6 +230,10 @@ class Simulation {
   std::uint64_t range_build_ = 0;           // neighbour-list build the ranges were made for
   double time_ = 0;
   std::uint64_t step_count_ = 0;
+  // time = time_origin_ + (step_count_ - step_origin_) * dt: a product, not a running sum, so it
+  // does not drift; the origin moves only when the time step changes.
+  double time_origin_ = 0;
+  std::uint64_t step_origin_ = 0;
   std::uint64_t builds_since_sort_ = 0;
   BondSlots bonds_;
   std::vector<std::uint32_t> bond_index_1_, bond_index_2_;  // storage indices of the two grains

@@ -186,6 +186,37 @@ material = "sand"
   EXPECT_NEAR(b.simulation->time_step(), 0.3 * b.critical.value, 1e-18);
 }
 
+TEST_F(ScenarioFiles, BondTimeStepAndSampleWallsInBonds) {
+  const std::string sample = R"(
+[stop]
+max_steps = 1
+)" + kMaterial + R"(
+[sample]
+material = "sand"
+shape = "cylinder"
+diameter = 0.01
+height = 0.01
+porosity = 0.5
+[sample.distribution]
+type = "mono"
+diameter = 2e-3
+[bonds]
+parameters = "explicit"
+normal_cohesion = 1e5
+shear_cohesion = 1e5
+contact_modulus = 1e8
+stiffness_ratio = 0.3
+friction_angle_deg = 30
+)";
+  // A [sample]'s container walls ("bottom" here) may be named by [bonds] walls.
+  const Scenario s = load_scenario(write("ok.toml", sample + "walls = [\"bottom\"]\ntime_step = 2e-7\n"));
+  EXPECT_EQ(s.bonds.walls, std::vector<std::string>{"bottom"});
+  EXPECT_DOUBLE_EQ(s.bonds.time_step, 2e-7);
+  EXPECT_EQ(load_scenario(write("default.toml", sample)).bonds.time_step, 0.0);
+  expect_error(sample + "time_step = -1\n", {"[bonds]", "time_step", "-1", "> 0"});
+  expect_error(sample + "walls = [\"lid\"]\n", {"[bonds]", "lid", "mould, bottom, top"});
+}
+
 TEST_F(ScenarioFiles, NoStopCondition) {
   std::string toml = kValid;
   toml.replace(toml.find("max_steps = 10"), 14, "check_interval = 10");

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "verification_support.hpp"
 
@@ -48,6 +49,37 @@ TEST(FreeFall, LeapfrogClosedForm) {
     EXPECT_EQ(sim.particles().angular_velocity[i], w0);
   }
   EXPECT_NEAR(sim.time(), nd * dt, 1e-15);
+}
+
+// A time-step change (Simulation::set_time_step, used by [bonds] time_step) keeps time continuous
+// and the leapfrog update exact in free flight: n1 steps of dt1, then n2 of dt2 give
+//   v = v0 + g (n1 dt1 + n2 dt2),
+//   x = x1 + n2 v1 dt2 + g dt2^2 n2 (n2 + 1) / 2 with x1, v1 the state after the first part.
+TEST(FreeFall, TimeStepChangeKeepsTimeAndLeapfrogExact) {
+  const double dt1 = 1e-4, dt2 = 3e-6;
+  const Vec3 g(0, 0, -9.81), v0(0.5, 0, 1.0);
+  MaterialTable materials({make_material(1e7, 0.25, 0.5)});
+  ParticleStore p;
+  p.add(Vec3::Zero(), 0.01, 2500.0, 0, v0, Vec3::Zero());
+  Simulation sim(materials, p, {}, make_settings(dt1, g));
+  const std::uint64_t n1 = 700, n2 = 1300;
+  sim.run_steps(n1);
+  const Vec3 x1 = sim.particles().position[0], v1 = sim.particles().velocity[0];
+  sim.set_time_step(dt2);
+  EXPECT_EQ(sim.time_step(), dt2);
+  EXPECT_NEAR(sim.time(), n1 * dt1, 1e-15);
+  sim.run_steps(n2);
+  const double t = static_cast<double>(n1) * dt1 + static_cast<double>(n2) * dt2;
+  EXPECT_NEAR(sim.time(), t, 1e-15);
+  EXPECT_EQ(sim.step_count(), n1 + n2);
+  const double m = static_cast<double>(n2);
+  const Vec3 v_expected = v0 + t * g;
+  const Vec3 x_expected = x1 + m * dt2 * v1 + 0.5 * dt2 * dt2 * m * (m + 1.0) * g;
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(sim.particles().velocity[0][c], v_expected[c], 1e-12 * v_expected.norm());
+    EXPECT_NEAR(sim.particles().position[0][c], x_expected[c], 1e-12);
+  }
+  EXPECT_THROW(sim.set_time_step(0.0), std::invalid_argument);
 }
 
 TEST(FreeFall, LocalDampingReducesGravityByOneMinusLambda) {
