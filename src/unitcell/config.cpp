@@ -170,6 +170,9 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
       m.tensile_ultimate_strain =
           r.number("tensile_ultimate_strain", m.tensile_ultimate_strain, 0.0, 1.0,
                    "must be a strain in [0, 1] (softening ends there)");
+      const std::string integration =
+          r.string("softening_integration", "explicit", {"explicit", "implicit"});
+      m.explicit_softening = integration == "explicit";
     }
     r.finish();
   };

@@ -139,6 +139,37 @@ void FeModel::build_dof_map() {
       elastic_stiffness_[e].noalias() += kGaussWeight * det_j_[e][q] * b.transpose() * c * b;
     }
   }
+  // Each element's reduced DOFs and its 30 x m map from them to the element's nodal
+  // displacements (identity rows for free nodes, U + theta x d for coupled ones): fixed once the
+  // DOFs are numbered, so made once. So are the reduced stiffness matrices of elastic elements.
+  element_dofs_.assign(ne, {});
+  element_map_.assign(ne, Eigen::MatrixXd());
+  element_k_.assign(ne, Eigen::MatrixXd());
+  element_r_.assign(ne, Eigen::VectorXd());
+  for (std::size_t e = 0; e < ne; ++e) {
+    const Tet10& t = mesh_.elements[e];
+    std::vector<int>& dofs = element_dofs_[e];
+    Eigen::MatrixXd tr = Eigen::MatrixXd::Zero(30, 36);
+    for (int a = 0; a < 10; ++a) {
+      for (int c = 0; c < 3; ++c) {
+        for (const DofEntry& entry : full_dof_map_[3 * t[a] + c]) {
+          auto it = std::find(dofs.begin(), dofs.end(), entry.dof);
+          const int col = static_cast<int>(it - dofs.begin());
+          if (it == dofs.end()) {
+            dofs.push_back(entry.dof);
+            if (col >= tr.cols()) tr.conservativeResize(30, 2 * tr.cols());
+            tr.col(col).setZero();
+          }
+          tr(3 * a + c, col) += entry.coefficient;
+        }
+      }
+    }
+    element_map_[e] = tr.leftCols(static_cast<int>(dofs.size()));
+    if (materials_[mesh_.region[e]].model == MaterialModel::kElastic) {
+      element_k_[e] = element_map_[e].transpose() * elastic_stiffness_[e] * element_map_[e];
+    }
+  }
+  pattern_ready_ = false;
   committed_.assign(ne * kGaussPoints, PointState{});
   trial_ = committed_;
   q_ = Eigen::VectorXd::Zero(dof_count_);
@@ -166,95 +197,118 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
   residual_.setZero(dof_count_);
   // Element contributions are computed in parallel into per-element slots and summed in element
   // order, so the result does not depend on the thread count.
-  std::vector<std::vector<int>> element_dofs(ne);
-  std::vector<Eigen::MatrixXd> element_k(with_matrix ? ne : 0);
-  std::vector<Eigen::VectorXd> element_r(ne);
   const int ne_int = static_cast<int>(ne);
   bool assembly_failed = false;
 #pragma omp parallel for schedule(static) reduction(|| : assembly_failed)
   for (int e = 0; e < ne_int; ++e) {
-    const Tet10& t = mesh_.elements[e];
     const MaterialParameters& mat = materials_[mesh_.region[e]];
-    // Reduced DOFs of this element and the 30 x m transformation.
-    std::vector<int>& dofs = element_dofs[e];
-    Eigen::MatrixXd tr = Eigen::MatrixXd::Zero(30, 36);
-    for (int a = 0; a < 10; ++a) {
-      for (int c = 0; c < 3; ++c) {
-        for (const DofEntry& entry : full_dof_map_[3 * t[a] + c]) {
-          auto it = std::find(dofs.begin(), dofs.end(), entry.dof);
-          int col = static_cast<int>(it - dofs.begin());
-          if (it == dofs.end()) {
-            dofs.push_back(entry.dof);
-            if (col >= tr.cols()) tr.conservativeResize(30, 2 * tr.cols());
-            tr.col(col).setZero();
-          }
-          tr(3 * a + c, col) += entry.coefficient;
-        }
-      }
-    }
+    const std::vector<int>& dofs = element_dofs_[e];
+    const Eigen::MatrixXd& tr = element_map_[e];
     const int m = static_cast<int>(dofs.size());
     Eigen::VectorXd qe(m);
     for (int j = 0; j < m; ++j) qe[j] = q[dofs[j]];
-    const Vector30 ue = tr.leftCols(m) * qe;
+    if (mat.model == MaterialModel::kElastic) {
+      // Linear elastic elements (the grains, most of the mesh): reduced stiffness made once.
+      element_r_[e].noalias() = element_k_[e] * qe;
+      continue;
+    }
+    const Vector30 ue = tr * qe;
     Matrix30 ke = Matrix30::Zero();
     Vector30 fe = Vector30::Zero();
-    if (mat.model == MaterialModel::kElastic) {
-      // Linear elastic elements (the grains, most of the mesh): stiffness computed once.
-      ke = elastic_stiffness_[e];
-      fe = ke * ue;
-    } else {
-      for (int gp = 0; gp < kGaussPoints; ++gp) {
-        const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][gp]);
-        const Vector6 strain = b * ue;
-        Matrix6 tangent;
-        const std::size_t p = static_cast<std::size_t>(e) * kGaussPoints + gp;
-        Vector6 stress;
-        try {
-          stress = update_stress(mat, strain, committed_[p], trial_[p], tangent);
-        } catch (const std::runtime_error&) {
-          // A wildly diverging iterate: the increment is cut back by the caller.
-          assembly_failed = true;
-          stress.setZero();
-          tangent = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
-        }
-        const double w = kGaussWeight * det_j_[e][gp];
-        fe.noalias() += w * b.transpose() * stress;
-        if (with_matrix) ke.noalias() += w * b.transpose() * tangent * b;
+    for (int gp = 0; gp < kGaussPoints; ++gp) {
+      const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][gp]);
+      const Vector6 strain = b * ue;
+      Matrix6 tangent;
+      const std::size_t p = static_cast<std::size_t>(e) * kGaussPoints + gp;
+      Vector6 stress;
+      try {
+        stress = update_stress(mat, strain, committed_[p], trial_[p], tangent);
+      } catch (const std::runtime_error&) {
+        // A wildly diverging iterate: the increment is cut back by the caller.
+        assembly_failed = true;
+        stress.setZero();
+        tangent = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
       }
+      const double w = kGaussWeight * det_j_[e][gp];
+      fe.noalias() += w * b.transpose() * stress;
+      if (with_matrix) ke.noalias() += w * b.transpose() * tangent * b;
     }
-    element_r[e] = tr.leftCols(m).transpose() * fe;
-    if (with_matrix) {
-      element_k[e] = tr.leftCols(m).transpose() * ke * tr.leftCols(m);
-    }
+    element_r_[e].noalias() = tr.transpose() * fe;
+    if (with_matrix) element_k_[e].noalias() = tr.transpose() * ke * tr;
   }
   assembly_failed_ = assembly_failed;
-  if (with_matrix) triplets_.clear();
+  // Summed in element order, so the result does not depend on the thread count.
   for (std::size_t e = 0; e < ne; ++e) {
-    const auto& dofs = element_dofs[e];
+    const auto& dofs = element_dofs_[e];
+    for (std::size_t i = 0; i < dofs.size(); ++i) residual_[dofs[i]] += element_r_[e][i];
+  }
+  if (!with_matrix) return;
+  // The matrices' pattern is fixed: built once from triplets, then each assembly adds every
+  // element entry into its recorded slot of K_FF or K_FP (same order every time). Entries of
+  // rows of prescribed DOFs are not needed (the reactions come from the residual).
+  if (!pattern_ready_) {
+    std::vector<Eigen::Triplet<double>> ff, fp;
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto& dofs = element_dofs_[e];
+      for (int row : dofs) {
+        if (row >= free_count_) continue;
+        for (int col : dofs) {
+          if (col < free_count_) {
+            ff.emplace_back(row, col, 0.0);
+          } else {
+            fp.emplace_back(row, col - free_count_, 0.0);
+          }
+        }
+      }
+    }
+    k_free_.resize(free_count_, free_count_);
+    k_free_.setFromTriplets(ff.begin(), ff.end());
+    k_free_.makeCompressed();
+    k_coupling_.resize(free_count_, dof_count_ - free_count_);
+    k_coupling_.setFromTriplets(fp.begin(), fp.end());
+    k_coupling_.makeCompressed();
+    // Slot of each (element, i, j) entry: >= 0 in K_FF, < 0 as -(slot + 1) in K_FP, skipped rows
+    // of prescribed DOFs not stored.
+    matrix_slots_.clear();
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto& dofs = element_dofs_[e];
+      for (int col : dofs) {
+        for (int row : dofs) {
+          if (row >= free_count_) continue;
+          if (col < free_count_) {
+            matrix_slots_.push_back(
+                static_cast<std::int64_t>(&k_free_.coeffRef(row, col) - k_free_.valuePtr()));
+          } else {
+            matrix_slots_.push_back(
+                -1 - static_cast<std::int64_t>(&k_coupling_.coeffRef(row, col - free_count_) -
+                                               k_coupling_.valuePtr()));
+          }
+        }
+      }
+    }
+    pattern_ready_ = true;
+  }
+  double* ff_values = k_free_.valuePtr();
+  double* fp_values = k_coupling_.valuePtr();
+  std::fill(ff_values, ff_values + k_free_.nonZeros(), 0.0);
+  std::fill(fp_values, fp_values + k_coupling_.nonZeros(), 0.0);
+  std::size_t slot = 0;
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& dofs = element_dofs_[e];
+    const Eigen::MatrixXd& ke = element_k_[e];
     const int m = static_cast<int>(dofs.size());
-    for (int i = 0; i < m; ++i) residual_[dofs[i]] += element_r[e][i];
-    if (!with_matrix) continue;
     for (int j = 0; j < m; ++j) {
       for (int i = 0; i < m; ++i) {
-        if (dofs[i] < free_count_) triplets_.emplace_back(dofs[i], dofs[j], element_k[e](i, j));
+        if (dofs[i] >= free_count_) continue;
+        const std::int64_t at = matrix_slots_[slot++];
+        if (at >= 0) {
+          ff_values[at] += ke(i, j);
+        } else {
+          fp_values[-1 - at] += ke(i, j);
+        }
       }
     }
   }
-  if (!with_matrix) return;
-  // Rows of free DOFs only: K_FF and K_FP.
-  std::vector<Eigen::Triplet<double>> ff, fp;
-  ff.reserve(triplets_.size());
-  for (const auto& t : triplets_) {
-    if (t.col() < free_count_) {
-      ff.push_back(t);
-    } else {
-      fp.emplace_back(t.row(), t.col() - free_count_, t.value());
-    }
-  }
-  k_free_.resize(free_count_, free_count_);
-  k_free_.setFromTriplets(ff.begin(), ff.end());
-  k_coupling_.resize(free_count_, dof_count_ - free_count_);
-  k_coupling_.setFromTriplets(fp.begin(), fp.end());
 }
 
 bool FeModel::solve(int max_iterations) {
@@ -278,6 +332,7 @@ bool FeModel::solve(int max_iterations) {
   Eigen::VectorXd rhs = -residual_.head(free_count_);
   if (np > 0) rhs -= k_coupling_ * dqp;
   last_iterations_ = 0;
+  double previous_norm = 0;
   for (int it = 0; it < max_iterations; ++it) {
     ++last_iterations_;
     if (free_count_ > 0) {
@@ -289,9 +344,28 @@ bool FeModel::solve(int max_iterations) {
       if (!factorized) return false;
       if (!dq.allFinite()) return false;
       q.head(free_count_) += dq;
+      if (it == 0) q.tail(np) = target;
+      assemble(q, true);
+      // Backtracking line search on the norm of the unbalanced forces: where a crack opens, the
+      // piecewise-smooth return (Rankine corners, a tensile strength that drops to zero) makes
+      // the full Newton step overshoot and cycle. Halving the step up to four times while the
+      // residual grows restores convergence; a step that reduces it is taken as it is, so smooth
+      // problems see plain Newton.
+      if (it > 0) {
+        double alpha = 1.0;
+        for (int k = 0; k < 4 && (assembly_failed_ ||
+                                  residual_.head(free_count_).norm() > previous_norm);
+             ++k) {
+          alpha *= 0.5;
+          q.head(free_count_) -= alpha * dq;
+          assemble(q, true);
+        }
+      }
+      previous_norm = residual_.head(free_count_).norm();
+    } else {
+      if (it == 0) q.tail(np) = target;
+      assemble(q, true);
     }
-    if (it == 0) q.tail(np) = target;
-    assemble(q, true);
     if (assembly_failed_) break;
     const double reaction = np > 0 ? residual_.tail(np).cwiseAbs().maxCoeff() : 0.0;
     const double unbalance =

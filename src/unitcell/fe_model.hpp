@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -80,12 +81,17 @@ class FeModel {
   std::vector<std::vector<Eigen::Matrix<double, 10, 3>>> gradients_;  // per element, Gauss point
   std::vector<std::array<double, 4>> det_j_;
   std::vector<Eigen::Matrix<double, 30, 30>> elastic_stiffness_;  // elastic elements only
+  std::vector<std::vector<int>> element_dofs_;  // reduced DOFs of each element
+  std::vector<Eigen::MatrixXd> element_map_;    // 30 x m: element nodal displacements from them
+  std::vector<Eigen::MatrixXd> element_k_;      // reduced element matrices (elastic: made once)
+  std::vector<Eigen::VectorXd> element_r_;      // reduced element internal forces
+  std::vector<std::int64_t> matrix_slots_;      // value slot of each element matrix entry
+  bool pattern_ready_ = false;
   std::vector<PointState> committed_, trial_;
 
   Eigen::VectorXd q_;         // committed reduced displacements
   Eigen::VectorXd residual_;  // internal force in reduced DOFs at the last assembly
   Eigen::SparseMatrix<double> k_free_, k_coupling_;  // K_FF, K_FP
-  std::vector<Eigen::Triplet<double>> triplets_;
   std::unique_ptr<SparseSolver> solver_;
   double force_scale_ = 0;
   int last_iterations_ = 0;

@@ -2,6 +2,9 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
+#include <dlfcn.h>
+
+#include <mutex>
 
 namespace micpdem::unitcell {
 
@@ -11,7 +14,27 @@ struct SparseSolver::Impl {
   bool cholesky_analysed = false, lu_analysed = false, use_lu = false;
 };
 
+namespace {
+
+// CHOLMOD's supernodal factorisation calls the system BLAS. Debian's OpenBLAS (pthreads) runs its
+// own threads in every call; they spin-wait (sched_yield) between calls and compete with the
+// element loop's OpenMP threads (measured: 438 s of system time in a 12-minute run on 2 cores).
+// One BLAS thread is faster here. OpenBLAS is looked up at run time, so another BLAS works
+// unchanged.
+void use_single_threaded_blas() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    using SetThreads = void (*)(int);
+    if (void* f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) {
+      reinterpret_cast<SetThreads>(f)(1);
+    }
+  });
+}
+
+}  // namespace
+
 SparseSolver::SparseSolver() : impl_(std::make_unique<Impl>()) {
+  use_single_threaded_blas();
   // A softening tangent that is not positive definite is expected (UMFPACK takes over): no
   // CHOLMOD warning on stderr for it.
   impl_->cholesky.cholmod().print = 0;

@@ -124,7 +124,8 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
                                     strength_estimate(load_case, cell.geometry, cement) /
                                     std::max(result.stiffness, 1e-300);
   double u = probe;
-  double step = (final_displacement - probe) / options.steps;
+  const double base_step = (final_displacement - probe) / options.steps;
+  double step = base_step;
   int cutbacks = 0;
   while (u < final_displacement * (1 - 1e-12)) {
     const double next = std::min(u + step, final_displacement);
@@ -135,8 +136,14 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       continue;
     }
     u = next;
+    const double previous_force = result.curve.back().force;
     record(u);
     const double f = result.curve.back().force;
+    if (std::abs(f) < std::abs(previous_force) &&
+        std::abs(previous_force) - std::abs(f) > options.max_force_drop * result.peak &&
+        step > base_step / 32) {
+      step *= 0.5;
+    }
     if (std::abs(f) > result.peak) {
       result.peak = std::abs(f);
       result.peak_displacement = u;

@@ -40,6 +40,9 @@ struct LoadCaseOptions {
   double final_multiple = 4;   // final displacement = this x (strength estimate / stiffness)
   double stop_fraction = 0.3;  // stop once the force has fallen below this fraction of the peak
   int max_cutbacks = 4;
+  // On a falling branch, an increment whose force drop exceeds this fraction of the peak halves
+  // the next increments (down to 1/32 of the initial one) so that the softening curve is resolved.
+  double max_force_drop = 0.1;
   double tolerance = 1e-7;  // Newton: unbalanced force / reaction (1e-7 N per N is plenty)
 };
 

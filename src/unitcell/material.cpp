@@ -112,7 +112,10 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
   bool fully_softened = false;  // strength held at zero: the convex fallback below
   auto value = [&](int k, const Eigen::Vector3d& s, double kappa) {
     return k == 0 ? von_mises(s) - m.compressive_yield_stress
-                  : s[k - 1] - (fully_softened ? 0.0 : tensile_strength(m, kappa));
+                  : s[k - 1] - (fully_softened ? 0.0
+                                                : tensile_strength(m, m.explicit_softening
+                                                                          ? kappa_committed
+                                                                          : kappa));
   };
   const double tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
   std::vector<int> active;
@@ -160,7 +163,8 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
         r[3 + i] = value(k, s, kappa);
         jac.block(3 + i, 0, 1, 3) = a.transpose();
         if (k > 0) {
-          const double h = fully_softened ? 0.0 : softening_slope(m, kappa);
+          const double h =
+              fully_softened || m.explicit_softening ? 0.0 : softening_slope(m, kappa);
           for (int j = 0; j < na; ++j) {
             if (active[j] > 0) jac(3 + i, 3 + j) = -h / e;
           }

@@ -24,6 +24,14 @@ struct MaterialParameters {
   // cut-off.
   double tensile_ultimate_strain = 0;
   bool tension_softening = true;
+  // Softening integrated explicitly in the softening variable: within a load increment the tensile
+  // strength is held at its value of the committed state (the multipliers still accumulate into
+  // it for the next increment). Each increment is then a perfectly plastic problem with a positive
+  // semi-definite tangent, so Newton converges through the post-peak branch where the implicit
+  // (backward-Euler) softening loses it at the first crack; the price is a first-order lag of the
+  // strength, kept small by small increments (run_load_case halves them where the force changes
+  // fast). This is the explicit half of Oliver et al.'s IMPL-EX scheme (CMAME 2008).
+  bool explicit_softening = true;
 };
 
 // History at one Gauss point.

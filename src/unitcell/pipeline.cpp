@@ -24,6 +24,8 @@ const LoadCaseResult* LevelResult::find(LoadCase c) const {
 
 std::vector<LevelResult> run_levels(const UnitCellConfig& config,
                                     const std::function<void(const std::string&)>& progress) {
+  // One case after the other; --threads parallelises the element loops inside (docs/unitcell.md
+  // "Threads": running cases concurrently was measured slower with Debian's OpenBLAS).
   std::vector<LevelResult> out;
   const std::vector<MaterialParameters> materials = {config.grain, config.grain, config.cement};
   for (double level : config.levels) {
@@ -268,6 +270,7 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   summary["bridging_fraction"] = config.mapping.bridging_fraction;
   summary["cement_young_modulus_pa"] = config.cement.young_modulus;
   summary["tension_softening"] = config.cement.tension_softening;
+  summary["softening_integration"] = config.cement.explicit_softening ? "explicit" : "implicit";
   summary["mesh"] = {{"size_max", config.mesh.size_max},
                      {"size_min", config.mesh.size_min},
                      {"neck_factor", config.mesh.neck_factor},

@@ -25,4 +25,6 @@ check '[levels]
 percent = [40, 20]' "percent"
 check '[load]
 cases = ["pull"]' "cases"
+check '[cement]
+softening_integration = "arc_length"' "softening_integration"
 echo "unitcell_bad_config_test: ok"

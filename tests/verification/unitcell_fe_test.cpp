@@ -4,6 +4,8 @@
 // load of the bridge in tension (sigma_t pi a^2).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "unitcell/fe_model.hpp"
@@ -76,13 +78,44 @@ TEST(UnitCellVerification, OneElementTensionCutOffAt4MPaAndCompressionAt40MPa) {
 
 TEST(UnitCellVerification, OneElementLinearTensionSoftening) {
   // sigma = sigma_t (1 - kappa / kappa_u), kappa = eps - sigma / E: closed form in eps.
+  // Implicit (backward-Euler) softening.
   MaterialParameters c{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
+  c.explicit_softening = false;
   const double e = 60e9, st = 4e6, ku = 0.35e-3 - st / e;
+  auto closed_form = [&](double eps) { return st * (1 - eps / ku) / (1 - st / (e * ku)); };
   const std::vector<double> strains = {0.5e-4, 1.0e-4, 1.5e-4, 2.0e-4, 2.5e-4, 2.75e-4};
   const auto s = uniaxial_stress(c, strains);
   for (std::size_t i = 1; i < strains.size(); ++i) {
-    const double expected = st * (1 - strains[i] / ku) / (1 - st / (e * ku));
-    EXPECT_NEAR(s[i], expected, 1e-6 * st) << "at strain " << strains[i];
+    EXPECT_NEAR(s[i], closed_form(strains[i]), 1e-6 * st) << "at strain " << strains[i];
+  }
+}
+
+TEST(UnitCellVerification, OneElementExplicitSofteningLagsOneIncrementAndConverges) {
+  // Explicit softening: in each increment the strength is that of the committed softening
+  // variable, sigma_{n+1} = sigma_t (1 - kappa_n / kappa_u) with kappa_n = eps_n - sigma_n / E,
+  // and with finer increments the curve tends to the implicit closed form.
+  MaterialParameters c{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
+  ASSERT_TRUE(c.explicit_softening);  // the default
+  const double e = 60e9, st = 4e6, ku = 0.35e-3 - st / e;
+  auto closed_form = [&](double eps) { return st * (1 - eps / ku) / (1 - st / (e * ku)); };
+  for (int increments : {10, 200}) {
+    std::vector<double> strains;
+    for (int i = 1; i <= increments; ++i) strains.push_back(2.75e-4 * i / increments);
+    const auto s = uniaxial_stress(c, strains);
+    double worst = 0;
+    for (std::size_t i = 1; i < strains.size(); ++i) {
+      const double kappa_before = std::max(0.0, strains[i - 1] - s[i - 1] / e);
+      const double frozen = st * std::max(0.0, 1 - kappa_before / ku);
+      if (strains[i] * e > frozen) {  // on the cut-off in this increment
+        EXPECT_NEAR(s[i], frozen, 1e-6 * st) << "at strain " << strains[i];
+        if (strains[i] * e > st) worst = std::max(worst, std::abs(s[i] - closed_form(strains[i])));
+      }
+    }
+    // The lag is first order in the increment: 10 increments err by a few per cent of sigma_t,
+    // 200 by well below one per cent.
+    EXPECT_LT(worst, (increments == 10 ? 0.2 : 0.01) * st) << increments << " increments";
+    std::printf("explicit softening, %d increments: largest deviation %.3g of sigma_t\n",
+                increments, worst / st);
   }
 }
 
