@@ -54,7 +54,8 @@ endforeach()
 file(GLOB MICPDEM_UNITCELL_SOURCES CONFIGURE_DEPENDS src/unitcell/*.cpp)
 add_library(micpdem_unitcell STATIC ${MICPDEM_UNITCELL_SOURCES})
 target_include_directories(micpdem_unitcell PUBLIC src ${GMSH_INCLUDE_DIR} ${SUITESPARSE_INCLUDE_DIR})
-target_link_libraries(micpdem_unitcell PUBLIC micpdem_core ${GMSH_LIBRARY} ${SUITESPARSE_LIBRARIES})
+target_link_libraries(micpdem_unitcell PUBLIC micpdem_core ${GMSH_LIBRARY} ${SUITESPARSE_LIBRARIES}
+                                              ${CMAKE_DL_LIBS})
 target_compile_options(micpdem_unitcell PRIVATE -Wall -Wextra -Wpedantic)
 
 file(GLOB MICPDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)

@@ -47,7 +47,12 @@ const char* shape_name(WallShape s) {
 json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
   const Simulation& sim = *b.simulation;
   json p;
+  // time_step is the step in force at the end; with [bonds] time_step the step before the bonds
+  // were made is initial_time_step.
   p["simulation"] = {{"time_step", sim.time_step()},
+                     {"initial_time_step", b.time_step},
+                     {"bonds_time_step",
+                      s.bonds.time_step > 0 ? json(s.bonds.time_step) : json(nullptr)},
                      {"time_step_source", b.time_step_from_user ? "user" : "safety x critical"},
                      {"time_step_safety", s.time_step_safety},
                      {"critical_time_step", b.critical.value},

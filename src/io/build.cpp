@@ -331,6 +331,13 @@ BuiltScenario build_simulation(const Scenario& s) {
   }
 
   built.critical = estimate_critical_time_step(particles, materials, walls, s.local_damping);
+  // [bonds] time_step must suit the grain contacts too (the bonds are checked when made).
+  if (s.bonds.time_step > built.critical.value && !s.allow_time_step_above_critical) {
+    throw InputError(fmt::format(
+        "{}: [bonds] key 'time_step' = {:g}: must be <= the critical time step {:.4g} s of the "
+        "grain contacts; lower it, or set allow_time_step_above_critical = true",
+        file, s.bonds.time_step, built.critical.value));
+  }
   if (s.time_step) {
     built.time_step = *s.time_step;
     built.time_step_from_user = true;

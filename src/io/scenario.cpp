@@ -1054,8 +1054,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     if (!found) {
       throw InputError(
-          fmt::format("{}: [bonds] key 'walls' = \"{}\": no [[wall]] has that name "
-                      "(walls: {})",
+          fmt::format("{}: [bonds] key 'walls' = \"{}\": no wall has that name ([[wall]]s and "
+                      "[sample] container walls: {})",
                       file, name, names.empty() ? "none" : names));
     }
   }

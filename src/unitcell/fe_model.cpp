@@ -353,8 +353,9 @@ bool FeModel::solve(int max_iterations) {
       // problems see plain Newton.
       if (it > 0) {
         double alpha = 1.0;
+        // (Written as "not below" so that a NaN residual also backtracks.)
         for (int k = 0; k < 4 && (assembly_failed_ ||
-                                  residual_.head(free_count_).norm() > previous_norm);
+                                  !(residual_.head(free_count_).norm() <= previous_norm));
              ++k) {
           alpha *= 0.5;
           q.head(free_count_) -= alpha * dq;

@@ -3,6 +3,7 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
 #include <dlfcn.h>
+#include <omp.h>
 
 #include <mutex>
 
@@ -26,7 +27,10 @@ void use_single_threaded_blas() {
   std::call_once(once, [] {
     using SetThreads = void (*)(int);
     if (void* f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) {
+      // An OpenMP build of OpenBLAS also sets the OpenMP thread count: keep --threads.
+      const int threads = omp_get_max_threads();
       reinterpret_cast<SetThreads>(f)(1);
+      omp_set_num_threads(threads);
     }
   });
 }

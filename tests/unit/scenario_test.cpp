@@ -214,6 +214,7 @@ friction_angle_deg = 30
   EXPECT_DOUBLE_EQ(s.bonds.time_step, 2e-7);
   EXPECT_EQ(load_scenario(write("default.toml", sample)).bonds.time_step, 0.0);
   expect_error(sample + "time_step = -1\n", {"[bonds]", "time_step", "-1", "> 0"});
+  expect_error(sample + "time_step = 1.0\n", {"[bonds]", "time_step", "critical time step"});
   expect_error(sample + "walls = [\"lid\"]\n", {"[bonds]", "lid", "mould, bottom, top"});
 }
 
