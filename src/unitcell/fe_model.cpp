@@ -129,16 +129,6 @@ void FeModel::build_dof_map() {
       det_j_[e][q] = g.det_j;
     }
   }
-  elastic_stiffness_.assign(ne, Matrix30::Zero());
-  for (std::size_t e = 0; e < ne; ++e) {
-    const MaterialParameters& mat = materials_[mesh_.region[e]];
-    if (mat.model != MaterialModel::kElastic) continue;
-    const Matrix6 c = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
-    for (int q = 0; q < kGaussPoints; ++q) {
-      const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][q]);
-      elastic_stiffness_[e].noalias() += kGaussWeight * det_j_[e][q] * b.transpose() * c * b;
-    }
-  }
   // Each element's reduced DOFs and its 30 x m map from them to the element's nodal
   // displacements (identity rows for free nodes, U + theta x d for coupled ones): fixed once the
   // DOFs are numbered, so made once. So are the reduced stiffness matrices of elastic elements.
@@ -165,8 +155,15 @@ void FeModel::build_dof_map() {
       }
     }
     element_map_[e] = tr.leftCols(static_cast<int>(dofs.size()));
-    if (materials_[mesh_.region[e]].model == MaterialModel::kElastic) {
-      element_k_[e] = element_map_[e].transpose() * elastic_stiffness_[e] * element_map_[e];
+    const MaterialParameters& mat = materials_[mesh_.region[e]];
+    if (mat.model == MaterialModel::kElastic) {
+      const Matrix6 c = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
+      Matrix30 ke = Matrix30::Zero();
+      for (int q = 0; q < kGaussPoints; ++q) {
+        const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][q]);
+        ke.noalias() += kGaussWeight * det_j_[e][q] * b.transpose() * c * b;
+      }
+      element_k_[e] = element_map_[e].transpose() * ke * element_map_[e];
     }
   }
   pattern_ready_ = false;
@@ -354,13 +351,17 @@ bool FeModel::solve(int max_iterations) {
       if (it > 0) {
         double alpha = 1.0;
         // (Written as "not below" so that a NaN residual also backtracks.)
+        // The trials need only the residual; the tangent is made once, at the accepted point.
+        bool backtracked = false;
         for (int k = 0; k < 4 && (assembly_failed_ ||
                                   !(residual_.head(free_count_).norm() <= previous_norm));
              ++k) {
           alpha *= 0.5;
           q.head(free_count_) -= alpha * dq;
-          assemble(q, true);
+          assemble(q, false);
+          backtracked = true;
         }
+        if (backtracked) assemble(q, true);
       }
       previous_norm = residual_.head(free_count_).norm();
     } else {

@@ -80,7 +80,6 @@ class FeModel {
   std::vector<std::vector<DofEntry>> full_dof_map_;  // (node, component) -> reduced DOFs
   std::vector<std::vector<Eigen::Matrix<double, 10, 3>>> gradients_;  // per element, Gauss point
   std::vector<std::array<double, 4>> det_j_;
-  std::vector<Eigen::Matrix<double, 30, 30>> elastic_stiffness_;  // elastic elements only
   std::vector<std::vector<int>> element_dofs_;  // reduced DOFs of each element
   std::vector<Eigen::MatrixXd> element_map_;    // 30 x m: element nodal displacements from them
   std::vector<Eigen::MatrixXd> element_k_;      // reduced element matrices (elastic: made once)
