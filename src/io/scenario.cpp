@@ -1038,11 +1038,23 @@ Scenario load_scenario(const std::filesystem::path& path) {
     TableReader r(*t, file, "[sample]");
     check_material(r, s.sample.material);
   }
-  // The walls a bond may name: the [[wall]]s and the [sample]'s container walls.
+  // The walls a bond may name: the [[wall]]s and the [sample]'s container walls. Names must be
+  // unique: bonds, wall forces in the output and the lab tests find a wall by its name.
   std::vector<std::string> wall_names;
   for (const WallConfig& w : s.walls) wall_names.push_back(w.wall.name);
   if (s.sample.enabled && s.sample.container_walls) {
     for (const Wall& w : s.sample.container.walls(0)) wall_names.push_back(w.name);
+  }
+  for (std::size_t i = 0; i < wall_names.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (wall_names[i] != wall_names[j]) continue;
+      // [[wall]]s come first: j is always a [[wall]]; i is a later [[wall]] or a container wall.
+      const std::string other = i < s.walls.size() ? fmt::format("[[wall]] #{}", i + 1)
+                                                   : std::string("a [sample] container wall");
+      throw InputError(fmt::format(
+          "{}: [[wall]] #{} key 'name' = \"{}\": {} has the same name; wall names must be unique",
+          file, j + 1, wall_names[i], other));
+    }
   }
   for (const std::string& name : s.bonds.walls) {
     bool found = false;

@@ -15,7 +15,8 @@ struct UnitCellConfig {
   std::filesystem::path file;
   double grain_radius = 2.125e-4;      // m: D50 = 0.425 mm of the study's sand
   double gap_ratio = 0.02;             // g/R, the same at every level
-  double coupling_offset_ratio = 0.3;  // coupled cap starts 0.3 R beyond each grain's centre
+  // coupled cap starts this x R beyond each grain's centre
+  double coupling_offset_ratio = kDefaultCouplingOffsetRatio;
   std::vector<double> levels = {20, 40, 60, 80, 100};  // %
   LevelMappingConfig mapping;
   MaterialParameters grain{MaterialModel::kElastic, 70e9, 0.3};

@@ -154,6 +154,16 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
     }
   }
   if (u >= final_displacement * (1 - 1e-12)) result.reached_end = true;
+  const std::size_t n = result.curve.size();
+  if (n >= 3 && result.stiffness > 0) {
+    const CurvePoint& a = result.curve[n - 2];
+    const CurvePoint& b = result.curve[n - 1];
+    result.end_tangent_ratio =
+        (b.force - a.force) / (b.displacement - a.displacement) / result.stiffness;
+    const bool fell = std::abs(b.force) < 0.99 * result.peak;
+    result.peak_found =
+        result.reached_end && (fell || result.end_tangent_ratio < kPlateauTangentRatio);
+  }
   // Elastic limit: where the secant stiffness first drops 2 % below the initial stiffness
   // (interpolated linearly in the secant ratio between the bracketing points).
   for (std::size_t i = 2; i < result.curve.size(); ++i) {

@@ -47,7 +47,11 @@ std::vector<LevelResult> run_levels(const UnitCellConfig& config,
             "Newton iterations, {:.1f} s{}",
             level, r.bridge_radius_ratio, to_string(c), lc.stiffness, lc.peak, lc.curve.size() - 2,
             lc.newton_iterations, lc.seconds,
-            lc.reached_end ? "" : " (stopped early: Newton did not converge)"));
+            !lc.reached_end ? " (stopped early: Newton did not converge; peak is a lower bound)"
+            : lc.peak_found
+                ? ""
+                : fmt::format(" (no peak: still rising at the end, slope {:.2f} k; a lower bound)",
+                              lc.end_tangent_ratio)));
       }
     }
     out.push_back(std::move(r));
@@ -185,29 +189,48 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   std::string fe =
       "level_percent,bridge_radius_ratio,cement_volume_m3,nodes,elements,case,"
       "free_dofs,stiffness,peak,peak_displacement,elastic_limit_n,reached_end,"
-      "newton_iterations,seconds,assembly_seconds,solve_seconds\n";
+      "end_tangent_ratio,peak_found,newton_iterations,seconds,assembly_seconds,solve_seconds\n";
   for (const auto& lr : results) {
     for (const auto& c : lr.cases) {
       fe += fmt::format(
-          "{:g},{:.6g},{:.6g},{},{},{},{},{:.9g},{:.9g},{:.6g},{:.6g},{},{},{:.2f},"
+          "{:g},{:.6g},{:.6g},{},{},{},{},{:.9g},{:.9g},{:.6g},{:.6g},{},{:.4f},{},{},{:.2f},"
           "{:.2f},{:.2f}\n",
           lr.level, lr.bridge_radius_ratio, lr.cement_volume, lr.nodes, lr.elements,
           to_string(c.load_case), c.free_dofs, c.stiffness, c.peak, c.peak_displacement,
-          c.elastic_limit, c.reached_end ? 1 : 0, c.newton_iterations, c.seconds,
+          c.elastic_limit, c.reached_end ? 1 : 0, c.end_tangent_ratio, c.peak_found ? 1 : 0,
+          c.newton_iterations, c.seconds,
           c.assembly_seconds, c.solve_seconds);
     }
   }
   write_file_atomically(out / "fe_results.csv", fe);
 
   const std::vector<BondRow> rows = bond_rows(config, results);
+  // Strengths without a peak (still rising where the curve ended, or Newton stopped) are lower
+  // bounds; the table says which, so that nobody reads them as failure loads.
+  std::string lower_bounds;
+  for (LoadCase c : {LoadCase::kTension, LoadCase::kShear, LoadCase::kBending, LoadCase::kTwist}) {
+    std::string levels;
+    for (const auto& lr : results) {
+      const LoadCaseResult* r = lr.find(c);
+      if (r && !r->peak_found) levels += fmt::format("{}{:g}", levels.empty() ? "" : ", ", lr.level);
+    }
+    if (!levels.empty()) {
+      lower_bounds += fmt::format("{}{} at {} %", lower_bounds.empty() ? "" : "; ",
+                                  to_string(c), levels);
+    }
+  }
+  if (!lower_bounds.empty()) {
+    lower_bounds = " Lower bounds, no peak reached (force still rising at the end of the curve, or "
+                   "Newton stopped): " + lower_bounds + ".";
+  }
   const std::string comment = fmt::format(
       "# DEM bond parameters from the micpdem unit cell ({}), R = {:g} m, g/R = {:g}, level "
       "mapping {} (bridging fraction {:g}), cement E = {:g} Pa. Cohesions per min(R1,R2)^2, "
       "elastic_modulus = k_n / R; friction, rolling resistance and treatment days copied from "
-      "{}.\n",
+      "{}.{}\n",
       config.file.filename().string(), config.grain_radius, config.gap_ratio,
       to_string(config.mapping.mapping), config.mapping.bridging_fraction,
-      config.cement.young_modulus, config.friction_table.filename().string());
+      config.cement.young_modulus, config.friction_table.filename().string(), lower_bounds);
   write_file_atomically(out / "bond_params.csv", bond_table_csv(rows, comment));
 
   // Monotonicity of every FE-derived column over the levels.
@@ -293,6 +316,8 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
                                    {"peak", c.peak},
                                    {"elastic_limit", c.elastic_limit},
                                    {"reached_end", c.reached_end},
+                                   {"end_tangent_ratio", c.end_tangent_ratio},
+                                   {"peak_found", c.peak_found},
                                    {"free_dofs", c.free_dofs},
                                    {"newton_iterations", c.newton_iterations},
                                    {"seconds", c.seconds}};

@@ -282,3 +282,39 @@ TEST_F(ScenarioFiles, WallBondToAnUnknownWallListsTheWalls) {
                {"[bonds]", "'walls'", "\"floor\"", "wall1"});
   expect_error(kValid + kExplicitBonds + "walls = \"wall1\"\n", {"'walls'", "array of wall names"});
 }
+
+TEST_F(ScenarioFiles, DuplicateWallNamesAreRefused) {
+  const std::string floor = R"(
+[[wall]]
+name = "floor"
+type = "plane"
+point = [0, 0, -1]
+normal = [0, 0, 1]
+material = "sand"
+)";
+  // Two [[wall]]s of one name: the first is named, the second is what collides.
+  expect_error(kValid + floor + floor, {"[[wall]] #2", "'name'", "\"floor\"", "[[wall]] #3",
+                                        "must be unique"});
+  // A [[wall]] named like one of the [sample]'s container walls.
+  const std::string sample = R"(
+[stop]
+max_steps = 1
+)" + kMaterial + R"(
+[sample]
+material = "sand"
+shape = "cylinder"
+diameter = 0.01
+height = 0.01
+porosity = 0.5
+[sample.distribution]
+type = "mono"
+diameter = 2e-3
+[[wall]]
+name = "bottom"
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "sand"
+)";
+  expect_error(sample, {"[[wall]] #1", "\"bottom\"", "[sample] container wall", "must be unique"});
+}

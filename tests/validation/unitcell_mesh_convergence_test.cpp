@@ -20,7 +20,7 @@ TEST(UnitCellValidation, MeshConvergenceOfStiffnessAndPeak) {
   o.final_multiple = 2.5;
   std::vector<double> kn, ks, peak;
   for (const MeshSizes& m : meshes) {
-    const UnitCell cell = make_unit_cell({1e-3, 0.02, 0.6}, m, 0.3);
+    const UnitCell cell = make_unit_cell({1e-3, 0.02, 0.6}, m, kDefaultCouplingOffsetRatio);
     const LoadCaseResult t = run_load_case(cell, {grain, grain, cement}, LoadCase::kTension, o);
     LoadCaseOptions elastic = o;
     elastic.steps = 2;
@@ -35,5 +35,6 @@ TEST(UnitCellValidation, MeshConvergenceOfStiffnessAndPeak) {
   EXPECT_NEAR(ks[2], ks[1], 0.02 * ks[2]);
   EXPECT_NEAR(peak[2], peak[1], 0.02 * peak[2]);
   EXPECT_NEAR(kn[0], kn[2], 0.02 * kn[2]);  // the default mesh is within 2 % too
+  EXPECT_NEAR(ks[0], ks[2], 0.02 * ks[2]);
   EXPECT_NEAR(peak[0], peak[2], 0.02 * peak[2]);
 }

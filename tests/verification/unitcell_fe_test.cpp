@@ -190,4 +190,13 @@ TEST(UnitCellVerification, TensionPlateauOfTheBridgeIsTheLimitLoad) {
   const double limit = 4e6 * M_PI * 0.6e-3 * 0.6e-3;
   EXPECT_GT(r.peak, limit);
   EXPECT_LT(r.peak, 1.02 * limit);
+  // A plateau: the last increment's slope is a tiny fraction of k, so the peak counts as found.
+  EXPECT_LT(std::abs(r.end_tangent_ratio), kPlateauTangentRatio);
+  EXPECT_TRUE(r.peak_found);
+  // The same bridge stopped on the elastic branch has no peak: the flag is not always set.
+  LoadCaseOptions elastic = o;
+  elastic.final_multiple = 0.3;
+  const LoadCaseResult e = run_load_case(cell, {grain, grain, cement}, LoadCase::kTension, elastic);
+  EXPECT_GT(e.end_tangent_ratio, 0.9);
+  EXPECT_FALSE(e.peak_found);
 }
