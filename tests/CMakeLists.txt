@@ -80,6 +80,11 @@ micpdem_test(unitcell_validation_tests validation validation/unitcell_mesh_conve
 add_test(NAME cli_unitcell_bad_config
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_bad_config_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_unitcell_bad_config PROPERTIES LABELS unit)
+add_test(NAME cli_unitcell_reproducible
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_reproducible_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_unitcell_reproducible PROPERTIES LABELS verification
+                     ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # A DEM scenario with the unit-cell bond table instead of the default one (smoke test).
 # Issue acceptance: the high-cementation UCS with the unit cell's bonds fails and is classified.
 add_test(NAME example_damage_ucs_graded9

@@ -30,6 +30,11 @@ void start_model(const char* name) {
   gmsh::option::setNumber("General.NumThreads", 1);
   gmsh::option::setNumber("Mesh.MaxNumThreads3D", 1);
   gmsh::option::setNumber("Mesh.Algorithm3D", 1);  // Delaunay
+  // Surface Delaunay (5), not the default Frontal-Delaunay (6): with 6 the node positions came out
+  // different from run to run (by up to 1e-8 relative, with address-space randomisation: Gmsh
+  // orders some of its containers by pointer), and so did every FE result in its last digits.
+  // Measured: 5 gives the same bits in every run at all levels; so does MeshAdapt (1).
+  gmsh::option::setNumber("Mesh.Algorithm", 5);
   gmsh::option::setNumber("Mesh.RandomSeed", 1);
   gmsh::option::setNumber("Mesh.ElementOrder", 1);
   gmsh::option::setNumber("Mesh.HighOrderOptimize", 0);
@@ -40,7 +45,7 @@ void start_model(const char* name) {
 }
 
 // Reads the tet10 elements of the given volumes (region per volume) into a Mesh, scaled by
-// `scale`; nodes are numbered in the order of Gmsh's node tags (deterministic on one thread).
+// `scale`; nodes are numbered in the order of Gmsh's node tags (the same in every run with the options of start_model).
 Mesh read_mesh(const std::vector<std::pair<int, int>>& volume_regions, double scale) {
   std::vector<std::size_t> tags;
   std::vector<double> coords, parametric;
@@ -83,7 +88,9 @@ Mesh read_mesh(const std::vector<std::pair<int, int>>& volume_regions, double sc
 }
 
 // Second order, then the Jacobian check; curved elements that came out inverted are repaired by
-// Gmsh's high-order optimisation (needed near a = R, where the bridge meets the equator).
+// Gmsh's high-order optimisation (needed near a = R, where the bridge meets the equator). The
+// elastic analogy ("HighOrderElastic") is used: the default "HighOrder" optimiser gave different
+// node positions in every run (measured at a = 0.97 R), the elastic one the same bits.
 Mesh finish_second_order(const std::vector<std::pair<int, int>>& volume_regions, double scale) {
   gmsh::model::mesh::setOrder(2);
   Mesh mesh = read_mesh(volume_regions, scale);
@@ -91,7 +98,7 @@ Mesh finish_second_order(const std::vector<std::pair<int, int>>& volume_regions,
   if (mesh.min_jacobian_ratio <= 0.0) {
     gmsh::option::setNumber("Mesh.HighOrderOptimize", 2);
     try {
-      gmsh::model::mesh::optimize("HighOrder");
+      gmsh::model::mesh::optimize("HighOrderElastic");
     } catch (const std::string&) {
       // "Failed to reach critical value": the mesh may still be valid; the check below decides.
     }

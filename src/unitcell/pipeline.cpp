@@ -48,7 +48,7 @@ std::vector<LevelResult> run_levels(const UnitCellConfig& config,
             level, r.bridge_radius_ratio, to_string(c), lc.stiffness, lc.peak, lc.curve.size() - 2,
             lc.newton_iterations, lc.seconds,
             !lc.reached_end ? " (stopped early: Newton did not converge; peak is a lower bound)"
-            : lc.peak_found
+            : lc.peak_found || c == LoadCase::kCompression  // compression: elastic limit only
                 ? ""
                 : fmt::format(" (no peak: still rising at the end, slope {:.2f} k; a lower bound)",
                               lc.end_tangent_ratio)));
