@@ -570,8 +570,8 @@ static void read_heap(TableReader& r, HeapConfig& h, bool slump) {
       r.number("rest_unbalanced_force", h.rest_unbalanced_force, ratio, ratio_valid);
   h.measure_interval = r.number("measure_interval", h.measure_interval, positive,
                                 "must be a number > 0 (s between profile fits)");
-  h.max_time_after_removal = r.number("max_time_after_removal", h.max_time_after_removal,
-                                      positive, "must be a number > 0 (s)");
+  h.max_time_after_removal = r.number("max_time_after_removal", h.max_time_after_removal, positive,
+                                      "must be a number > 0 (s)");
   h.theta_tolerance = kDegree * r.number("theta_tolerance_deg", h.theta_tolerance / kDegree,
                                          positive, "must be a number > 0 (degrees)");
   h.eta_tolerance = r.number("eta_tolerance", h.eta_tolerance, positive, "must be a number > 0");
@@ -606,10 +606,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
   const std::filesystem::path folder = path.parent_path();
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
-    static const std::set<std::string> top = {"simulation", "stop", "output",     "material",
-                                              "particles",  "wall", "bonds",      "cementation",
-                                              "sample",     "heap", "compression",
-                                              "triaxial",   "slump",      "damage"};
+    static const std::set<std::string> top = {
+        "simulation",  "stop",   "output", "material",    "particles", "wall",  "bonds",
+        "cementation", "sample", "heap",   "compression", "triaxial",  "slump", "damage"};
     if (!top.count(k)) {
       throw InputError(fmt::format(
           "{}: unknown top-level key '{}': valid are [simulation], [stop], [output], [[material]], "
@@ -658,10 +657,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.stop.min_steps = r.count("min_steps", 0, "must be an integer >= 0 (steps)");
     r.finish();
     if (!root.contains("heap") && !root.contains("compression") && !root.contains("triaxial") &&
-        !root.contains("slump") &&
-        s.stop.max_steps == 0 &&
-        !std::isfinite(s.stop.max_time) && s.stop.kinetic_energy_below < 0 &&
-        s.stop.unbalanced_force_below < 0) {
+        !root.contains("slump") && s.stop.max_steps == 0 && !std::isfinite(s.stop.max_time) &&
+        s.stop.kinetic_energy_below < 0 && s.stop.unbalanced_force_below < 0) {
       throw InputError(fmt::format(
           "{}: [stop] has no stop condition: set max_steps, max_time, kinetic_energy_below or "
           "unbalanced_force_below",
@@ -937,26 +934,28 @@ Scenario load_scenario(const std::filesystem::path& path) {
                  "must be an unbalanced-force ratio in (0, 1)");
     c.consolidation_max_time = r.number("consolidation_max_time", c.consolidation_max_time,
                                         positive, "must be a number > 0 (s)");
-    c.hold_checks = static_cast<int>(
-        r.count("hold_checks", static_cast<std::uint64_t>(c.hold_checks), "must be an integer >= 1"));
+    c.hold_checks = static_cast<int>(r.count(
+        "hold_checks", static_cast<std::uint64_t>(c.hold_checks), "must be an integer >= 1"));
     if (c.hold_checks < 1) r.fail("hold_checks", "0", "must be an integer >= 1");
-    c.check_interval = r.count("check_interval", c.check_interval, "must be an integer >= 1 (steps)");
+    c.check_interval =
+        r.count("check_interval", c.check_interval, "must be an integer >= 1 (steps)");
     if (c.check_interval == 0) r.fail("check_interval", "0", "must be an integer >= 1 (steps)");
-    c.max_platen_speed = r.number("max_platen_speed", c.max_platen_speed, positive,
-                                  "must be a number > 0 (m/s)");
+    c.max_platen_speed =
+        r.number("max_platen_speed", c.max_platen_speed, positive, "must be a number > 0 (m/s)");
     c.servo_gain = r.number(
         "servo_gain", c.servo_gain, [](double v) { return v > 0 && v <= 1; },
         "must be a number in (0, 1] (fraction of the stiffness-based correction per step)");
     c.strain_rate = r.number("strain_rate", c.strain_rate, positive, "must be a number > 0 (1/s)");
-    c.max_axial_strain = r.number("max_axial_strain", c.max_axial_strain, fraction,
-                                  "must be a number in (0, 1)");
+    c.max_axial_strain =
+        r.number("max_axial_strain", c.max_axial_strain, fraction, "must be a number in (0, 1)");
     c.stop_after_drop = r.number(
         "stop_after_drop", 0.0, [](double v) { return v >= 0 && v < 1; },
         "must be a number in [0, 1) (0: run to max_axial_strain)");
     const auto membrane_count = [&](const std::string& key, int fallback, int minimum) {
-      const std::string valid = fmt::format("must be 0 (automatic: about one grain per bin) or an "
-                                            "integer >= {}",
-                                            minimum);
+      const std::string valid = fmt::format(
+          "must be 0 (automatic: about one grain per bin) or an "
+          "integer >= {}",
+          minimum);
       const int v = static_cast<int>(r.count(key, static_cast<std::uint64_t>(fallback), valid));
       if (v != 0 && v < minimum) r.fail(key, std::to_string(v), valid);
       return v;

@@ -13,8 +13,8 @@ namespace micpdem::unitcell {
 // Everything `micpdem unitcell CONFIG.toml` needs (docs/unitcell.md lists the keys).
 struct UnitCellConfig {
   std::filesystem::path file;
-  double grain_radius = 2.125e-4;      // m: D50 = 0.425 mm of the study's sand
-  double gap_ratio = 0.02;             // g/R, the same at every level
+  double grain_radius = 2.125e-4;  // m: D50 = 0.425 mm of the study's sand
+  double gap_ratio = 0.02;         // g/R, the same at every level
   // coupled cap starts this x R beyond each grain's centre
   double coupling_offset_ratio = kDefaultCouplingOffsetRatio;
   std::vector<double> levels = {20, 40, 60, 80, 100};  // %

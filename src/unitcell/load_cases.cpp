@@ -160,9 +160,11 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
     const CurvePoint& b = result.curve[n - 1];
     result.end_tangent_ratio =
         (b.force - a.force) / (b.displacement - a.displacement) / result.stiffness;
+    // A force that fell after its maximum is a peak even if Newton then stopped on the falling
+    // branch; a plateau counts only if the curve reached its end (else it may still rise).
     const bool fell = std::abs(b.force) < 0.99 * result.peak;
     result.peak_found =
-        result.reached_end && (fell || result.end_tangent_ratio < kPlateauTangentRatio);
+        fell || (result.reached_end && result.end_tangent_ratio < kPlateauTangentRatio);
   }
   // Elastic limit: where the secant stiffness first drops 2 % below the initial stiffness
   // (interpolated linearly in the secant ratio between the bracketing points).

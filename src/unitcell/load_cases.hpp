@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,8 +21,8 @@ struct UnitCell {
 // Couples the surface nodes of each grain that lie beyond its centre plane by more than
 // coupling_offset_ratio * R (the far cap): at a -> R the bridge reaches the equator, so the
 // coupled cap must stay clear of it. The default 0.6 keeps the edge of the rigid patch far enough
-// from the contact that the shear stiffness is mesh-converged (docs/unitcell.md, mesh convergence);
-// at 0.3 refining the mesh near that edge kept stiffening the grains in shear.
+// from the contact that the shear stiffness converges on refinement (docs/unitcell.md, mesh
+// convergence); at 0.3 refining the mesh near that edge kept stiffening the grains in shear.
 inline constexpr double kDefaultCouplingOffsetRatio = 0.6;
 UnitCell make_unit_cell(const CellGeometry& geometry, const MeshSizes& sizes,
                         double coupling_offset_ratio);
@@ -58,10 +59,10 @@ struct LoadCaseResult {
   double elastic_limit = 0;  // compression: force where the secant stiffness is 2 % below k
   bool reached_end = false;  // final displacement or post-peak stop reached (else Newton failed)
   // Slope of the last increment / stiffness: ~0 on a plateau, negative after a peak; well above 0
-  // means the force was still rising where the curve ended.
-  double end_tangent_ratio = 0;
-  // The peak is a strength, not just the last point: the force fell after it, or the curve ends
-  // on a plateau (end_tangent_ratio below kPlateauTangentRatio), and Newton did not stop early.
+  // means the force was still rising where the curve ended. NaN without two increments.
+  double end_tangent_ratio = std::numeric_limits<double>::quiet_NaN();
+  // The peak is a strength, not just the last point: the force fell after it, or the curve
+  // reached its end on a plateau (end_tangent_ratio below kPlateauTangentRatio).
   bool peak_found = false;
   int newton_iterations = 0;
   int free_dofs = 0;

@@ -45,7 +45,8 @@ void start_model(const char* name) {
 }
 
 // Reads the tet10 elements of the given volumes (region per volume) into a Mesh, scaled by
-// `scale`; nodes are numbered in the order of Gmsh's node tags (the same in every run with the options of start_model).
+// `scale`; nodes are numbered in the order of Gmsh's node tags (the same in every run with the
+// options of start_model).
 Mesh read_mesh(const std::vector<std::pair<int, int>>& volume_regions, double scale) {
   std::vector<std::size_t> tags;
   std::vector<double> coords, parametric;
@@ -97,13 +98,18 @@ Mesh finish_second_order(const std::vector<std::pair<int, int>>& volume_regions,
   mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
   if (mesh.min_jacobian_ratio <= 0.0) {
     gmsh::option::setNumber("Mesh.HighOrderOptimize", 2);
-    try {
-      gmsh::model::mesh::optimize("HighOrderElastic");
-    } catch (const std::string&) {
-      // "Failed to reach critical value": the mesh may still be valid; the check below decides.
+    // The elastic repair first (reproducible); Gmsh's optimiser only if elements stay inverted
+    // (it repairs more, but its node positions vary from run to run).
+    for (const char* method : {"HighOrderElastic", "HighOrder"}) {
+      try {
+        gmsh::model::mesh::optimize(method);
+      } catch (const std::string&) {
+        // "Failed to reach critical value": the mesh may still be valid; the check below decides.
+      }
+      mesh = read_mesh(volume_regions, scale);
+      mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
+      if (mesh.min_jacobian_ratio > 0.0) break;
     }
-    mesh = read_mesh(volume_regions, scale);
-    mesh.min_jacobian_ratio = min_jacobian_ratio(mesh);
   }
   if (mesh.min_jacobian_ratio <= 0.0) {
     throw std::runtime_error(

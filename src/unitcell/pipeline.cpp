@@ -47,7 +47,11 @@ std::vector<LevelResult> run_levels(const UnitCellConfig& config,
             "Newton iterations, {:.1f} s{}",
             level, r.bridge_radius_ratio, to_string(c), lc.stiffness, lc.peak, lc.curve.size() - 2,
             lc.newton_iterations, lc.seconds,
-            !lc.reached_end ? " (stopped early: Newton did not converge; peak is a lower bound)"
+            !lc.reached_end
+                ? (lc.peak_found
+                       ? std::string(" (stopped on the falling branch: Newton did not converge)")
+                       : std::string(
+                             " (stopped early: Newton did not converge; peak is a lower bound)"))
             : lc.peak_found || c == LoadCase::kCompression  // compression: elastic limit only
                 ? ""
                 : fmt::format(" (no peak: still rising at the end, slope {:.2f} k; a lower bound)",
@@ -198,8 +202,7 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
           lr.level, lr.bridge_radius_ratio, lr.cement_volume, lr.nodes, lr.elements,
           to_string(c.load_case), c.free_dofs, c.stiffness, c.peak, c.peak_displacement,
           c.elastic_limit, c.reached_end ? 1 : 0, c.end_tangent_ratio, c.peak_found ? 1 : 0,
-          c.newton_iterations, c.seconds,
-          c.assembly_seconds, c.solve_seconds);
+          c.newton_iterations, c.seconds, c.assembly_seconds, c.solve_seconds);
     }
   }
   write_file_atomically(out / "fe_results.csv", fe);
@@ -212,16 +215,19 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
     std::string levels;
     for (const auto& lr : results) {
       const LoadCaseResult* r = lr.find(c);
-      if (r && !r->peak_found) levels += fmt::format("{}{:g}", levels.empty() ? "" : ", ", lr.level);
+      if (r && !r->peak_found)
+        levels += fmt::format("{}{:g}", levels.empty() ? "" : ", ", lr.level);
     }
     if (!levels.empty()) {
-      lower_bounds += fmt::format("{}{} at {} %", lower_bounds.empty() ? "" : "; ",
-                                  to_string(c), levels);
+      lower_bounds +=
+          fmt::format("{}{} at {} %", lower_bounds.empty() ? "" : "; ", to_string(c), levels);
     }
   }
   if (!lower_bounds.empty()) {
-    lower_bounds = " Lower bounds, no peak reached (force still rising at the end of the curve, or "
-                   "Newton stopped): " + lower_bounds + ".";
+    lower_bounds =
+        " Lower bounds, no peak reached (force still rising at the end of the curve, or "
+        "Newton stopped): " +
+        lower_bounds + ".";
   }
   const std::string comment = fmt::format(
       "# DEM bond parameters from the micpdem unit cell ({}), R = {:g} m, g/R = {:g}, level "

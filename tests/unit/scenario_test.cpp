@@ -100,7 +100,8 @@ TEST_F(ScenarioFiles, UnknownTopLevelTable) {
 }
 
 TEST_F(ScenarioFiles, TriaxialNeedsAPressureAndExcludesCompression) {
-  expect_error(kValid + "\n[triaxial]\nstrain_rate = 1.0\n", {"[triaxial]", "'confining_pressure'"});
+  expect_error(kValid + "\n[triaxial]\nstrain_rate = 1.0\n",
+               {"[triaxial]", "'confining_pressure'"});
   expect_error(kValid + "\n[triaxial]\nconfining_pressure = -5\n",
                {"[triaxial]", "'confining_pressure'", "-5", "> 0"});
   expect_error(kValid + "\n[triaxial]\nconfining_pressure = 1e5\nmembrane_sectors = 2\n",
@@ -209,7 +210,8 @@ stiffness_ratio = 0.3
 friction_angle_deg = 30
 )";
   // A [sample]'s container walls ("bottom" here) may be named by [bonds] walls.
-  const Scenario s = load_scenario(write("ok.toml", sample + "walls = [\"bottom\"]\ntime_step = 2e-7\n"));
+  const Scenario s =
+      load_scenario(write("ok.toml", sample + "walls = [\"bottom\"]\ntime_step = 2e-7\n"));
   EXPECT_EQ(s.bonds.walls, std::vector<std::string>{"bottom"});
   EXPECT_DOUBLE_EQ(s.bonds.time_step, 2e-7);
   EXPECT_EQ(load_scenario(write("default.toml", sample)).bonds.time_step, 0.0);
@@ -293,8 +295,8 @@ normal = [0, 0, 1]
 material = "sand"
 )";
   // Two [[wall]]s of one name: the first is named, the second is what collides.
-  expect_error(kValid + floor + floor, {"[[wall]] #2", "'name'", "\"floor\"", "[[wall]] #3",
-                                        "must be unique"});
+  expect_error(kValid + floor + floor,
+               {"[[wall]] #2", "'name'", "\"floor\"", "[[wall]] #3", "must be unique"});
   // A [[wall]] named like one of the [sample]'s container walls.
   const std::string sample = R"(
 [stop]

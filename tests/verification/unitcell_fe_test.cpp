@@ -4,9 +4,8 @@
 // load of the bridge in tension (sigma_t pi a^2).
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include <cmath>
+#include <cstdio>
 
 #include "unitcell/fe_model.hpp"
 #include "unitcell/load_cases.hpp"
