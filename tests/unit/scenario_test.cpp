@@ -187,8 +187,8 @@ material = "sand"
   EXPECT_NEAR(b.simulation->time_step(), 0.3 * b.critical.value, 1e-18);
 }
 
-TEST_F(ScenarioFiles, BondTimeStepAndSampleWallsInBonds) {
-  const std::string sample = R"(
+// A 10 x 10 mm cylinder [sample] of 2 mm grains (container walls mould, bottom, top).
+const std::string kCylinderSample = R"(
 [stop]
 max_steps = 1
 )" + kMaterial + R"(
@@ -201,6 +201,10 @@ porosity = 0.5
 [sample.distribution]
 type = "mono"
 diameter = 2e-3
+)";
+
+TEST_F(ScenarioFiles, BondTimeStepAndSampleWallsInBonds) {
+  const std::string sample = kCylinderSample + R"(
 [bonds]
 parameters = "explicit"
 normal_cohesion = 1e5
@@ -298,19 +302,7 @@ material = "sand"
   expect_error(kValid + floor + floor,
                {"[[wall]] #2", "'name'", "\"floor\"", "[[wall]] #3", "must be unique"});
   // A [[wall]] named like one of the [sample]'s container walls.
-  const std::string sample = R"(
-[stop]
-max_steps = 1
-)" + kMaterial + R"(
-[sample]
-material = "sand"
-shape = "cylinder"
-diameter = 0.01
-height = 0.01
-porosity = 0.5
-[sample.distribution]
-type = "mono"
-diameter = 2e-3
+  const std::string sample = kCylinderSample + R"(
 [[wall]]
 name = "bottom"
 type = "plane"
