@@ -85,13 +85,13 @@ add_test(NAME cli_unitcell_reproducible
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_unitcell_reproducible PROPERTIES LABELS verification
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
-# A DEM scenario with the unit-cell bond table instead of the default one (smoke test).
 # Issue acceptance: the high-cementation UCS with the unit cell's bonds fails and is classified.
 add_test(NAME example_damage_ucs_graded9
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/damage_example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/damage/ucs_graded9.toml)
 set_tests_properties(example_damage_ucs_graded9 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+# A DEM scenario with the unit-cell bond table instead of the default one (smoke test).
 add_test(NAME example_unitcell_table
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_table_example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/unitcell/ucs_unitcell_table.toml)
