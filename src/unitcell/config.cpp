@@ -173,6 +173,10 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
       const std::string integration =
           r.string("softening_integration", "explicit", {"explicit", "implicit"});
       m.explicit_softening = integration == "explicit";
+      m.softening_reference_length =
+          c.grain_radius *
+          r.number("softening_band_ratio", kDefaultSofteningBandRatio, 0.0, 100.0,
+                   "must be a crack-band width / R in [0, 100] (0: no regularisation)");
     }
     r.finish();
   };
@@ -211,6 +215,12 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
     }
     c.load.steps = static_cast<int>(
         r.number("steps", c.load.steps, 2, 1000, "must be an increment count in [2, 1000]"));
+    c.load.softening_steps =
+        static_cast<int>(r.number("softening_steps", c.load.softening_steps, 2, 1000,
+                                  "must be an increment count in [2, 1000]"));
+    c.load.max_increments =
+        static_cast<int>(r.number("max_increments", c.load.max_increments, 10, 100000,
+                                  "must be an increment count in [10, 100000]"));
     c.load.final_multiple = r.number("final_multiple", c.load.final_multiple, 0.5, 100,
                                      "must be in [0.5, 100] (x strength estimate / stiffness)");
     r.finish();

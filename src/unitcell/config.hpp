@@ -10,6 +10,11 @@
 
 namespace micpdem::unitcell {
 
+// Crack-band width of the tensile softening law in units of R (docs/unitcell.md, material
+// model): the ultimate strain holds over a band as wide as the grain radius, so the fracture energy
+// scales with R and the cell stays geometrically similar at any grain size.
+inline constexpr double kDefaultSofteningBandRatio = 1.0;
+
 // Everything `micpdem unitcell CONFIG.toml` needs (docs/unitcell.md lists the keys).
 struct UnitCellConfig {
   std::filesystem::path file;

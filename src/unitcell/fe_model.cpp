@@ -166,6 +166,20 @@ void FeModel::build_dof_map() {
       element_k_[e] = element_map_[e].transpose() * ke * element_map_[e];
     }
   }
+  // Crack-band size: the edge of the regular tetrahedron of the element's volume (a layer of
+  // Kuhn-split cubes of side c has 1.12 c; docs/unitcell.md).
+  element_size_.assign(ne, 0.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    double volume = 0;
+    for (int q = 0; q < kGaussPoints; ++q) volume += kGaussWeight * det_j_[e][q];
+    element_size_[e] = std::cbrt(6.0 * std::sqrt(2.0) * volume);
+  }
+  compliance_.clear();
+  for (const auto& m : materials_) {
+    compliance_.push_back(elastic_matrix(m.young_modulus, m.poisson_ratio).inverse());
+  }
+  element_dissipation_.assign(ne, 0.0);
+  element_dissipation_gradient_.assign(ne, Eigen::VectorXd());
   pattern_ready_ = false;
   committed_.assign(ne * kGaussPoints, PointState{});
   trial_ = committed_;
@@ -198,7 +212,9 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
   bool assembly_failed = false;
 #pragma omp parallel for schedule(static) reduction(|| : assembly_failed)
   for (int e = 0; e < ne_int; ++e) {
-    const MaterialParameters& mat = materials_[mesh_.region[e]];
+    const MaterialParameters mat =
+        crack_band_material(materials_[mesh_.region[e]], element_size_[e]);
+    const Matrix6& compliance = compliance_[mesh_.region[e]];
     const std::vector<int>& dofs = element_dofs_[e];
     const Eigen::MatrixXd& tr = element_map_[e];
     const int m = static_cast<int>(dofs.size());
@@ -207,11 +223,14 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
     if (mat.model == MaterialModel::kElastic) {
       // Linear elastic elements (the grains, most of the mesh): reduced stiffness made once.
       element_r_[e].noalias() = element_k_[e] * qe;
+      element_dissipation_[e] = 0;
       continue;
     }
     const Vector30 ue = tr * qe;
     Matrix30 ke = Matrix30::Zero();
     Vector30 fe = Vector30::Zero();
+    Vector30 dissipation_gradient = Vector30::Zero();
+    double dissipation = 0;
     for (int gp = 0; gp < kGaussPoints; ++gp) {
       const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][gp]);
       const Vector6 strain = b * ue;
@@ -229,15 +248,33 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
       const double w = kGaussWeight * det_j_[e][gp];
       fe.noalias() += w * b.transpose() * stress;
       if (with_matrix) ke.noalias() += w * b.transpose() * tangent * b;
+      // Plastic work of the increment, sigma : d eps_p, and its gradient: with eps_p = eps -
+      // C^-1 sigma, d/d eps = sigma + D^T (d eps_p - C^-1 sigma) (zero at an elastic point).
+      if (trial_[p].plastic) {
+        const Vector6 plastic_increment = trial_[p].plastic_strain - committed_[p].plastic_strain;
+        dissipation += w * stress.dot(plastic_increment);
+        const Vector6 gradient =
+            stress + tangent.transpose() * (plastic_increment - compliance * stress);
+        dissipation_gradient.noalias() += w * b.transpose() * gradient;
+      }
     }
+    element_dissipation_[e] = dissipation;
+    element_dissipation_gradient_[e].noalias() = tr.transpose() * dissipation_gradient;
     element_r_[e].noalias() = tr.transpose() * fe;
     if (with_matrix) element_k_[e].noalias() = tr.transpose() * ke * tr;
   }
   assembly_failed_ = assembly_failed;
   // Summed in element order, so the result does not depend on the thread count.
+  step_dissipation_ = 0;
+  dissipation_gradient_.setZero(dof_count_);
   for (std::size_t e = 0; e < ne; ++e) {
     const auto& dofs = element_dofs_[e];
     for (std::size_t i = 0; i < dofs.size(); ++i) residual_[dofs[i]] += element_r_[e][i];
+    if (materials_[mesh_.region[e]].model == MaterialModel::kElastic) continue;
+    step_dissipation_ += element_dissipation_[e];
+    for (std::size_t i = 0; i < dofs.size(); ++i) {
+      dissipation_gradient_[dofs[i]] += element_dissipation_gradient_[e][i];
+    }
   }
   if (!with_matrix) return;
   // The matrices' pattern is fixed: built once from triplets, then each assembly adds every
@@ -308,8 +345,7 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
   }
 }
 
-bool FeModel::solve(int max_iterations) {
-  if (!built_) build_dof_map();
+Eigen::VectorXd FeModel::prescribed_targets() const {
   const int np = dof_count_ - free_count_;
   Eigen::VectorXd target(np);
   for (std::size_t i = 0; i < mesh_.nodes.size(); ++i) {
@@ -322,6 +358,30 @@ bool FeModel::solve(int max_iterations) {
       if (body_control_[b][k]) target[body_dof_[b][k] - free_count_] = body_target_[b][k];
     }
   }
+  return target;
+}
+
+// Converged when the unbalanced force is negligible against the reactions, or the largest
+// reaction so far (a cracked bridge carries almost nothing), or the model's force scale when
+// nothing is loaded.
+bool FeModel::converged(double unbalance, double reaction) const {
+  const double reference = std::max(reaction, peak_reaction_);
+  return unbalance <= tolerance_ * reference + 1e-15 * force_scale_;
+}
+
+void FeModel::commit(const Eigen::VectorXd& q, double reaction) {
+  peak_reaction_ = std::max(reaction, peak_reaction_);
+  last_increment_ = q - q_;
+  q_ = q;
+  committed_ = trial_;
+  last_step_dissipation_ = step_dissipation_;
+  dissipated_energy_ += step_dissipation_;
+}
+
+bool FeModel::solve(int max_iterations) {
+  if (!built_) build_dof_map();
+  const int np = dof_count_ - free_count_;
+  const Eigen::VectorXd target = prescribed_targets();
   Eigen::VectorXd q = q_;
   // First iteration: tangent at the committed state, prescribed increment applied through K_FP.
   assemble(q, true);
@@ -353,8 +413,8 @@ bool FeModel::solve(int max_iterations) {
         // (Written as "not below" so that a NaN residual also backtracks.)
         // The trials need only the residual; the tangent is made once, at the accepted point.
         bool backtracked = false;
-        for (int k = 0; k < 4 && (assembly_failed_ ||
-                                  !(residual_.head(free_count_).norm() <= previous_norm));
+        for (int k = 0;
+             k < 4 && (assembly_failed_ || !(residual_.head(free_count_).norm() <= previous_norm));
              ++k) {
           alpha *= 0.5;
           q.head(free_count_) -= alpha * dq;
@@ -372,14 +432,8 @@ bool FeModel::solve(int max_iterations) {
     const double reaction = np > 0 ? residual_.tail(np).cwiseAbs().maxCoeff() : 0.0;
     const double unbalance =
         free_count_ > 0 ? residual_.head(free_count_).cwiseAbs().maxCoeff() : 0.0;
-    // Converged when the unbalanced force is negligible against the reactions, or the largest
-    // reaction so far (a cracked bridge carries almost nothing), or the model's force scale when
-    // nothing is loaded.
-    const double reference = std::max(reaction, peak_reaction_);
-    if (unbalance <= tolerance_ * reference + 1e-15 * force_scale_) {
-      peak_reaction_ = reference;
-      q_ = q;
-      committed_ = trial_;
+    if (converged(unbalance, reaction)) {
+      commit(q, reaction);
       return true;
     }
     rhs = -residual_.head(free_count_);
@@ -387,6 +441,87 @@ bool FeModel::solve(int max_iterations) {
   // Restore the committed residual so that reactions still describe the committed state.
   assemble(q_, false);
   return false;
+}
+
+bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_increment,
+                                           double predictor_scale, int max_iterations) {
+  if (!built_) build_dof_map();
+  if (!body_control_[body][k]) throw std::logic_error("dissipation control of a free DOF");
+  const int np = dof_count_ - free_count_;
+  const int driven = body_dof_[body][k] - free_count_;  // among the prescribed DOFs
+  // Predictor: the last increment of every DOF, scaled. Moving only the driven DOF would unload
+  // the crack elastically after a snap-back (no plastic point: no dissipation to control).
+  Eigen::VectorXd q = q_;
+  if (last_increment_.size() == q.size()) q += predictor_scale * last_increment_;
+  last_iterations_ = 0;
+  auto factorize = [&]() {
+    const auto start = std::chrono::steady_clock::now();
+    const bool ok = solver_->factorize(k_free_);
+    solve_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return ok;
+  };
+  auto solve = [&](const Eigen::VectorXd& b) {
+    const auto start = std::chrono::steady_clock::now();
+    Eigen::VectorXd x = solver_->solve(b);
+    solve_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return x;
+  };
+  // On failure the committed residual is restored, so that reactions describe the committed state.
+  auto fail = [&]() {
+    assemble(q_, false);
+    return false;
+  };
+  const double scale = std::abs(dissipation_increment);
+  for (int it = 0; it < max_iterations; ++it) {
+    ++last_iterations_;
+    assemble(q, true);
+    if (assembly_failed_) break;
+    const double reaction = residual_.tail(np).cwiseAbs().maxCoeff();
+    const double unbalance = residual_.head(free_count_).cwiseAbs().maxCoeff();
+    const double constraint = step_dissipation_ - dissipation_increment;
+    if (converged(unbalance, reaction) && std::abs(constraint) <= 1e-6 * scale) {
+      commit(q, reaction);
+      body_target_[body][k] = q[free_count_ + driven];
+      return true;
+    }
+    // Bordered Newton step on [K_FF k_Fd; a_F^T a_d] [dq; dlambda] = -[r_F; g], solved with the
+    // one factorisation of K_FF: dq = x1 - dlambda x2.
+    if (!factorize()) return fail();
+    const Eigen::VectorXd x1 = solve(-residual_.head(free_count_));
+    const Eigen::VectorXd x2 = solve(Eigen::VectorXd(k_coupling_.col(driven)));
+    if (!x1.allFinite() || !x2.allFinite()) return fail();
+    const Eigen::VectorXd a_free = dissipation_gradient_.head(free_count_);
+    const double a_driven = dissipation_gradient_[free_count_ + driven];
+    const double denominator = a_driven - a_free.dot(x2);
+    if (!(std::abs(denominator) > 0)) return fail();
+    const double dlambda = (-constraint - a_free.dot(x1)) / denominator;
+    q.head(free_count_) += x1 - dlambda * x2;
+    q[free_count_ + driven] += dlambda;
+  }
+  return fail();
+}
+
+FeModel::Snapshot FeModel::snapshot() const {
+  return {q_,
+          last_increment_,
+          committed_,
+          body_target_,
+          dissipated_energy_,
+          last_step_dissipation_,
+          peak_reaction_};
+}
+
+void FeModel::restore(const Snapshot& s) {
+  q_ = s.q;
+  last_increment_ = s.last_increment;
+  committed_ = s.points;
+  body_target_ = s.body_target;
+  dissipated_energy_ = s.dissipated_energy;
+  last_step_dissipation_ = s.last_step_dissipation;
+  peak_reaction_ = s.peak_reaction;
+  if (built_) assemble(q_, false);  // reactions of the restored state
 }
 
 Eigen::Matrix<double, 6, 1> FeModel::rigid_body_reaction(int body) const {

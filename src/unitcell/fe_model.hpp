@@ -36,6 +36,38 @@ class FeModel {
   // Newton iterations from the committed state to the current targets; on success the state is
   // committed and true returned; on failure the committed state is kept.
   bool solve(int max_iterations = 25);
+  // Dissipation control (the energy-release path following of Gutierrez 2004 and Verhoosel et
+  // al. 2009, with the dissipation summed over the Gauss points): prescribed DOF k of body b
+  // becomes the load factor, found together with the displacements so that the plastic work of
+  // the increment, sum over points of w sigma : (eps_p - eps_p,committed), equals
+  // `dissipation_increment` (J). Dissipation only grows, so this follows a snap-back (the driven
+  // displacement then decreases) where displacement control has no solution. The first iterate
+  // is the committed state plus `predictor_scale` x the last committed increment. On success the
+  // state, the DOF's target and the dissipated energy are committed and true returned; on failure
+  // nothing changes.
+  bool solve_dissipation_controlled(int body, int k, double dissipation_increment,
+                                    double predictor_scale, int max_iterations = 25);
+  // The committed state, to take back an accepted increment (e.g. one that changed the force too
+  // much to resolve the curve).
+  struct Snapshot {
+    Eigen::VectorXd q, last_increment;
+    std::vector<PointState> points;
+    std::vector<std::array<double, 6>> body_target;
+    double dissipated_energy = 0, last_step_dissipation = 0, peak_reaction = 0;
+  };
+  Snapshot snapshot() const;
+  void restore(const Snapshot& s);
+
+  // Switches every softening material between the consistent and the held-strength tangent
+  // (MaterialParameters::consistent_softening_tangent); the stress update is the same.
+  void set_consistent_softening_tangent(bool consistent) {
+    for (auto& m : materials_) m.consistent_softening_tangent = consistent;
+  }
+
+  // Plastic work dissipated up to the committed state, and in its last increment (J).
+  double dissipated_energy() const { return dissipated_energy_; }
+  double last_step_dissipation() const { return last_step_dissipation_; }
+
   // Largest unbalanced force on a free DOF, relative to the largest reaction (default 1e-9).
   void set_tolerance(double relative) { tolerance_ = relative; }
 
@@ -61,6 +93,9 @@ class FeModel {
   };
   void build_dof_map();
   void assemble(const Eigen::VectorXd& q, bool with_matrix);
+  Eigen::VectorXd prescribed_targets() const;
+  bool converged(double unbalance, double reaction) const;
+  void commit(const Eigen::VectorXd& q, double reaction);
 
   const Mesh& mesh_;
   std::vector<MaterialParameters> materials_;
@@ -87,9 +122,17 @@ class FeModel {
   std::vector<std::int64_t> matrix_slots_;      // value slot of each element matrix entry
   bool pattern_ready_ = false;
   std::vector<PointState> committed_, trial_;
+  std::vector<double> element_size_;         // (6 sqrt 2 V)^(1/3), for the crack band
+  std::vector<Matrix6> compliance_;          // per region
+  std::vector<double> element_dissipation_;  // of the increment, per element
+  std::vector<Eigen::VectorXd> element_dissipation_gradient_;
+  double step_dissipation_ = 0;           // of the iterate, from the committed state
+  Eigen::VectorXd dissipation_gradient_;  // d(step dissipation)/dq, reduced DOFs
+  double dissipated_energy_ = 0, last_step_dissipation_ = 0;
 
-  Eigen::VectorXd q_;         // committed reduced displacements
-  Eigen::VectorXd residual_;  // internal force in reduced DOFs at the last assembly
+  Eigen::VectorXd q_;               // committed reduced displacements
+  Eigen::VectorXd last_increment_;  // q_ minus the state committed before it
+  Eigen::VectorXd residual_;        // internal force in reduced DOFs at the last assembly
   Eigen::SparseMatrix<double> k_free_, k_coupling_;  // K_FF, K_FP
   std::unique_ptr<SparseSolver> solver_;
   double force_scale_ = 0;

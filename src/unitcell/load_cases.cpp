@@ -127,32 +127,120 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   const double base_step = (final_displacement - probe) / options.steps;
   double step = base_step;
   int cutbacks = 0;
-  while (u < final_displacement * (1 - 1e-12)) {
-    const double next = std::min(u + step, final_displacement);
-    model.set_rigid_dof_target(body, driven, sign * next);
-    if (!model.solve()) {
-      if (++cutbacks > options.max_cutbacks) break;
-      step *= 0.5;
-      continue;
-    }
-    u = next;
+  // Softening (not in compression, where the cement is confined and cracks play no part): past the
+  // first plastic work, dissipation control, sized by the fracture energy of the bridge section.
+  const bool follow_softening = cement.model == MaterialModel::kJ2Rankine &&
+                                cement.tension_softening && load_case != LoadCase::kCompression;
+  const double a = cell.geometry.bridge_radius_ratio * cell.geometry.grain_radius;
+  const double band = cement.softening_reference_length > 0 ? cement.softening_reference_length
+                                                            : 0.1 * cell.geometry.grain_radius;
+  const double fracture_energy =
+      0.5 * cement.tensile_yield_stress *
+      std::max(cement.tensile_ultimate_strain - cement.tensile_yield_stress / cement.young_modulus,
+               0.0) *
+      band * M_PI * a * a;
+  const double base_dissipation = fracture_energy / std::max(options.softening_steps, 1);
+  double dissipation_step = base_dissipation;
+  double last_du = 0, last_dd = 0;  // of the last accepted increment
+  int failures = 0;
+  // Displacement control follows the rising branch in few increments; dissipation control takes
+  // over near the peak: once an increment that dissipated energy has a tangent below a quarter of
+  // the stiffness, the force fell, or Newton failed with the crack already opening.
+  bool by_dissipation = false;
+  const bool can_switch = follow_softening && base_dissipation > 0;
+  auto accept = [&](double next) {
     const double previous_force = result.curve.back().force;
+    last_du = next - u;
+    last_dd = model.last_step_dissipation();
+    u = next;
     record(u);
     const double f = result.curve.back().force;
-    if (std::abs(f) < std::abs(previous_force) &&
-        std::abs(previous_force) - std::abs(f) > options.max_force_drop * result.peak &&
-        step > base_step / 32) {
-      step *= 0.5;
-    }
     if (std::abs(f) > result.peak) {
       result.peak = std::abs(f);
       result.peak_displacement = u;
     }
-    if (result.peak > 0 && std::abs(f) < options.stop_fraction * result.peak) {
+    return std::abs(std::abs(f) - std::abs(previous_force));
+  };
+  // With softening every curve but compression has a peak at zero normal force (a fully cracked
+  // section carries nothing), so it is followed past the final displacement until the force has
+  // fallen from its peak (or max_increments).
+  auto past_peak = [&]() {
+    return result.peak > 0 && std::abs(result.curve.back().force) < 0.99 * result.peak;
+  };
+  while ((u < final_displacement * (1 - 1e-12) || (follow_softening && !past_peak())) &&
+         static_cast<int>(result.curve.size()) < options.max_increments) {
+    if (by_dissipation) {
+      result.dissipation_controlled = true;
+      // Predictor: the last increment scaled to the dissipation asked for.
+      const double predictor = std::min(dissipation_step / last_dd, 4.0);
+      const FeModel::Snapshot before = model.snapshot();
+      bool solved = model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
+      if (!solved && !cement.consistent_softening_tangent) {
+        // The held-strength tangent converges only linearly and can fail where one crack
+        // carries the whole response: retry this increment with the consistent tangent.
+        model.set_consistent_softening_tangent(true);
+        solved = model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
+        model.set_consistent_softening_tangent(false);
+      }
+      if (!solved) {
+        if (++failures > 2 * options.max_cutbacks) break;
+        dissipation_step *= 0.5;
+        continue;
+      }
+      // An increment that changes the force by more than twice the resolution asked for is taken
+      // back and retried with half the dissipation (a snap-back can release much of the force for
+      // little dissipation), down to 1/256 of the initial increment.
+      const double force_before = result.curve.back().force;
+      const double force_after = model.rigid_body_reaction(body)[driven] * sign;
+      if (std::abs(force_after - force_before) > 2 * options.max_force_drop * result.peak &&
+          dissipation_step > base_dissipation / 256) {
+        model.restore(before);
+        dissipation_step *= 0.5;
+        continue;
+      }
+      failures = 0;
+      const double next = sign * model.rigid_body_displacement(body)[driven];
+      const double change = accept(next);
+      // Increments sized so that the force changes by a few per cent of the peak per increment.
+      if (change > options.max_force_drop * result.peak) {
+        dissipation_step *= 0.5;
+      } else if (change < 0.5 * options.max_force_drop * result.peak &&
+                 model.last_iterations() <= 12) {  // linear convergence: 8-12 is normal
+        dissipation_step = std::min(2 * dissipation_step, 64 * base_dissipation);
+      }
+    } else {
+      const double next =
+          u < final_displacement * (1 - 1e-12) ? std::min(u + step, final_displacement) : u + step;
+      model.set_rigid_dof_target(body, driven, sign * next);
+      if (!model.solve()) {
+        if (can_switch && model.dissipated_energy() > 0 && last_dd > 0) {
+          by_dissipation = true;
+          continue;
+        }
+        if (++cutbacks > options.max_cutbacks) break;
+        step *= 0.5;
+        continue;
+      }
+      const double previous_force = result.curve.back().force;
+      const double previous_u = u;
+      accept(next);
+      const double f = result.curve.back().force;
+      const double tangent_ratio =
+          (std::abs(f) - std::abs(previous_force)) / (next - previous_u) / result.stiffness;
+      if (can_switch && last_dd > 0 && tangent_ratio < 0.25) by_dissipation = true;
+      if (std::abs(f) < std::abs(previous_force) &&
+          std::abs(previous_force) - std::abs(f) > options.max_force_drop * result.peak &&
+          step > base_step / 32) {
+        step *= 0.5;
+      }
+    }
+    if (result.peak > 0 &&
+        std::abs(result.curve.back().force) < options.stop_fraction * result.peak) {
       result.reached_end = true;
       break;
     }
   }
+  result.dissipated_energy = model.dissipated_energy();
   if (u >= final_displacement * (1 - 1e-12)) result.reached_end = true;
   const std::size_t n = result.curve.size();
   if (n >= 3 && result.stiffness > 0) {

@@ -48,6 +48,12 @@ struct LoadCaseOptions {
   // the next increments (down to 1/32 of the initial one) so that the softening curve is resolved.
   double max_force_drop = 0.1;
   double tolerance = 1e-7;  // Newton: unbalanced force / reaction (1e-7 N per N is plenty)
+  // With tension softening (not in compression): once an increment dissipates energy, the path is
+  // followed by dissipation control (FeModel::solve_dissipation_controlled), aiming at this many
+  // increments for the fracture energy of the bridge section, G_f pi a^2, and at most
+  // max_increments in all.
+  int softening_steps = 40;
+  int max_increments = 400;
 };
 
 struct LoadCaseResult {
@@ -58,6 +64,8 @@ struct LoadCaseResult {
   double peak_displacement = 0;
   double elastic_limit = 0;  // compression: force where the secant stiffness is 2 % below k
   bool reached_end = false;  // final displacement or post-peak stop reached (else Newton failed)
+  bool dissipation_controlled = false;  // the path past the first plastic work followed so
+  double dissipated_energy = 0;         // plastic work at the end of the curve, J
   // Slope of the last increment / stiffness: ~0 on a plateau, negative after a peak; well above 0
   // means the force was still rising where the curve ended. NaN without two increments.
   double end_tangent_ratio = std::numeric_limits<double>::quiet_NaN();

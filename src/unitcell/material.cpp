@@ -112,10 +112,10 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
   bool fully_softened = false;  // strength held at zero: the convex fallback below
   auto value = [&](int k, const Eigen::Vector3d& s, double kappa) {
     return k == 0 ? von_mises(s) - m.compressive_yield_stress
-                  : s[k - 1] - (fully_softened ? 0.0
-                                                : tensile_strength(m, m.explicit_softening
-                                                                          ? kappa_committed
-                                                                          : kappa));
+                  : s[k - 1] -
+                        (fully_softened
+                             ? 0.0
+                             : tensile_strength(m, m.explicit_softening ? kappa_committed : kappa));
   };
   const double tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
   std::vector<int> active;
@@ -163,8 +163,7 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
         r[3 + i] = value(k, s, kappa);
         jac.block(3 + i, 0, 1, 3) = a.transpose();
         if (k > 0) {
-          const double h =
-              fully_softened || m.explicit_softening ? 0.0 : softening_slope(m, kappa);
+          const double h = fully_softened || m.explicit_softening ? 0.0 : softening_slope(m, kappa);
           for (int j = 0; j < na; ++j) {
             if (active[j] > 0) jac(3 + i, 3 + j) = -h / e;
           }
@@ -288,6 +287,21 @@ Matrix6 elastic_matrix(double young_modulus, double poisson_ratio) {
   return c;
 }
 
+MaterialParameters crack_band_material(const MaterialParameters& material, double element_size) {
+  MaterialParameters m = material;
+  if (m.model != MaterialModel::kJ2Rankine || !m.tension_softening ||
+      m.softening_reference_length <= 0 || element_size <= 0) {
+    return m;
+  }
+  const double yield_strain = m.tensile_yield_stress / m.young_modulus;
+  const double softening_strain = m.tensile_ultimate_strain - yield_strain;
+  if (softening_strain <= 0) return m;  // perfectly plastic cut-off: nothing to regularise
+  m.tensile_ultimate_strain =
+      yield_strain +
+      std::max(softening_strain * m.softening_reference_length / element_size, 0.01 * yield_strain);
+  return m;
+}
+
 Vector6 update_stress(const MaterialParameters& m, const Vector6& strain,
                       const PointState& committed, PointState& trial, Matrix6& tangent) {
   switch (m.model) {
@@ -304,13 +318,39 @@ Vector6 update_stress(const MaterialParameters& m, const Vector6& strain,
       // The multi-surface tangent in principal space plus the spin of the principal axes is
       // long to write and easy to get wrong: a forward difference of the same update is exact to
       // ~1e-7 and keeps Newton's convergence practically quadratic.
+      //
+      // With implicit softening the difference is taken at the strength of this update held
+      // fixed (the perfectly plastic return from the same trial state, which gives the same
+      // stress): the softening slope is left out of the tangent, which stays positive
+      // semi-definite, so the global system keeps the supernodal Cholesky factorisation (an
+      // indefinite one needs LDL^T or LU: 1.4 s against 0.16 s per Newton iteration on the 60 %
+      // shear curve). The stress update, and hence the solution, is still the backward-Euler one;
+      // Newton converges linearly instead of quadratically where points soften.
+      const MaterialParameters* difference_material = &m;
+      const PointState* difference_state = &committed;
+      MaterialParameters frozen_material;
+      PointState frozen_state;
+      Vector6 base = stress;
+      if (m.tension_softening && !m.explicit_softening && m.consistent_softening_tangent == false) {
+        frozen_material = m;
+        frozen_material.explicit_softening = true;
+        frozen_state = committed;
+        frozen_state.tensile_plastic_strain = trial.tensile_plastic_strain;
+        difference_material = &frozen_material;
+        difference_state = &frozen_state;
+        PointState scratch;
+        base = j2_rankine_stress(frozen_material, strain, frozen_state, scratch);
+      }
       const double h =
           1e-7 * std::max(strain.cwiseAbs().maxCoeff(), m.tensile_yield_stress / m.young_modulus);
       for (int j = 0; j < 6; ++j) {
         Vector6 perturbed = strain;
         perturbed[j] += h;
         PointState scratch;
-        tangent.col(j) = (j2_rankine_stress(m, perturbed, committed, scratch) - stress) / h;
+        tangent.col(j) =
+            (j2_rankine_stress(*difference_material, perturbed, *difference_state, scratch) -
+             base) /
+            h;
       }
       return stress;
     }

@@ -32,7 +32,22 @@ struct MaterialParameters {
   // strength, kept small by small increments (run_load_case halves them where the force changes
   // fast). This is the explicit half of Oliver et al.'s IMPL-EX scheme (CMAME 2008).
   bool explicit_softening = true;
+  // Implicit softening: the consistent tangent (indefinite once points soften: LDL^T / LU) or,
+  // false, the tangent at the updated strength held fixed (positive semi-definite: Cholesky;
+  // the same solution, linear convergence). material.cpp, update_stress.
+  bool consistent_softening_tangent = false;
+  // Crack band (Bazant & Oh 1983): the softening law above is taken to hold in a band this wide
+  // (m); an element of size h softens over (ultimate - yield) * length / h of plastic strain, so
+  // that the energy dissipated per unit crack area, G_f = sigma_t (ultimate - yield) length / 2,
+  // does not depend on the mesh. 0: the strain law as given in every element (unregularised).
+  double softening_reference_length = 0;
 };
+
+// The material of an element of characteristic size h (m) under the crack band: the tensile
+// ultimate strain rescaled so that the element dissipates the fracture energy of the reference
+// band; never below 1.01 x the yield strain (an element larger than ~4 reference lengths would
+// otherwise snap back on its own). Unchanged without softening or without a reference length.
+MaterialParameters crack_band_material(const MaterialParameters& material, double element_size);
 
 // History at one Gauss point.
 struct PointState {

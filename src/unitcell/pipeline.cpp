@@ -193,16 +193,18 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   std::string fe =
       "level_percent,bridge_radius_ratio,cement_volume_m3,nodes,elements,case,"
       "free_dofs,stiffness,peak,peak_displacement,elastic_limit_n,reached_end,"
-      "end_tangent_ratio,peak_found,newton_iterations,seconds,assembly_seconds,solve_seconds\n";
+      "end_tangent_ratio,peak_found,newton_iterations,seconds,assembly_seconds,solve_seconds,"
+      "dissipation_controlled,dissipated_energy_j\n";
   for (const auto& lr : results) {
     for (const auto& c : lr.cases) {
       fe += fmt::format(
           "{:g},{:.6g},{:.6g},{},{},{},{},{:.9g},{:.9g},{:.6g},{:.6g},{},{:.4f},{},{},{:.2f},"
-          "{:.2f},{:.2f}\n",
+          "{:.2f},{:.2f},{},{:.6g}\n",
           lr.level, lr.bridge_radius_ratio, lr.cement_volume, lr.nodes, lr.elements,
           to_string(c.load_case), c.free_dofs, c.stiffness, c.peak, c.peak_displacement,
           c.elastic_limit, c.reached_end ? 1 : 0, c.end_tangent_ratio, c.peak_found ? 1 : 0,
-          c.newton_iterations, c.seconds, c.assembly_seconds, c.solve_seconds);
+          c.newton_iterations, c.seconds, c.assembly_seconds, c.solve_seconds,
+          c.dissipation_controlled ? 1 : 0, c.dissipated_energy);
     }
   }
   write_file_atomically(out / "fe_results.csv", fe);
@@ -300,6 +302,8 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   summary["cement_young_modulus_pa"] = config.cement.young_modulus;
   summary["tension_softening"] = config.cement.tension_softening;
   summary["softening_integration"] = config.cement.explicit_softening ? "explicit" : "implicit";
+  summary["tensile_ultimate_strain"] = config.cement.tensile_ultimate_strain;
+  summary["softening_reference_length_m"] = config.cement.softening_reference_length;
   summary["mesh"] = {{"size_max", config.mesh.size_max},
                      {"size_min", config.mesh.size_min},
                      {"neck_factor", config.mesh.neck_factor},
@@ -324,6 +328,8 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
                                    {"reached_end", c.reached_end},
                                    {"end_tangent_ratio", c.end_tangent_ratio},
                                    {"peak_found", c.peak_found},
+                                   {"dissipation_controlled", c.dissipation_controlled},
+                                   {"dissipated_energy_j", c.dissipated_energy},
                                    {"free_dofs", c.free_dofs},
                                    {"newton_iterations", c.newton_iterations},
                                    {"seconds", c.seconds}};

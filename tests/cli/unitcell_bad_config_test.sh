@@ -27,4 +27,8 @@ check '[load]
 cases = ["pull"]' "cases"
 check '[cement]
 softening_integration = "arc_length"' "softening_integration"
+check '[cement]
+softening_band_ratio = -1' "softening_band_ratio"
+check '[load]
+softening_steps = 1' "softening_steps"
 echo "unitcell_bad_config_test: ok"

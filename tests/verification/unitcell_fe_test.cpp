@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "unitcell/config.hpp"
 #include "unitcell/fe_model.hpp"
 #include "unitcell/load_cases.hpp"
 #include "unitcell/mesh.hpp"
@@ -198,4 +199,183 @@ TEST(UnitCellVerification, TensionPlateauOfTheBridgeIsTheLimitLoad) {
   const LoadCaseResult e = run_load_case(cell, {grain, grain, cement}, LoadCase::kTension, elastic);
   EXPECT_GT(e.end_tangent_ratio, 0.9);
   EXPECT_FALSE(e.peak_found);
+}
+
+namespace {
+
+// A column of nz cubes of side c along z (one cube in cross-section), each cut into the six
+// tetrahedra of Kuhn's triangulation, straight-edged tet10; the cube `soft_layer` is region 2,
+// the others region 0.
+Mesh column_mesh(double c, int nz, int soft_layer) {
+  Mesh m;
+  auto id = [](int i, int j, int k) { return i + 3 * (j + 3 * k); };  // half-spacing grid
+  for (int k = 0; k <= 2 * nz; ++k) {
+    for (int j = 0; j <= 2; ++j) {
+      for (int i = 0; i <= 2; ++i) m.nodes.emplace_back(0.5 * c * i, 0.5 * c * j, 0.5 * c * k);
+    }
+  }
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  const int edge[6][2] = {{0, 1}, {1, 2}, {2, 0}, {3, 0}, {3, 2}, {3, 1}};
+  for (int layer = 0; layer < nz; ++layer) {
+    for (const auto& p : perms) {
+      std::array<std::array<int, 3>, 4> v{};
+      v[0] = {0, 0, 2 * layer};
+      for (int s = 0; s < 3; ++s) {
+        v[s + 1] = v[s];
+        v[s + 1][p[s]] += 2;
+      }
+      Vec3 x[4];
+      for (int a = 0; a < 4; ++a) x[a] = m.nodes[id(v[a][0], v[a][1], v[a][2])];
+      if ((x[1] - x[0]).cross(x[2] - x[0]).dot(x[3] - x[0]) < 0) std::swap(v[1], v[2]);
+      Tet10 t;
+      for (int a = 0; a < 4; ++a) t[a] = id(v[a][0], v[a][1], v[a][2]);
+      for (int e = 0; e < 6; ++e) {
+        const auto& p0 = v[edge[e][0]];
+        const auto& p1 = v[edge[e][1]];
+        t[4 + e] = id((p0[0] + p1[0]) / 2, (p0[1] + p1[1]) / 2, (p0[2] + p1[2]) / 2);
+      }
+      m.elements.push_back(t);
+      m.region.push_back(layer == soft_layer ? 2 : 0);
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(UnitCellVerification, CrackBandRescalesTheSofteningStrainByTheElementSize) {
+  MaterialParameters m{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
+  m.softening_reference_length = 2e-5;
+  const double yield = 4e6 / 60e9;
+  EXPECT_NEAR(crack_band_material(m, 1e-5).tensile_ultimate_strain - yield, 2.0 * (0.35e-3 - yield),
+              1e-18);
+  EXPECT_NEAR(crack_band_material(m, 4e-5).tensile_ultimate_strain - yield, 0.5 * (0.35e-3 - yield),
+              1e-18);
+  // Far larger than the band: floored at 1 % of the yield strain (no snap-back inside a point).
+  EXPECT_NEAR(crack_band_material(m, 1.0).tensile_ultimate_strain, 1.01 * yield, 1e-18);
+  m.softening_reference_length = 0;  // unregularised: the strain law as given
+  EXPECT_EQ(crack_band_material(m, 1e-5).tensile_ultimate_strain, 0.35e-3);
+}
+
+TEST(UnitCellVerification, DissipationControlFollowsTheSnapBackOfASofteningLayer) {
+  // A bar of 20 elastic cubes in series with one softening cube (nu = 0: uniaxial stress, uniform
+  // in each cube). Past the peak F_t = sigma_t A the softening cube's plastic strain is
+  // kappa = kappa_u (1 - F/F_t), so the end displacement is u = F L / (E A) + c kappa_u (1 -
+  // F/F_t): it decreases as F falls (a snap-back) because L sigma_t / E > c kappa_u. Displacement
+  // control cannot pass the peak; dissipation control must trace this line, with the dissipation
+  // equal to the sum of F_(n+1)/A dkappa_n c A (backward Euler).
+  const double c = 1e-4, e = 60e9, st = 4e6;
+  const int nz = 20;
+  const Mesh mesh = column_mesh(c, nz, nz / 2);
+  const double l = nz * c, area = c * c, ft = st * area;
+  MaterialParameters elastic{MaterialModel::kElastic, e, 0.0};
+  MaterialParameters soft{MaterialModel::kJ2Rankine, e, 0.0, 40e6, st, 3e-4, true};
+  soft.explicit_softening = false;
+  // The held-strength tangent does not converge here: the whole response is one uniformly
+  // softening layer, whose tangent along the bar it sets to zero. run_load_case falls back to the
+  // consistent tangent in such a case (FeModel::set_consistent_softening_tangent).
+  soft.consistent_softening_tangent = true;
+  const double h = std::cbrt(6.0 * std::sqrt(2.0) * c * c * c / 6.0);  // the model's element size
+  soft.softening_reference_length = 0.5 * h;  // regularised: half the strain of the law
+  const double kappa_u = crack_band_material(soft, h).tensile_ultimate_strain - st / e;
+  ASSERT_NEAR(kappa_u, 0.5 * (3e-4 - st / e), 1e-15);
+  ASSERT_GT(l * st / e, c * kappa_u);  // the line snaps back
+  FeModel model(mesh, {elastic, elastic, soft});
+  model.set_tolerance(1e-10);
+  std::vector<int> top;
+  for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+    if (mesh.nodes[n].z() < 1e-12 * c) {
+      for (int k = 0; k < 3; ++k) model.set_node_target(static_cast<int>(n), k, 0.0);
+    }
+    if (mesh.nodes[n].z() > l * (1 - 1e-12)) top.push_back(static_cast<int>(n));
+  }
+  const int plate = model.add_rigid_body(top, Vec3(0, 0, l));
+  const double u_peak = st / e * l;
+  model.set_rigid_dof_target(plate, 2, 0.99 * u_peak);
+  ASSERT_TRUE(model.solve());
+  EXPECT_NEAR(model.rigid_body_reaction(plate)[2], 0.99 * ft, 1e-8 * ft);
+  EXPECT_EQ(model.dissipated_energy(), 0.0);
+  const double total = 0.5 * st * kappa_u * c * area;  // fracture energy of the cube
+  double kappa_previous = 0, expected_dissipation = 0, u_previous = 0.99 * u_peak;
+  double predictor = 0.02;  // x the last increment (0 to 0.99 u_peak): over the peak
+  int snap_back_steps = 0;
+  double increment = total / 16, requested = 0;
+  for (int step = 0; step < 60; ++step) {
+    // As run_load_case: an increment that asks for more than the crack has left is halved.
+    int halvings = 0;
+    while (!model.solve_dissipation_controlled(plate, 2, increment, predictor)) {
+      ASSERT_LT(++halvings, 6) << "step " << step;
+      increment *= 0.5;
+      predictor *= 0.5;
+    }
+    const double f = model.rigid_body_reaction(plate)[2];
+    const double u = model.rigid_body_displacement(plate)[2];
+    const double kappa = kappa_u * (1 - f / ft);
+    EXPECT_NEAR(u, f * l / (e * area) + c * kappa, 1e-7 * u_peak) << "step " << step;
+    expected_dissipation += f / area * (kappa - kappa_previous) * c * area;
+    // The sum of the increments against the closed form: within 1e-5 of the fracture energy
+    // (3e-6 measured; each increment meets its dissipation to 1e-6 of itself).
+    requested += increment;
+    EXPECT_NEAR(model.dissipated_energy(), requested, 1e-6 * requested) << "step " << step;
+    EXPECT_NEAR(model.dissipated_energy(), expected_dissipation, 1e-5 * total) << "step " << step;
+    if (u < u_previous) ++snap_back_steps;
+    predictor = 1.0;  // the same dissipation as the last increment
+    kappa_previous = kappa;
+    u_previous = u;
+    if (f < 0.1 * ft) break;
+  }
+  EXPECT_LT(model.rigid_body_reaction(plate)[2], 0.1 * ft);
+  EXPECT_GE(snap_back_steps, 10);
+  // Below 10 % of the force, 1 % of the fracture energy is left; the backward-Euler sum lies below
+  // the integral by about half an increment's share (1/32).
+  EXPECT_LT(model.dissipated_energy(), total);
+  EXPECT_GT(model.dissipated_energy(), 0.92 * total);
+}
+
+TEST(UnitCellVerification, ShearWithTensionSofteningPeaksAndFallsAtZeroNormalForce) {
+  // With the cut-off alone a cracked bridge keeps carrying shear on compression struts; with the
+  // tensile strength softening to zero a fully cracked section carries nothing at F_n = 0, so the
+  // shear curve must peak and fall (past a snap-back: dissipation control), the normal force held
+  // at zero all along. The peak lies below the cut-off curve's force at the same displacement.
+  CellGeometry g{1e-3, 0.02, 0.6};
+  const UnitCell cell = make_unit_cell(g, MeshSizes{0.5, 0.004, 2.0, 0.15, 1.0}, 0.6);
+  MaterialParameters grain{MaterialModel::kElastic, 70e9, 0.3};
+  MaterialParameters cement{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
+  cement.explicit_softening = false;
+  cement.softening_reference_length = g.grain_radius;
+  LoadCaseOptions o;
+  o.steps = 8;
+  o.final_multiple = 3;
+  const LoadCaseResult r = run_load_case(cell, {grain, grain, cement}, LoadCase::kShear, o);
+  ASSERT_TRUE(r.reached_end);
+  EXPECT_TRUE(r.dissipation_controlled);
+  EXPECT_TRUE(r.peak_found);
+  EXPECT_LT(std::abs(r.curve.back().force), o.stop_fraction * r.peak);
+  EXPECT_GT(r.dissipated_energy, 0.0);
+  double largest_normal = 0;
+  for (const CurvePoint& p : r.curve)
+    largest_normal = std::max(largest_normal, std::abs(p.normal_force));
+  EXPECT_LT(largest_normal, 1e-6 * r.peak);
+  MaterialParameters cut_off = cement;
+  cut_off.tension_softening = false;
+  LoadCaseOptions to_peak = o;
+  to_peak.final_multiple =  // ends at the softening curve's peak displacement
+      r.peak_displacement * r.stiffness / strength_estimate(LoadCase::kShear, g, cement);
+  const LoadCaseResult p = run_load_case(cell, {grain, grain, cut_off}, LoadCase::kShear, to_peak);
+  ASSERT_TRUE(p.reached_end);
+  EXPECT_LT(r.peak, p.curve.back().force);
+}
+
+TEST(UnitCellVerification, SofteningExampleDiffersFromTheDefaultOnlyInTheTensionLaw) {
+  const std::string dir = std::string(MICPDEM_SOURCE_DIR) + "/examples/unitcell/";
+  const UnitCellConfig base = load_unit_cell_config(dir + "unitcell.toml");
+  const UnitCellConfig soft = load_unit_cell_config(dir + "unitcell_softening.toml");
+  EXPECT_FALSE(base.cement.tension_softening);
+  EXPECT_TRUE(soft.cement.tension_softening);
+  EXPECT_FALSE(soft.cement.explicit_softening);
+  EXPECT_DOUBLE_EQ(soft.cement.softening_reference_length,
+                   kDefaultSofteningBandRatio * soft.grain_radius);
+  EXPECT_EQ(soft.levels, base.levels);
+  EXPECT_EQ(soft.mesh.size_max, base.mesh.size_max);
+  EXPECT_EQ(soft.load.steps, base.load.steps);
 }
