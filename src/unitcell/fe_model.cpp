@@ -453,6 +453,10 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
   // the crack elastically after a snap-back (no plastic point: no dissipation to control).
   Eigen::VectorXd q = q_;
   if (last_increment_.size() == q.size()) q += predictor_scale * last_increment_;
+  // The other prescribed DOFs stay at their targets; the driven one is the load factor.
+  const double driven_predicted = q[free_count_ + driven];
+  q.tail(np) = prescribed_targets();
+  q[free_count_ + driven] = driven_predicted;
   last_iterations_ = 0;
   auto factorize = [&]() {
     const auto start = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace micpdem::unitcell {
 
@@ -141,7 +142,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       band * M_PI * a * a;
   const double base_dissipation = fracture_energy / std::max(options.softening_steps, 1);
   double dissipation_step = base_dissipation;
-  double last_du = 0, last_dd = 0;  // of the last accepted increment
+  double last_dd = 0;  // dissipation of the last accepted increment
   int failures = 0;
   // Displacement control follows the rising branch in few increments; dissipation control takes
   // over near the peak: once an increment that dissipated energy has a tangent below a quarter of
@@ -150,7 +151,6 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   const bool can_switch = follow_softening && base_dissipation > 0;
   auto accept = [&](double next) {
     const double previous_force = result.curve.back().force;
-    last_du = next - u;
     last_dd = model.last_step_dissipation();
     u = next;
     record(u);
@@ -167,8 +167,14 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   auto past_peak = [&]() {
     return result.peak > 0 && std::abs(result.curve.back().force) < 0.99 * result.peak;
   };
-  while ((u < final_displacement * (1 - 1e-12) || (follow_softening && !past_peak())) &&
-         static_cast<int>(result.curve.size()) < options.max_increments) {
+  // reached_end: the loop ended normally (final displacement, past the peak with softening, or
+  // the force fell below stop_fraction), not on Newton failures or max_increments.
+  while (true) {
+    if (!(u < final_displacement * (1 - 1e-12) || (can_switch && !past_peak()))) {
+      result.reached_end = true;
+      break;
+    }
+    if (can_switch && static_cast<int>(result.curve.size()) >= options.max_increments) break;
     if (by_dissipation) {
       result.dissipation_controlled = true;
       // Predictor: the last increment scaled to the dissipation asked for.
@@ -183,6 +189,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
         model.set_consistent_softening_tangent(false);
       }
       if (!solved) {
+        result.newton_iterations += model.last_iterations();
         if (++failures > 2 * options.max_cutbacks) break;
         dissipation_step *= 0.5;
         continue;
@@ -194,6 +201,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       const double force_after = model.rigid_body_reaction(body)[driven] * sign;
       if (std::abs(force_after - force_before) > 2 * options.max_force_drop * result.peak &&
           dissipation_step > base_dissipation / 256) {
+        result.newton_iterations += model.last_iterations();
         model.restore(before);
         dissipation_step *= 0.5;
         continue;
@@ -213,6 +221,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
           u < final_displacement * (1 - 1e-12) ? std::min(u + step, final_displacement) : u + step;
       model.set_rigid_dof_target(body, driven, sign * next);
       if (!model.solve()) {
+        result.newton_iterations += model.last_iterations();
         if (can_switch && model.dissipated_energy() > 0 && last_dd > 0) {
           by_dissipation = true;
           continue;
@@ -241,13 +250,15 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
     }
   }
   result.dissipated_energy = model.dissipated_energy();
-  if (u >= final_displacement * (1 - 1e-12)) result.reached_end = true;
   const std::size_t n = result.curve.size();
   if (n >= 3 && result.stiffness > 0) {
     const CurvePoint& a = result.curve[n - 2];
     const CurvePoint& b = result.curve[n - 1];
-    result.end_tangent_ratio =
-        (b.force - a.force) / (b.displacement - a.displacement) / result.stiffness;
+    // Per unit of |displacement change|, so that a snap-back (force and displacement falling
+    // together) reads as falling too.
+    const double du = std::abs(b.displacement - a.displacement);
+    result.end_tangent_ratio = du > 0 ? (std::abs(b.force) - std::abs(a.force)) / du / result.stiffness
+                                      : std::numeric_limits<double>::quiet_NaN();
     // A force that fell after its maximum is a peak even if Newton then stopped on the falling
     // branch; a plateau counts only if the curve reached its end (else it may still rise).
     const bool fell = std::abs(b.force) < 0.99 * result.peak;

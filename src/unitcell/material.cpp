@@ -298,7 +298,7 @@ MaterialParameters crack_band_material(const MaterialParameters& material, doubl
   if (softening_strain <= 0) return m;  // perfectly plastic cut-off: nothing to regularise
   m.tensile_ultimate_strain =
       yield_strain +
-      std::max(softening_strain * m.softening_reference_length / element_size, 0.01 * yield_strain);
+      std::max(softening_strain * m.softening_reference_length / element_size, yield_strain);
   return m;
 }
 

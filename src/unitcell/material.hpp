@@ -45,8 +45,9 @@ struct MaterialParameters {
 
 // The material of an element of characteristic size h (m) under the crack band: the tensile
 // ultimate strain rescaled so that the element dissipates the fracture energy of the reference
-// band; never below 1.01 x the yield strain (an element larger than ~4 reference lengths would
-// otherwise snap back on its own). Unchanged without softening or without a reference length.
+// band; the softening strain never below the yield strain (the backward-Euler Rankine return
+// needs more than sigma_t / (lambda + 2 mu), about 0.74 of it at nu = 0.3, or a Gauss point snaps
+// back on its own). Unchanged without softening or without a reference length.
 MaterialParameters crack_band_material(const MaterialParameters& material, double element_size);
 
 // History at one Gauss point.

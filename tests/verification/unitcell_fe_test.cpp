@@ -251,14 +251,15 @@ TEST(UnitCellVerification, CrackBandRescalesTheSofteningStrainByTheElementSize) 
               1e-18);
   EXPECT_NEAR(crack_band_material(m, 4e-5).tensile_ultimate_strain - yield, 0.5 * (0.35e-3 - yield),
               1e-18);
-  // Far larger than the band: floored at 1 % of the yield strain (no snap-back inside a point).
-  EXPECT_NEAR(crack_band_material(m, 1.0).tensile_ultimate_strain, 1.01 * yield, 1e-18);
+  // Far larger than the band: the softening strain floored at the yield strain (no snap-back
+  // inside a Gauss point).
+  EXPECT_NEAR(crack_band_material(m, 1.0).tensile_ultimate_strain, 2.0 * yield, 1e-18);
   m.softening_reference_length = 0;  // unregularised: the strain law as given
   EXPECT_EQ(crack_band_material(m, 1e-5).tensile_ultimate_strain, 0.35e-3);
 }
 
 TEST(UnitCellVerification, DissipationControlFollowsTheSnapBackOfASofteningLayer) {
-  // A bar of 20 elastic cubes in series with one softening cube (nu = 0: uniaxial stress, uniform
+  // A bar of 19 elastic cubes in series with one softening cube (nu = 0: uniaxial stress, uniform
   // in each cube). Past the peak F_t = sigma_t A the softening cube's plastic strain is
   // kappa = kappa_u (1 - F/F_t), so the end displacement is u = F L / (E A) + c kappa_u (1 -
   // F/F_t): it decreases as F falls (a snap-back) because L sigma_t / E > c kappa_u. Displacement
