@@ -223,6 +223,10 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
                                   "must be an increment count in [10, 100000]"));
     c.load.final_multiple = r.number("final_multiple", c.load.final_multiple, 0.5, 100,
                                      "must be in [0.5, 100] (x strength estimate / stiffness)");
+    c.load.stop_fraction = r.number("stop_fraction", c.load.stop_fraction, 0, 0.99,
+                                    "must be in [0, 0.99] (x peak force)");
+    c.load.tolerance = r.number("tolerance", c.load.tolerance, 1e-12, 1e-3,
+                                "must be in [1e-12, 1e-3] (unbalanced force / reaction)");
     r.finish();
   }
   {

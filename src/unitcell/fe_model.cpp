@@ -238,7 +238,7 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
       const std::size_t p = static_cast<std::size_t>(e) * kGaussPoints + gp;
       Vector6 stress;
       try {
-        stress = update_stress(mat, strain, committed_[p], trial_[p], tangent);
+        stress = update_stress(mat, strain, committed_[p], trial_[p], tangent, with_matrix);
       } catch (const std::runtime_error&) {
         // A wildly diverging iterate: the increment is cut back by the caller.
         assembly_failed = true;
@@ -253,25 +253,31 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
       if (trial_[p].plastic) {
         const Vector6 plastic_increment = trial_[p].plastic_strain - committed_[p].plastic_strain;
         dissipation += w * stress.dot(plastic_increment);
-        const Vector6 gradient =
-            stress + tangent.transpose() * (plastic_increment - compliance * stress);
-        dissipation_gradient.noalias() += w * b.transpose() * gradient;
+        if (with_matrix) {
+          const Vector6 gradient =
+              stress + tangent.transpose() * (plastic_increment - compliance * stress);
+          dissipation_gradient.noalias() += w * b.transpose() * gradient;
+        }
       }
     }
     element_dissipation_[e] = dissipation;
-    element_dissipation_gradient_[e].noalias() = tr.transpose() * dissipation_gradient;
+    if (with_matrix) {
+      element_dissipation_gradient_[e].noalias() = tr.transpose() * dissipation_gradient;
+    }
     element_r_[e].noalias() = tr.transpose() * fe;
     if (with_matrix) element_k_[e].noalias() = tr.transpose() * ke * tr;
   }
   assembly_failed_ = assembly_failed;
   // Summed in element order, so the result does not depend on the thread count.
+  // (Without the matrix the dissipation gradient is that of the last full assembly.)
   step_dissipation_ = 0;
-  dissipation_gradient_.setZero(dof_count_);
+  if (with_matrix) dissipation_gradient_.setZero(dof_count_);
   for (std::size_t e = 0; e < ne; ++e) {
     const auto& dofs = element_dofs_[e];
     for (std::size_t i = 0; i < dofs.size(); ++i) residual_[dofs[i]] += element_r_[e][i];
     if (materials_[mesh_.region[e]].model == MaterialModel::kElastic) continue;
     step_dissipation_ += element_dissipation_[e];
+    if (!with_matrix) continue;
     for (std::size_t i = 0; i < dofs.size(); ++i) {
       dissipation_gradient_[dofs[i]] += element_dissipation_gradient_[e][i];
     }
@@ -378,6 +384,41 @@ void FeModel::commit(const Eigen::VectorXd& q, double reaction) {
   dissipated_energy_ += step_dissipation_;
 }
 
+// With the consistent softening tangent (the retry of an increment the held-strength tangent
+// failed, run_load_case) every iteration makes a new one: that retry is there for Newton's
+// quadratic convergence, and on a uniformly softening layer a reused tangent lets the points of
+// the layer part onto different branches (verification test of dissipation control).
+double FeModel::refresh_ratio() const {
+  for (const auto& m : materials_) {
+    if (m.model == MaterialModel::kJ2Rankine && m.tension_softening && !m.explicit_softening &&
+        m.consistent_softening_tangent) {
+      return 0.0;
+    }
+  }
+  return kRefreshRatio;
+}
+
+bool FeModel::factorize_tangent() {
+  const auto start = std::chrono::steady_clock::now();
+  const bool ok = solver_->factorize(k_free_);
+  solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ++factorizations_;
+  ++last_tangents_;
+  return ok;
+}
+
+Eigen::VectorXd FeModel::solve_tangent(const Eigen::VectorXd& rhs) {
+  const auto start = std::chrono::steady_clock::now();
+  Eigen::VectorXd x = solver_->solve(rhs);
+  solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return x;
+}
+
+// Newton iterations of both solvers reuse the factorised tangent while the unbalance falls by at
+// least kRefreshRatio per iteration (modified Newton): such an iteration costs a residual (one
+// stress update per Gauss point) and a back-substitution, against a tangent (a forward
+// difference of seven more updates at every plastic point) and a factorisation. The tangent is
+// remade at the current iterate when convergence slows (see docs/unitcell.md "Solver").
 bool FeModel::solve(int max_iterations) {
   if (!built_) build_dof_map();
   const int np = dof_count_ - free_count_;
@@ -389,20 +430,22 @@ bool FeModel::solve(int max_iterations) {
   Eigen::VectorXd rhs = -residual_.head(free_count_);
   if (np > 0) rhs -= k_coupling_ * dqp;
   last_iterations_ = 0;
-  double previous_norm = 0;
-  for (int it = 0; it < max_iterations; ++it) {
+  last_tangents_ = 0;
+  int tangents = 0;
+  bool refresh = true;
+  double previous_norm = 0, previous_unbalance = 0;
+  for (int it = 0; it < kModifiedIterationsPerTangent * max_iterations; ++it) {
     ++last_iterations_;
     if (free_count_ > 0) {
-      const auto start = std::chrono::steady_clock::now();
-      const bool factorized = solver_->factorize(k_free_);
-      const Eigen::VectorXd dq = factorized ? solver_->solve(rhs) : Eigen::VectorXd();
-      solve_seconds_ +=
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (!factorized) return false;
-      if (!dq.allFinite()) return false;
+      if (refresh) {
+        if (++tangents > max_iterations || !factorize_tangent()) break;
+        refresh = false;
+      }
+      const Eigen::VectorXd dq = solve_tangent(rhs);
+      if (!dq.allFinite()) break;
       q.head(free_count_) += dq;
       if (it == 0) q.tail(np) = target;
-      assemble(q, true);
+      assemble(q, false);
       // Backtracking line search on the norm of the unbalanced forces: where a crack opens, the
       // piecewise-smooth return (Rankine corners, a tensile strength that drops to zero) makes
       // the full Newton step overshoot and cycle. Halving the step up to four times while the
@@ -411,22 +454,18 @@ bool FeModel::solve(int max_iterations) {
       if (it > 0) {
         double alpha = 1.0;
         // (Written as "not below" so that a NaN residual also backtracks.)
-        // The trials need only the residual; the tangent is made once, at the accepted point.
-        bool backtracked = false;
         for (int k = 0;
              k < 4 && (assembly_failed_ || !(residual_.head(free_count_).norm() <= previous_norm));
              ++k) {
           alpha *= 0.5;
           q.head(free_count_) -= alpha * dq;
           assemble(q, false);
-          backtracked = true;
         }
-        if (backtracked) assemble(q, true);
       }
       previous_norm = residual_.head(free_count_).norm();
     } else {
       if (it == 0) q.tail(np) = target;
-      assemble(q, true);
+      assemble(q, false);
     }
     if (assembly_failed_) break;
     const double reaction = np > 0 ? residual_.tail(np).cwiseAbs().maxCoeff() : 0.0;
@@ -436,6 +475,11 @@ bool FeModel::solve(int max_iterations) {
       commit(q, reaction);
       return true;
     }
+    if (it > 0 && !(unbalance <= refresh_ratio() * previous_unbalance)) {
+      assemble(q, true);
+      refresh = true;
+    }
+    previous_unbalance = unbalance;
     rhs = -residual_.head(free_count_);
   }
   // Restore the committed residual so that reactions still describe the committed state.
@@ -458,29 +502,21 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
   q.tail(np) = prescribed_targets();
   q[free_count_ + driven] = driven_predicted;
   last_iterations_ = 0;
-  auto factorize = [&]() {
-    const auto start = std::chrono::steady_clock::now();
-    const bool ok = solver_->factorize(k_free_);
-    solve_seconds_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return ok;
-  };
-  auto solve = [&](const Eigen::VectorXd& b) {
-    const auto start = std::chrono::steady_clock::now();
-    Eigen::VectorXd x = solver_->solve(b);
-    solve_seconds_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return x;
-  };
+  last_tangents_ = 0;
   // On failure the committed residual is restored, so that reactions describe the committed state.
   auto fail = [&]() {
     assemble(q_, false);
     return false;
   };
   const double scale = std::abs(dissipation_increment);
-  for (int it = 0; it < max_iterations; ++it) {
+  bool refresh = true;
+  int tangents = 0;
+  double previous_merit = 0;
+  Eigen::VectorXd x2, a_free;
+  double a_driven = 0;
+  for (int it = 0; it < kModifiedIterationsPerTangent * max_iterations; ++it) {
     ++last_iterations_;
-    assemble(q, true);
+    assemble(q, refresh);
     if (assembly_failed_) break;
     const double reaction = residual_.tail(np).cwiseAbs().maxCoeff();
     const double unbalance = residual_.head(free_count_).cwiseAbs().maxCoeff();
@@ -490,14 +526,27 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
       body_target_[body][k] = q[free_count_ + driven];
       return true;
     }
+    // Both residuals in units of their tolerances: the tangent is remade when the larger one
+    // falls by less than kRefreshRatio in an iteration.
+    const double merit = std::max(
+        unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_),
+        std::abs(constraint) / (1e-6 * scale));
+    if (!refresh && !(merit <= refresh_ratio() * previous_merit)) {
+      assemble(q, true);
+      refresh = true;
+    }
+    previous_merit = merit;
     // Bordered Newton step on [K_FF k_Fd; a_F^T a_d] [dq; dlambda] = -[r_F; g], solved with the
-    // one factorisation of K_FF: dq = x1 - dlambda x2.
-    if (!factorize()) return fail();
-    const Eigen::VectorXd x1 = solve(-residual_.head(free_count_));
-    const Eigen::VectorXd x2 = solve(Eigen::VectorXd(k_coupling_.col(driven)));
+    // one factorisation of K_FF: dq = x1 - dlambda x2 (x2 and a from the last tangent).
+    if (refresh) {
+      if (++tangents > max_iterations || !factorize_tangent()) return fail();
+      x2 = solve_tangent(Eigen::VectorXd(k_coupling_.col(driven)));
+      a_free = dissipation_gradient_.head(free_count_);
+      a_driven = dissipation_gradient_[free_count_ + driven];
+      refresh = false;
+    }
+    const Eigen::VectorXd x1 = solve_tangent(-residual_.head(free_count_));
     if (!x1.allFinite() || !x2.allFinite()) return fail();
-    const Eigen::VectorXd a_free = dissipation_gradient_.head(free_count_);
-    const double a_driven = dissipation_gradient_[free_count_ + driven];
     const double denominator = a_driven - a_free.dot(x2);
     if (!(std::abs(denominator) > 0)) return fail();
     const double dlambda = (-constraint - a_free.dot(x1)) / denominator;

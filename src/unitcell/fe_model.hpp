@@ -80,6 +80,9 @@ class FeModel {
 
   int free_dof_count() const { return free_count_; }
   int last_iterations() const { return last_iterations_; }
+  // Tangents made and factorised so far (Newton iterations reuse them: solve).
+  int factorizations() const { return factorizations_; }
+  int last_tangents() const { return last_tangents_; }  // in the last solve
   int plastic_points() const;
   double assembly_seconds() const { return assembly_seconds_; }
   double solve_seconds() const {
@@ -96,6 +99,16 @@ class FeModel {
   Eigen::VectorXd prescribed_targets() const;
   bool converged(double unbalance, double reaction) const;
   void commit(const Eigen::VectorXd& q, double reaction);
+  // Factorises K_FF of the last full assembly; solves with that factorisation.
+  bool factorize_tangent();
+  Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs);
+  // Modified Newton (fe_model.cpp, solve): the tangent is kept while the unbalance falls to at
+  // most this fraction in an iteration (measured on the 40 % shear curve with softening: 0.8
+  // took 147 tangents and 19 s, 0.5 took 295 and 35 s, 0.97 took 138 and 21 s, a new tangent in
+  // every iteration 351 and 34 s); at most this many iterations per tangent on average.
+  static constexpr double kRefreshRatio = 0.8;
+  static constexpr int kModifiedIterationsPerTangent = 4;
+  double refresh_ratio() const;  // kRefreshRatio, or 0 (a new tangent every iteration)
 
   const Mesh& mesh_;
   std::vector<MaterialParameters> materials_;
@@ -136,7 +149,7 @@ class FeModel {
   Eigen::SparseMatrix<double> k_free_, k_coupling_;  // K_FF, K_FP
   std::unique_ptr<SparseSolver> solver_;
   double force_scale_ = 0;
-  int last_iterations_ = 0;
+  int last_iterations_ = 0, factorizations_ = 0, last_tangents_ = 0;
   bool assembly_failed_ = false;
   double tolerance_ = 1e-9;
   double peak_reaction_ = 0;

@@ -37,6 +37,22 @@ void use_single_threaded_blas() {
   });
 }
 
+// CHOLMOD 3 opens OpenMP regions of a fixed 4 threads (CHOLMOD_OMP_NUM_THREADS, not settable at
+// run time) around small loops of every supernode, whatever --threads says: on 2 cores their
+// futex wake-ups took 30 % of a softening run (measured: 170 s with, 119 s without, 60 % shear,
+// --threads 1). Inside a parallel region (cases run concurrently) nested regions are inactive
+// (max-active-levels 1) and get one thread; outside one, a host teams region with a thread limit
+// of one does the same.
+template <typename Call>
+void with_one_openmp_thread(Call&& call) {
+  if (omp_in_parallel()) {
+    call();
+    return;
+  }
+#pragma omp teams num_teams(1) thread_limit(1)
+  call();
+}
+
 }  // namespace
 
 SparseSolver::SparseSolver() : impl_(std::make_unique<Impl>()) {
@@ -49,6 +65,12 @@ SparseSolver::SparseSolver() : impl_(std::make_unique<Impl>()) {
 SparseSolver::~SparseSolver() = default;
 
 bool SparseSolver::factorize(const Eigen::SparseMatrix<double>& matrix) {
+  bool ok = false;
+  with_one_openmp_thread([&] { ok = factorize_here(matrix); });
+  return ok;
+}
+
+bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {
   Impl& s = *impl_;
   if (!s.cholesky_analysed) {
     s.cholesky.analyzePattern(matrix);
@@ -81,6 +103,12 @@ bool SparseSolver::factorize(const Eigen::SparseMatrix<double>& matrix) {
 }
 
 Eigen::VectorXd SparseSolver::solve(const Eigen::VectorXd& rhs) const {
+  Eigen::VectorXd x;
+  with_one_openmp_thread([&] { x = solve_here(rhs); });
+  return x;
+}
+
+Eigen::VectorXd SparseSolver::solve_here(const Eigen::VectorXd& rhs) const {
   switch (impl_->used) {
     case Impl::Used::kLdlt:
       return impl_->ldlt.solve(rhs);

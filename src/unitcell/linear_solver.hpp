@@ -17,6 +17,8 @@ class SparseSolver {
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
 
  private:
+  bool factorize_here(const Eigen::SparseMatrix<double>& matrix);
+  Eigen::VectorXd solve_here(const Eigen::VectorXd& rhs) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

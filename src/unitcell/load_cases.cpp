@@ -143,6 +143,8 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   const double base_dissipation = fracture_energy / std::max(options.softening_steps, 1);
   double dissipation_step = base_dissipation;
   double last_dd = 0;  // dissipation of the last accepted increment
+  constexpr double kPredictorCap = 4.0;
+  double predictor_cap = kPredictorCap;
   int failures = 0;
   // Displacement control follows the rising branch in few increments; dissipation control takes
   // over near the peak: once an increment that dissipated energy has a tangent below a quarter of
@@ -177,8 +179,11 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
     if (can_switch && static_cast<int>(result.curve.size()) >= options.max_increments) break;
     if (by_dissipation) {
       result.dissipation_controlled = true;
-      // Predictor: the last increment scaled to the dissipation asked for.
-      const double predictor = std::min(dissipation_step / last_dd, 4.0);
+      // Predictor: the last increment scaled to the dissipation asked for, by at most
+      // predictor_cap (halved after each failure: right after the switch the last increment
+      // dissipated little, and a capped-but-large predictor overshoots whatever the dissipation
+      // asked for, measured to cost eight failed halvings at 100 % tension).
+      const double predictor = std::min(dissipation_step / last_dd, predictor_cap);
       const FeModel::Snapshot before = model.snapshot();
       bool solved = model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
       if (!solved && !cement.consistent_softening_tangent) {
@@ -192,8 +197,10 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
         result.newton_iterations += model.last_iterations();
         if (++failures > 2 * options.max_cutbacks) break;
         dissipation_step *= 0.5;
+        predictor_cap *= 0.5;
         continue;
       }
+      predictor_cap = std::min(2 * predictor_cap, kPredictorCap);
       // An increment that changes the force by more than twice the resolution asked for is taken
       // back and retried with half the dissipation (a snap-back can release much of the force for
       // little dissipation), down to 1/256 of the initial increment.
@@ -213,7 +220,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       if (change > options.max_force_drop * result.peak) {
         dissipation_step *= 0.5;
       } else if (change < 0.5 * options.max_force_drop * result.peak &&
-                 model.last_iterations() <= 12) {  // linear convergence: 8-12 is normal
+                 model.last_tangents() <= 12) {  // linear convergence: 8-12 is normal
         dissipation_step = std::min(2 * dissipation_step, 64 * base_dissipation);
       }
     } else {
@@ -257,8 +264,9 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
     // Per unit of |displacement change|, so that a snap-back (force and displacement falling
     // together) reads as falling too.
     const double du = std::abs(b.displacement - a.displacement);
-    result.end_tangent_ratio = du > 0 ? (std::abs(b.force) - std::abs(a.force)) / du / result.stiffness
-                                      : std::numeric_limits<double>::quiet_NaN();
+    result.end_tangent_ratio = du > 0
+                                   ? (std::abs(b.force) - std::abs(a.force)) / du / result.stiffness
+                                   : std::numeric_limits<double>::quiet_NaN();
     // A force that fell after its maximum is a peak even if Newton then stopped on the falling
     // branch; a plateau counts only if the curve reached its end (else it may still rise).
     const bool fell = std::abs(b.force) < 0.99 * result.peak;
@@ -279,6 +287,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       break;
     }
   }
+  result.factorizations = model.factorizations();
   result.assembly_seconds = model.assembly_seconds();
   result.solve_seconds = model.solve_seconds();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

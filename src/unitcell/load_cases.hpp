@@ -73,6 +73,7 @@ struct LoadCaseResult {
   // reached its end on a plateau (end_tangent_ratio below kPlateauTangentRatio).
   bool peak_found = false;
   int newton_iterations = 0;
+  int factorizations = 0;  // tangents made and factorised (iterations reuse them)
   int free_dofs = 0;
   double seconds = 0;
   double assembly_seconds = 0, solve_seconds = 0;  // of which assembly / factorise+solve

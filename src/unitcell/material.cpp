@@ -70,6 +70,30 @@ Vector6 j2_return(const MaterialParameters& m, const Vector6& strain, const Poin
   return stress;
 }
 
+// The local Newton system of the return below, of size 3 + active surfaces (4 to 7), solved at
+// its fixed size: Eigen's dynamic-size LU was a fifth of a softening run's time.
+template <int N>
+SmallVector solve_fixed(const SmallMatrix& jac, const SmallVector& rhs) {
+  const Eigen::Matrix<double, N, N> a = jac;
+  const Eigen::Matrix<double, N, 1> b = rhs;
+  return a.partialPivLu().solve(b);
+}
+
+SmallVector solve_small(const SmallMatrix& jac, const SmallVector& rhs) {
+  switch (jac.rows()) {
+    case 4:
+      return solve_fixed<4>(jac, rhs);
+    case 5:
+      return solve_fixed<5>(jac, rhs);
+    case 6:
+      return solve_fixed<6>(jac, rhs);
+    case 7:
+      return solve_fixed<7>(jac, rhs);
+    default:
+      return jac.partialPivLu().solve(rhs);
+  }
+}
+
 // Multi-surface closest-point return in principal stress space for von Mises (compression
 // limit) + three Rankine planes (tension cut-off) sharing one softening variable. The principal
 // directions of the trial stress are kept (isotropic elasticity and coaxial flow).
@@ -124,6 +148,9 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
   }
   PrincipalReturn out{trial, kappa_committed, Eigen::Vector3d::Zero(), false};
   if (active.empty()) return out;
+  // Four gradients in a three-dimensional stress space are linearly dependent: with all three
+  // Rankine planes violated, start from them (their return is hydrostatic, inside von Mises).
+  if (active.size() == 4) active.erase(active.begin());
   // Closest point on the surfaces of one active set; true if Newton converged.
   auto solve_set = [&](const std::vector<int>& active, Eigen::Vector3d& s, SmallVector& dl,
                        double& kappa) {
@@ -178,7 +205,8 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
         converged = true;
         break;
       }
-      const SmallVector step = jac.partialPivLu().solve(-r);
+      if (!std::isfinite(res)) break;  // a singular set (dependent gradients)
+      const SmallVector step = solve_small(jac, -r);
       s += step.head<3>();
       dl += step.tail(na) / e;
     }
@@ -303,7 +331,8 @@ MaterialParameters crack_band_material(const MaterialParameters& material, doubl
 }
 
 Vector6 update_stress(const MaterialParameters& m, const Vector6& strain,
-                      const PointState& committed, PointState& trial, Matrix6& tangent) {
+                      const PointState& committed, PointState& trial, Matrix6& tangent,
+                      bool need_tangent) {
   switch (m.model) {
     case MaterialModel::kElastic:
       trial = committed;
@@ -314,7 +343,7 @@ Vector6 update_stress(const MaterialParameters& m, const Vector6& strain,
     case MaterialModel::kJ2Rankine: {
       const Vector6 stress = j2_rankine_stress(m, strain, committed, trial);
       tangent = elastic_matrix(m.young_modulus, m.poisson_ratio);
-      if (!trial.plastic) return stress;
+      if (!trial.plastic || !need_tangent) return stress;
       // The multi-surface tangent in principal space plus the spin of the principal axes is
       // long to write and easy to get wrong: a forward difference of the same update is exact to
       // ~1e-7 and keeps Newton's convergence practically quadratic.

@@ -60,8 +60,11 @@ struct PointState {
 Matrix6 elastic_matrix(double young_modulus, double poisson_ratio);
 
 // Backward-Euler stress update from the committed state for the total strain; returns the stress
-// and the consistent (algorithmic) tangent, writes the trial state.
+// and the consistent (algorithmic) tangent, writes the trial state. Without `need_tangent` the
+// tangent is the elastic one (the J2-Rankine tangent is a forward difference of seven more
+// updates: a residual alone costs an eighth of that).
 Vector6 update_stress(const MaterialParameters& material, const Vector6& strain,
-                      const PointState& committed, PointState& trial, Matrix6& tangent);
+                      const PointState& committed, PointState& trial, Matrix6& tangent,
+                      bool need_tangent = true);
 
 }  // namespace micpdem::unitcell

@@ -1,9 +1,12 @@
 #include "unitcell/pipeline.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -24,42 +27,66 @@ const LoadCaseResult* LevelResult::find(LoadCase c) const {
 
 std::vector<LevelResult> run_levels(const UnitCellConfig& config,
                                     const std::function<void(const std::string&)>& progress) {
-  // One case after the other; --threads parallelises the element loops inside (docs/unitcell.md
-  // "Threads": running cases concurrently was measured slower with Debian's OpenBLAS).
-  std::vector<LevelResult> out;
+  // Gmsh's initialisation sets the OpenMP thread count to its own (one): keep the caller's.
+  const int threads = std::max(1, omp_get_max_threads());
   const std::vector<MaterialParameters> materials = {config.grain, config.grain, config.cement};
+  // Meshing first, one level after the other (Gmsh is a process-wide singleton)...
+  std::vector<LevelResult> out;
+  std::vector<UnitCell> cells;
   for (double level : config.levels) {
     LevelResult r;
     r.level = level;
     r.bridge_radius_ratio = bridge_radius_ratio(level, config.mapping, config.gap_ratio);
     CellGeometry g{config.grain_radius, config.gap_ratio, r.bridge_radius_ratio};
-    const UnitCell cell = make_unit_cell(g, config.mesh, config.coupling_offset_ratio);
-    r.nodes = cell.mesh.nodes.size();
-    r.elements = cell.mesh.elements.size();
-    r.mesh_seconds = cell.mesh_seconds;
-    r.cement_volume = region_volume(cell.mesh, kCement);
-    for (LoadCase c : config.cases) {
-      r.cases.push_back(run_load_case(cell, materials, c, config.load));
-      const LoadCaseResult& lc = r.cases.back();
-      if (progress) {
-        progress(fmt::format(
-            "level {:g} % (a/R = {:.3f}): {} k = {:.4g}, peak = {:.4g}, {} increments, {} "
-            "Newton iterations, {:.1f} s{}",
-            level, r.bridge_radius_ratio, to_string(c), lc.stiffness, lc.peak, lc.curve.size() - 2,
-            lc.newton_iterations, lc.seconds,
-            !lc.reached_end
-                ? (lc.peak_found
-                       ? std::string(" (stopped on the falling branch: Newton did not converge)")
-                       : std::string(
-                             " (stopped early: Newton did not converge; peak is a lower bound)"))
-            : lc.peak_found || c == LoadCase::kCompression  // compression: elastic limit only
-                ? ""
-                : fmt::format(" (no peak: still rising at the end, slope {:.2f} k; a lower bound)",
-                              lc.end_tangent_ratio)));
-      }
-    }
+    cells.push_back(make_unit_cell(g, config.mesh, config.coupling_offset_ratio));
+    r.nodes = cells.back().mesh.nodes.size();
+    r.elements = cells.back().mesh.elements.size();
+    r.mesh_seconds = cells.back().mesh_seconds;
+    r.cement_volume = region_volume(cells.back().mesh, kCement);
+    r.cases.resize(config.cases.size());
     out.push_back(std::move(r));
   }
+  omp_set_num_threads(threads);
+  // ... then the load cases of all levels concurrently, one per thread, the largest levels first
+  // (dynamic schedule). Each case is solved on one thread (nested OpenMP regions are inactive),
+  // so every result has the same bits at any thread count (docs/unitcell.md "Threads").
+  omp_set_max_active_levels(1);
+  std::vector<std::pair<std::size_t, std::size_t>> tasks;  // (level, case)
+  for (std::size_t l = out.size(); l-- > 0;) {
+    for (std::size_t c = 0; c < config.cases.size(); ++c) tasks.emplace_back(l, c);
+  }
+  std::exception_ptr failure;
+  const int task_count = static_cast<int>(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (int t = 0; t < task_count; ++t) {
+    const auto [l, c] = tasks[t];
+    const LoadCase load_case = config.cases[c];
+    try {
+      LoadCaseResult lc = run_load_case(cells[l], materials, load_case, config.load);
+      const LevelResult& r = out[l];
+      const std::string line = fmt::format(
+          "level {:g} % (a/R = {:.3f}): {} k = {:.4g}, peak = {:.4g}, {} increments, {} "
+          "Newton iterations, {:.1f} s{}",
+          r.level, r.bridge_radius_ratio, to_string(load_case), lc.stiffness, lc.peak,
+          lc.curve.size() - 2, lc.newton_iterations, lc.seconds,
+          !lc.reached_end
+              ? (lc.peak_found
+                     ? std::string(" (stopped on the falling branch: Newton did not converge)")
+                     : std::string(
+                           " (stopped early: Newton did not converge; peak is a lower bound)"))
+          : lc.peak_found || load_case == LoadCase::kCompression  // compression: elastic limit
+              ? ""
+              : fmt::format(" (no peak: still rising at the end, slope {:.2f} k; a lower bound)",
+                            lc.end_tangent_ratio));
+      out[l].cases[c] = std::move(lc);
+#pragma omp critical(unitcell_progress)
+      if (progress) progress(line);
+    } catch (...) {
+#pragma omp critical(unitcell_failure)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
   return out;
 }
 
@@ -193,17 +220,17 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   std::string fe =
       "level_percent,bridge_radius_ratio,cement_volume_m3,nodes,elements,case,"
       "free_dofs,stiffness,peak,peak_displacement,elastic_limit_n,reached_end,"
-      "end_tangent_ratio,peak_found,newton_iterations,seconds,assembly_seconds,solve_seconds,"
-      "dissipation_controlled,dissipated_energy_j\n";
+      "end_tangent_ratio,peak_found,newton_iterations,factorizations,seconds,assembly_seconds,"
+      "solve_seconds,dissipation_controlled,dissipated_energy_j\n";
   for (const auto& lr : results) {
     for (const auto& c : lr.cases) {
       fe += fmt::format(
-          "{:g},{:.6g},{:.6g},{},{},{},{},{:.9g},{:.9g},{:.6g},{:.6g},{},{:.4f},{},{},{:.2f},"
+          "{:g},{:.6g},{:.6g},{},{},{},{},{:.9g},{:.9g},{:.6g},{:.6g},{},{:.4f},{},{},{},{:.2f},"
           "{:.2f},{:.2f},{},{:.6g}\n",
           lr.level, lr.bridge_radius_ratio, lr.cement_volume, lr.nodes, lr.elements,
           to_string(c.load_case), c.free_dofs, c.stiffness, c.peak, c.peak_displacement,
           c.elastic_limit, c.reached_end ? 1 : 0, c.end_tangent_ratio, c.peak_found ? 1 : 0,
-          c.newton_iterations, c.seconds, c.assembly_seconds, c.solve_seconds,
+          c.newton_iterations, c.factorizations, c.seconds, c.assembly_seconds, c.solve_seconds,
           c.dissipation_controlled ? 1 : 0, c.dissipated_energy);
     }
   }
@@ -332,6 +359,7 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
                                    {"dissipated_energy_j", c.dissipated_energy},
                                    {"free_dofs", c.free_dofs},
                                    {"newton_iterations", c.newton_iterations},
+                                   {"factorizations", c.factorizations},
                                    {"seconds", c.seconds}};
     }
     levels.push_back(l);

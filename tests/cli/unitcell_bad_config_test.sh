@@ -31,4 +31,8 @@ check '[cement]
 softening_band_ratio = -1' "softening_band_ratio"
 check '[load]
 softening_steps = 1' "softening_steps"
+check '[load]
+stop_fraction = 1.5' "stop_fraction"
+check '[load]
+tolerance = 0' "tolerance"
 echo "unitcell_bad_config_test: ok"
