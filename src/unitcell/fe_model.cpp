@@ -414,8 +414,8 @@ Eigen::VectorXd FeModel::solve_tangent(const Eigen::VectorXd& rhs) {
   return x;
 }
 
-// Newton iterations of both solvers reuse the factorised tangent while the unbalance falls by at
-// least kRefreshRatio per iteration (modified Newton): such an iteration costs a residual (one
+// Newton iterations of both solvers reuse the factorised tangent while each iteration brings the
+// unbalance down to kRefreshRatio of its previous value or below (modified Newton): such an iteration costs a residual (one
 // stress update per Gauss point) and a back-substitution, against a tangent (a forward
 // difference of seven more updates at every plastic point) and a factorisation. The tangent is
 // remade at the current iterate when convergence slows (see docs/unitcell.md "Solver").
@@ -527,7 +527,7 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
       return true;
     }
     // Both residuals in units of their tolerances: the tangent is remade when the larger one
-    // falls by less than kRefreshRatio in an iteration.
+    // falls to more than refresh_ratio() of its previous value in an iteration.
     const double merit = std::max(
         unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_),
         std::abs(constraint) / (1e-6 * scale));
