@@ -415,10 +415,11 @@ Eigen::VectorXd FeModel::solve_tangent(const Eigen::VectorXd& rhs) {
 }
 
 // Newton iterations of both solvers reuse the factorised tangent while each iteration brings the
-// unbalance down to kRefreshRatio of its previous value or below (modified Newton): such an iteration costs a residual (one
-// stress update per Gauss point) and a back-substitution, against a tangent (a forward
-// difference of seven more updates at every plastic point) and a factorisation. The tangent is
-// remade at the current iterate when convergence slows (see docs/unitcell.md "Solver").
+// unbalance down to kRefreshRatio of its previous value or below (modified Newton): such an
+// iteration costs a residual (one stress update per Gauss point) and a back-substitution, against a
+// tangent (a forward difference of seven more updates at every plastic point) and a factorisation.
+// The tangent is remade at the current iterate when convergence slows (see docs/unitcell.md
+// "Solver").
 bool FeModel::solve(int max_iterations) {
   if (!built_) build_dof_map();
   const int np = dof_count_ - free_count_;
