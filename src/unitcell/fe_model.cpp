@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "unitcell/element.hpp"
@@ -492,6 +493,26 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
                                            double predictor_scale, int max_iterations) {
   if (!built_) build_dof_map();
   if (!body_control_[body][k]) throw std::logic_error("dissipation control of a free DOF");
+  last_iterations_ = 0;
+  last_tangents_ = 0;
+  bool breakdown = false;
+  if (dissipation_newton(body, k, dissipation_increment, predictor_scale, max_iterations,
+                         breakdown)) {
+    return true;
+  }
+  if (!breakdown || refresh_ratio() == 0) return false;
+  // The held-strength Newton broke down (a singular or overflowing step, a failed return
+  // mapping): where a whole section softens uniformly it has no stiffness across it (the
+  // verification bar). Once more from the predictor with the consistent tangent.
+  set_consistent_softening_tangent(true);
+  const bool solved = dissipation_newton(body, k, dissipation_increment, predictor_scale,
+                                         max_iterations, breakdown);
+  set_consistent_softening_tangent(false);
+  return solved;
+}
+
+bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
+                                 double predictor_scale, int max_iterations, bool& breakdown) {
   const int np = dof_count_ - free_count_;
   const int driven = body_dof_[body][k] - free_count_;  // among the prescribed DOFs
   // Predictor: the last increment of every DOF, scaled. Moving only the driven DOF would unload
@@ -502,59 +523,90 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
   const double driven_predicted = q[free_count_ + driven];
   q.tail(np) = prescribed_targets();
   q[free_count_ + driven] = driven_predicted;
-  last_iterations_ = 0;
-  last_tangents_ = 0;
   // On failure the committed residual is restored, so that reactions describe the committed state.
   auto fail = [&]() {
     assemble(q_, false);
     return false;
   };
+  auto break_down = [&]() {
+    breakdown = true;
+    return fail();
+  };
   const double scale = std::abs(dissipation_increment);
   bool refresh = true;
   int tangents = 0;
   double previous_merit = 0;
+  // The held-strength tangent converges linearly where the softening points carry the response;
+  // a new one each iteration then brings no gain (measured on the 60 % shear and twist curves:
+  // tails of 15-25 factorisations at a rate of 0.85-0.9 each, ending in failure). After two fresh
+  // tangents in a row that failed to reach refresh_ratio(), the remaining iterations use the
+  // consistent tangent from the current iterate.
+  const bool held_tangent = refresh_ratio() > 0;
+  bool switched = false, fresh = false;
+  int slow_fresh_tangents = 0;
+  // Stagnation: an attempt whose merit has not halved within kStagnationTangents tangents fails at
+  // once (the caller retries or halves the increment) instead of spending all max_iterations.
+  double merit_mark = std::numeric_limits<double>::infinity();
+  int mark_tangents = 0;
+  auto finish = [&](bool ok) {
+    if (switched) set_consistent_softening_tangent(false);
+    return ok;
+  };
   Eigen::VectorXd x2, a_free;
   double a_driven = 0;
   for (int it = 0; it < kModifiedIterationsPerTangent * max_iterations; ++it) {
     ++last_iterations_;
     assemble(q, refresh);
-    if (assembly_failed_) break;
+    if (assembly_failed_) return finish(break_down());
     const double reaction = residual_.tail(np).cwiseAbs().maxCoeff();
     const double unbalance = residual_.head(free_count_).cwiseAbs().maxCoeff();
     const double constraint = step_dissipation_ - dissipation_increment;
     if (converged(unbalance, reaction) && std::abs(constraint) <= 1e-6 * scale) {
       commit(q, reaction);
       body_target_[body][k] = q[free_count_ + driven];
-      return true;
+      return finish(true);
     }
     // Both residuals in units of their tolerances: the tangent is remade when the larger one
     // falls to more than refresh_ratio() of its previous value in an iteration.
     const double merit = std::max(
         unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_),
         std::abs(constraint) / (1e-6 * scale));
+    if (merit <= 0.5 * merit_mark) {
+      merit_mark = merit;
+      mark_tangents = tangents;
+    } else if (tangents - mark_tangents >= kStagnationTangents) {
+      return finish(fail());
+    }
     if (!refresh && !(merit <= refresh_ratio() * previous_merit)) {
+      slow_fresh_tangents = fresh && merit < previous_merit ? slow_fresh_tangents + 1 : 0;
+      if (held_tangent && !switched && slow_fresh_tangents >= 2) {
+        set_consistent_softening_tangent(true);
+        switched = true;
+      }
       assemble(q, true);
       refresh = true;
     }
+    fresh = refresh;
     previous_merit = merit;
     // Bordered Newton step on [K_FF k_Fd; a_F^T a_d] [dq; dlambda] = -[r_F; g], solved with the
     // one factorisation of K_FF: dq = x1 - dlambda x2 (x2 and a from the last tangent).
     if (refresh) {
-      if (++tangents > max_iterations || !factorize_tangent()) return fail();
+      if (++tangents > max_iterations) return finish(fail());
+      if (!factorize_tangent()) return finish(break_down());
       x2 = solve_tangent(Eigen::VectorXd(k_coupling_.col(driven)));
       a_free = dissipation_gradient_.head(free_count_);
       a_driven = dissipation_gradient_[free_count_ + driven];
       refresh = false;
     }
     const Eigen::VectorXd x1 = solve_tangent(-residual_.head(free_count_));
-    if (!x1.allFinite() || !x2.allFinite()) return fail();
+    if (!x1.allFinite() || !x2.allFinite()) return finish(break_down());
     const double denominator = a_driven - a_free.dot(x2);
-    if (!(std::abs(denominator) > 0)) return fail();
+    if (!(std::abs(denominator) > 0)) return finish(break_down());
     const double dlambda = (-constraint - a_free.dot(x1)) / denominator;
     q.head(free_count_) += x1 - dlambda * x2;
     q[free_count_ + driven] += dlambda;
   }
-  return fail();
+  return finish(fail());
 }
 
 FeModel::Snapshot FeModel::snapshot() const {

@@ -101,6 +101,10 @@ class FeModel {
   void commit(const Eigen::VectorXd& q, double reaction);
   // Factorises K_FF of the last full assembly; solves with that factorisation.
   bool factorize_tangent();
+  // One Newton solve of solve_dissipation_controlled; `breakdown` is set where it failed on a
+  // singular or non-finite step or a failed assembly (not merely slow).
+  bool dissipation_newton(int body, int k, double dissipation_increment, double predictor_scale,
+                          int max_iterations, bool& breakdown);
   Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs);
   // Modified Newton (fe_model.cpp, solve): the tangent is kept while the unbalance falls to at
   // most this fraction in an iteration (measured on the 40 % shear curve with softening: 0.8
@@ -108,6 +112,8 @@ class FeModel {
   // every iteration 351 and 34 s); at most this many iterations per tangent on average.
   static constexpr double kRefreshRatio = 0.8;
   static constexpr int kModifiedIterationsPerTangent = 4;
+  // Dissipation control gives up when its merit has not halved within this many tangents.
+  static constexpr int kStagnationTangents = 6;
   double refresh_ratio() const;  // kRefreshRatio, or 0 (a new tangent every iteration)
 
   const Mesh& mesh_;

@@ -144,6 +144,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   double dissipation_step = base_dissipation;
   double last_dd = 0;  // dissipation of the last accepted increment
   constexpr double kPredictorCap = 4.0;
+  constexpr int kTangentsBeforeSwitch = 8;
   double predictor_cap = kPredictorCap;
   int failures = 0;
   // Displacement control follows the rising branch in few increments; dissipation control takes
@@ -185,14 +186,13 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       // asked for, measured to cost eight failed halvings at 100 % tension).
       const double predictor = std::min(dissipation_step / last_dd, predictor_cap);
       const FeModel::Snapshot before = model.snapshot();
-      bool solved = model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
-      if (!solved && !cement.consistent_softening_tangent) {
-        // The held-strength tangent converges only linearly and can fail where one crack
-        // carries the whole response: retry this increment with the consistent tangent.
-        model.set_consistent_softening_tangent(true);
-        solved = model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
-        model.set_consistent_softening_tangent(false);
-      }
+      // A held-strength Newton that stays slow switches to the consistent tangent by itself
+      // (FeModel::solve_dissipation_controlled). A second try from the start with the consistent
+      // tangent, the rule before, was measured to cost more than it saved: the whole 20-100 %
+      // run took 823 s with it and 653 s without, with the same peaks but 100 % bending (see
+      // docs/unitcell.md, "Results with tension softening").
+      const bool solved =
+          model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
       if (!solved) {
         result.newton_iterations += model.last_iterations();
         if (++failures > 2 * options.max_cutbacks) break;
@@ -227,7 +227,10 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       const double next =
           u < final_displacement * (1 - 1e-12) ? std::min(u + step, final_displacement) : u + step;
       model.set_rigid_dof_target(body, driven, sign * next);
-      if (!model.solve()) {
+      // Once the crack has started (energy dissipated), a failure hands over to dissipation
+      // control, so there is no point in spending the full Newton budget first.
+      const int max_tangents = can_switch && last_dd > 0 ? kTangentsBeforeSwitch : 25;
+      if (!model.solve(max_tangents)) {
         result.newton_iterations += model.last_iterations();
         if (can_switch && model.dissipated_energy() > 0 && last_dd > 0) {
           by_dissipation = true;

@@ -258,7 +258,9 @@ TEST(UnitCellVerification, CrackBandRescalesTheSofteningStrainByTheElementSize) 
   EXPECT_EQ(crack_band_material(m, 1e-5).tensile_ultimate_strain, 0.35e-3);
 }
 
-TEST(UnitCellVerification, DissipationControlFollowsTheSnapBackOfASofteningLayer) {
+namespace {
+
+void expect_snap_back_of_a_softening_layer(bool consistent_tangent) {
   // A bar of 19 elastic cubes in series with one softening cube (nu = 0: uniaxial stress, uniform
   // in each cube). Past the peak F_t = sigma_t A the softening cube's plastic strain is
   // kappa = kappa_u (1 - F/F_t), so the end displacement is u = F L / (E A) + c kappa_u (1 -
@@ -272,10 +274,11 @@ TEST(UnitCellVerification, DissipationControlFollowsTheSnapBackOfASofteningLayer
   MaterialParameters elastic{MaterialModel::kElastic, e, 0.0};
   MaterialParameters soft{MaterialModel::kJ2Rankine, e, 0.0, 40e6, st, 3e-4, true};
   soft.explicit_softening = false;
-  // The held-strength tangent does not converge here: the whole response is one uniformly
-  // softening layer, whose tangent along the bar it sets to zero. run_load_case falls back to the
-  // consistent tangent in such a case (FeModel::set_consistent_softening_tangent).
-  soft.consistent_softening_tangent = true;
+  // The held-strength tangent breaks down here: the whole response is one uniformly softening
+  // layer, whose stiffness along the bar it sets to zero. Dissipation control then starts again
+  // with the consistent tangent (FeModel::solve_dissipation_controlled); both ways must give the
+  // closed form.
+  soft.consistent_softening_tangent = consistent_tangent;
   const double h = std::cbrt(6.0 * std::sqrt(2.0) * c * c * c / 6.0);  // the model's element size
   soft.softening_reference_length = 0.5 * h;  // regularised: half the strain of the law
   const double kappa_u = crack_band_material(soft, h).tensile_ultimate_strain - st / e;
@@ -331,6 +334,16 @@ TEST(UnitCellVerification, DissipationControlFollowsTheSnapBackOfASofteningLayer
   // the integral by about half an increment's share (1/32).
   EXPECT_LT(model.dissipated_energy(), total);
   EXPECT_GT(model.dissipated_energy(), 0.92 * total);
+}
+
+}  // namespace
+
+TEST(UnitCellVerification, DissipationControlFollowsTheSnapBackOfASofteningLayer) {
+  expect_snap_back_of_a_softening_layer(true);
+}
+
+TEST(UnitCellVerification, DissipationControlWithTheHeldTangentFallsBackToTheConsistentOne) {
+  expect_snap_back_of_a_softening_layer(false);
 }
 
 TEST(UnitCellVerification, ShearWithTensionSofteningPeaksAndFallsAtZeroNormalForce) {
