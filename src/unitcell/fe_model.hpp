@@ -44,7 +44,9 @@ class FeModel {
   // displacement then decreases) where displacement control has no solution. The first iterate
   // is the committed state plus `predictor_scale` x the last committed increment. On success the
   // state, the DOF's target and the dissipated energy are committed and true returned; on failure
-  // nothing changes.
+  // nothing changes. With the held-strength tangent, Newton switches to the consistent one where
+  // it stays slow, gives up where its merit stagnates, and starts again with the consistent one
+  // where it breaks down (fe_model.cpp).
   bool solve_dissipation_controlled(int body, int k, double dissipation_increment,
                                     double predictor_scale, int max_iterations = 25);
   // The committed state, to take back an accepted increment (e.g. one that changed the force too

@@ -186,11 +186,11 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       // asked for, measured to cost eight failed halvings at 100 % tension).
       const double predictor = std::min(dissipation_step / last_dd, predictor_cap);
       const FeModel::Snapshot before = model.snapshot();
-      // A held-strength Newton that stays slow switches to the consistent tangent by itself
-      // (FeModel::solve_dissipation_controlled). A second try from the start with the consistent
-      // tangent, the rule before, was measured to cost more than it saved: the whole 20-100 %
-      // run took 823 s with it and 653 s without, with the same peaks but 100 % bending (see
-      // docs/unitcell.md, "Results with tension softening").
+      // A held-strength Newton that stays slow switches to the consistent tangent by itself, and
+      // one that breaks down starts again with it (FeModel::solve_dissipation_controlled). A
+      // second try with the consistent tangent after every failure, the rule before, cost more
+      // than it saved: the whole 20-100 % run took 823 s with it and 653 s without, the peaks
+      // within 2 % but at 100 % bending (docs/unitcell.md, "Results with tension softening").
       const bool solved =
           model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
       if (!solved) {
