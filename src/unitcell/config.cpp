@@ -190,6 +190,8 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
         r.number("neck_factor", c.mesh.neck_factor, 0.05, 20.0, "must be in [0.05, 20]");
     c.mesh.rim_size = r.number("rim_size", c.mesh.rim_size, 1e-3, 1.0, "must be in [1e-3, 1] R");
     c.mesh.growth = r.number("growth", c.mesh.growth, 0.05, 5.0, "must be in [0.05, 5]");
+    c.mesh.bridge_size_ratio = r.number("bridge_size_ratio", c.mesh.bridge_size_ratio, 0.0, 1.0,
+                                        "must be in [0, 1] (element size / bridge radius; 0: off)");
     r.finish();
   }
   {

@@ -26,7 +26,7 @@ struct UnitCellConfig {
   LevelMappingConfig mapping;
   MaterialParameters grain{MaterialModel::kElastic, 70e9, 0.3};
   MaterialParameters cement{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, false};
-  MeshSizes mesh{0.4, 0.004, 2.0, 0.1, 1.0};
+  MeshSizes mesh{0.4, 0.004, 2.0, 0.1, 1.0, 0.2};
   std::vector<LoadCase> cases = {LoadCase::kTension, LoadCase::kCompression, LoadCase::kShear,
                                  LoadCase::kBending, LoadCase::kTwist};
   LoadCaseOptions load;

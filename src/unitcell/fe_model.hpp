@@ -11,7 +11,7 @@
 
 namespace micpdem::unitcell {
 
-class SparseSolver;  // CHOLMOD, with UMFPACK when the tangent is indefinite (linear_solver.cpp)
+class SparseSolver;  // CHOLMOD, LDL^T or UMFPACK when the tangent is indefinite (linear_solver.cpp)
 
 // Small-strain finite-element model on a tet10 mesh with rigid bodies (kinematic coupling:
 // u = U + theta x (x - x_ref) for the coupled nodes, 6 DOF at a reference point) and nodal

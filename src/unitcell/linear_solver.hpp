@@ -6,8 +6,9 @@
 namespace micpdem::unitcell {
 
 // Sparse direct solver: CHOLMOD supernodal Cholesky (SuiteSparse, with the system BLAS) while the
-// matrix is positive definite; UMFPACK LU once a softening tangent makes it indefinite. The
-// symbolic analysis is done once per sparsity pattern.
+// matrix is positive definite; CHOLMOD simplicial LDL^T once a softening tangent makes it
+// indefinite, UMFPACK LU if that meets a zero pivot. The symbolic analysis is done once per
+// sparsity pattern.
 class SparseSolver {
  public:
   SparseSolver();

@@ -206,9 +206,21 @@ Mesh mesh_unit_cell_gmsh(const CellGeometry& geometry, const MeshSizes& sizes) {
                                        sizes.neck_factor, g, sizes.growth);
   const std::string rim = fmt::format("{} + {}*sqrt((sqrt(x*x + y*y) - {})^2 + (abs(z) - {})^2)",
                                       sizes.rim_size, sizes.growth, a, z_rim);
+  // A thin bridge (bridge_size_ratio x a below rim_size) is meshed at bridge_size_ratio x a
+  // throughout its cylinder (r <= a, |z| <= z_rim), the size growing away from it: with the rim
+  // size alone a bridge of 0.2 R had two elements across its rim and its bending stiffness was
+  // 15 % above the finest mesh's. A wide bridge keeps the field above: refining it there too
+  // changed no stiffness at 60-100 % by more than 0.7 % (docs/unitcell.md, Mesh convergence).
+  const double bridge_size = sizes.bridge_size_ratio * a;
+  const std::string bridge_cap =
+      bridge_size > 0.0 && bridge_size < sizes.rim_size
+          ? fmt::format("{} + {}*(max(0, sqrt(x*x + y*y) - {}) + max(0, abs(z) - {}))", bridge_size,
+                        sizes.growth, a, z_rim)
+          : fmt::format("{}", sizes.size_max);
   const int field = gmsh::model::mesh::field::add("MathEval");
   gmsh::model::mesh::field::setString(
-      field, "F", fmt::format("min({}, min({}, {}))", sizes.size_max, neck, rim));
+      field, "F",
+      fmt::format("min({}, min({}, min({}, {})))", sizes.size_max, neck, rim, bridge_cap));
   gmsh::model::mesh::field::setAsBackgroundMesh(field);
   gmsh::option::setNumber("Mesh.MeshSizeMax", sizes.size_max);
   gmsh::model::mesh::generate(3);

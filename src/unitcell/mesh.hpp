@@ -38,6 +38,10 @@ struct MeshSizes {
   double neck_factor = 1.0;  // element size ~ neck_factor x local cement thickness near the neck
   double rim_size = 0.04;    // element size at the rim circles of the bridge
   double growth = 0.5;       // d(size)/d(distance) away from the neck and rim
+  // A thin bridge, bridge_size_ratio x a < rim_size (a: bridge radius), is meshed at
+  // bridge_size_ratio x a throughout, so that it gets as many elements across as a wide one's rim
+  // (mesh.cpp); 0: off.
+  double bridge_size_ratio = 0.0;
 };
 
 // Meshes the two grains and the bridge (OpenCASCADE cut + fragment: conforming interfaces) with

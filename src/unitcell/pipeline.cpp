@@ -335,7 +335,8 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
                      {"size_min", config.mesh.size_min},
                      {"neck_factor", config.mesh.neck_factor},
                      {"rim_size", config.mesh.rim_size},
-                     {"growth", config.mesh.growth}};
+                     {"growth", config.mesh.growth},
+                     {"bridge_size_ratio", config.mesh.bridge_size_ratio}};
   summary["total_seconds"] = total_seconds;
   summary["plots_written"] = plotted;
   summary["monotonic_in_level"] = monotonic;

@@ -393,3 +393,46 @@ TEST(UnitCellVerification, SofteningExampleDiffersFromTheDefaultOnlyInTheTension
   EXPECT_EQ(soft.mesh.size_max, base.mesh.size_max);
   EXPECT_EQ(soft.load.steps, base.load.steps);
 }
+
+namespace {
+// Longest corner-to-corner edge over the cement elements, in units of R.
+double longest_cement_edge(const Mesh& mesh, double grain_radius) {
+  double longest = 0;
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
+    if (mesh.region[e] != kCement) continue;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        const Vec3 d = mesh.nodes[mesh.elements[e][i]] - mesh.nodes[mesh.elements[e][j]];
+        longest = std::max(longest, d.norm() / grain_radius);
+      }
+    }
+  }
+  return longest;
+}
+}  // namespace
+
+// bridge_size_ratio: a thin bridge (0.2 R) is meshed at 0.2 a throughout instead of up to the
+// rim size 0.1 R; a wide one (0.6 R, where 0.2 a > 0.1 R) gets the same mesh as without it.
+TEST(UnitCellMesh, ThinBridgeIsMeshedRelativeToItsRadius) {
+  const double r = 1e-3;
+  const MeshSizes plain{0.4, 0.004, 2.0, 0.1, 1.0, 0.0};
+  MeshSizes relative = plain;
+  relative.bridge_size_ratio = 0.2;
+
+  const Mesh thin_plain = mesh_unit_cell({r, 0.02, 0.2}, plain);
+  const Mesh thin_relative = mesh_unit_cell({r, 0.02, 0.2}, relative);
+  const double target = 0.2 * 0.2;  // R
+  // Gmsh meets a size field to within a factor of about sqrt(2) on an edge.
+  EXPECT_LT(longest_cement_edge(thin_relative, r), 2.0 * target);
+  EXPECT_GT(longest_cement_edge(thin_plain, r), 2.0 * target);
+  EXPECT_GT(thin_relative.elements.size(), thin_plain.elements.size());
+  EXPECT_GT(thin_relative.min_jacobian_ratio, 0.0);
+
+  const Mesh wide_plain = mesh_unit_cell({r, 0.02, 0.6}, plain);
+  const Mesh wide_relative = mesh_unit_cell({r, 0.02, 0.6}, relative);
+  ASSERT_EQ(wide_relative.nodes.size(), wide_plain.nodes.size());
+  ASSERT_EQ(wide_relative.elements.size(), wide_plain.elements.size());
+  for (std::size_t n = 0; n < wide_plain.nodes.size(); ++n) {
+    ASSERT_EQ(wide_relative.nodes[n], wide_plain.nodes[n]) << "node " << n;
+  }
+}
