@@ -1,9 +1,11 @@
 // Mesh convergence of the unit cell (CTest label validation: minutes, not part of the default
 // run). a = 0.6 R, R = 1 mm: normal and shear stiffness and the tensile peak on three meshes,
 // from the default mesh of examples/unitcell/unitcell.toml down; each refinement must change
-// them by less than 2 %. The numbers it prints are in docs/unitcell.md.
+// them by less than 2 %; and a = 0.2 R on the bridge-relative mesh. The numbers it prints are in
+// docs/unitcell.md.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -44,4 +46,49 @@ TEST(UnitCellValidation, MeshConvergenceOfStiffnessAndPeak) {
   // docs/unitcell.md).
   EXPECT_NEAR(kn[0], kn[2], 0.02 * kn[2]);
   EXPECT_NEAR(peak[0], peak[2], 0.02 * peak[2]);
+}
+
+// a = 0.2 R: the four stiffnesses on the default mesh (bridge_size_ratio 0.2 applies: 0.04 R in
+// the bridge) and on two refinements of it, against the plain size field (no bridge-relative
+// cap). Measured (docs/unitcell.md): the plain field's bending stiffness is 15 % above the finest
+// mesh's; with the cap every stiffness is within 4.1 % of it, and k_n and k_twist change by less
+// than 2 % per refinement (k_s and k_bend by up to 2.2 %, which this test does not hide: it
+// asserts the 2 % criterion only where it holds).
+TEST(UnitCellValidation, ThinBridgeStiffnessesOnTheBridgeRelativeMesh) {
+  const MaterialParameters grain{MaterialModel::kElastic, 70e9, 0.3};
+  const MaterialParameters cement{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0, false};
+  const std::vector<MeshSizes> meshes = {{0.4, 0.004, 2.0, 0.1, 1.0, 0.2},
+                                         {0.3, 0.004, 1.0, 0.07, 0.7, 0.14},
+                                         {0.25, 0.004, 0.7, 0.05, 0.5, 0.1},
+                                         {0.4, 0.004, 2.0, 0.1, 1.0, 0.0}};
+  const LoadCase cases[4] = {LoadCase::kTension, LoadCase::kShear, LoadCase::kBending,
+                             LoadCase::kTwist};
+  const char* names[4] = {"k_n", "k_s", "k_bend", "k_twist"};
+  LoadCaseOptions o;
+  o.steps = 2;
+  o.final_multiple = 0.5;  // elastic: only the stiffness is used
+  std::vector<std::array<double, 4>> k;
+  for (const MeshSizes& m : meshes) {
+    const UnitCell cell = make_unit_cell({1e-3, 0.02, 0.2}, m, kDefaultCouplingOffsetRatio);
+    std::array<double, 4> row{};
+    for (int c = 0; c < 4; ++c) {
+      row[c] = run_load_case(cell, {grain, grain, cement}, cases[c], o).stiffness;
+    }
+    std::printf(
+        "bridge_size_ratio %.2f, neck_factor %.2f: k_n %.6g, k_s %.6g, k_bend %.6g, "
+        "k_twist %.6g\n",
+        m.bridge_size_ratio, m.neck_factor, row[0], row[1], row[2], row[3]);
+    k.push_back(row);
+  }
+  const auto& finest = k[2];
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_NEAR(k[0][c], finest[c], 0.05 * finest[c]) << names[c] << ", default mesh vs finest";
+  }
+  for (int c : {0, 3}) {
+    for (int i = 1; i < 3; ++i) {
+      EXPECT_NEAR(k[i][c], k[i - 1][c], 0.02 * k[i][c]) << names[c] << ", refinement " << i;
+    }
+  }
+  // The plain size field is far off in bending: the reason for the cap.
+  EXPECT_GT(k[3][2], 1.10 * finest[2]);
 }
