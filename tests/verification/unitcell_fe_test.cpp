@@ -391,6 +391,7 @@ TEST(UnitCellVerification, SofteningExampleDiffersFromTheDefaultOnlyInTheTension
                    kDefaultSofteningBandRatio * soft.grain_radius);
   EXPECT_EQ(soft.levels, base.levels);
   EXPECT_EQ(soft.mesh.size_max, base.mesh.size_max);
+  EXPECT_EQ(soft.mesh.bridge_size_ratio, base.mesh.bridge_size_ratio);
   EXPECT_EQ(soft.load.steps, base.load.steps);
 }
 
@@ -422,7 +423,7 @@ TEST(UnitCellMesh, ThinBridgeIsMeshedRelativeToItsRadius) {
   const Mesh thin_plain = mesh_unit_cell({r, 0.02, 0.2}, plain);
   const Mesh thin_relative = mesh_unit_cell({r, 0.02, 0.2}, relative);
   const double target = 0.2 * 0.2;  // R
-  // Gmsh meets a size field to within a factor of about sqrt(2) on an edge.
+  // Gmsh aims at the field's size on average, and single edges exceed it: the bound allows 2x.
   EXPECT_LT(longest_cement_edge(thin_relative, r), 2.0 * target);
   EXPECT_GT(longest_cement_edge(thin_plain, r), 2.0 * target);
   EXPECT_GT(thin_relative.elements.size(), thin_plain.elements.size());
