@@ -1,10 +1,14 @@
 #include "unitcell/linear_solver.hpp"
 
 #include <dlfcn.h>
+#include <malloc.h>
 #include <omp.h>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <mutex>
 
 namespace micpdem::unitcell {
@@ -18,6 +22,43 @@ struct SparseSolver::Impl {
 };
 
 namespace {
+
+// OpenBLAS's kernels sum in an order that depends on the alignment of their operands (OpenBLAS
+// issue 317). CHOLMOD hands BLAS its own allocations (the factor, the solve's work arrays), and
+// glibc's malloc aligns those to 16 bytes at addresses that depend on the thread's arena and the
+// allocation history: with two load cases on two threads the results differed in their last bits
+// from the one-thread run in about one run in seven (CTest cli_unitcell_reproducible). Every
+// SuiteSparse allocation is therefore 64-byte aligned, so the alignment of each operand is a
+// fixed offset from it.
+constexpr std::size_t kAlignment = 64;
+void* aligned_malloc(std::size_t size) {
+  const std::size_t rounded =
+      (std::max<std::size_t>(size, 1) + kAlignment - 1) / kAlignment * kAlignment;
+  return std::aligned_alloc(kAlignment, rounded);
+}
+void* aligned_calloc(std::size_t count, std::size_t size) {
+  if (size != 0 && count > SIZE_MAX / size) return nullptr;
+  void* p = aligned_malloc(count * size);
+  if (p) std::memset(p, 0, count * size);
+  return p;
+}
+void* aligned_realloc(void* old, std::size_t size) {
+  if (!old) return aligned_malloc(size);
+  void* p = aligned_malloc(size);
+  if (!p) return nullptr;  // the old block stays valid, as realloc's contract says
+  std::memcpy(p, old, std::min(size, malloc_usable_size(old)));
+  std::free(old);
+  return p;
+}
+void use_aligned_suitesparse_allocations() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    SuiteSparse_config.malloc_func = aligned_malloc;
+    SuiteSparse_config.calloc_func = aligned_calloc;
+    SuiteSparse_config.realloc_func = aligned_realloc;
+    SuiteSparse_config.free_func = std::free;
+  });
+}
 
 // CHOLMOD's supernodal factorisation calls the system BLAS. Debian's OpenBLAS (pthreads) runs its
 // own threads in every call; they spin-wait (sched_yield) between calls and compete with the
@@ -55,7 +96,10 @@ void with_one_openmp_thread(Call&& call) {
 
 }  // namespace
 
-SparseSolver::SparseSolver() : impl_(std::make_unique<Impl>()) {
+SparseSolver::SparseSolver() {
+  // Before the first CHOLMOD object exists: every block it frees must come from the same allocator.
+  use_aligned_suitesparse_allocations();
+  impl_ = std::make_unique<Impl>();
   use_single_threaded_blas();
   // A softening tangent that is not positive definite is expected (UMFPACK takes over): no
   // CHOLMOD warning on stderr for it.
