@@ -32,6 +32,7 @@ namespace {
 // fixed offset from it.
 constexpr std::size_t kAlignment = 64;
 void* aligned_malloc(std::size_t size) {
+  if (size > SIZE_MAX - kAlignment) return nullptr;
   const std::size_t rounded =
       (std::max<std::size_t>(size, 1) + kAlignment - 1) / kAlignment * kAlignment;
   return std::aligned_alloc(kAlignment, rounded);
@@ -97,11 +98,11 @@ void with_one_openmp_thread(Call&& call) {
 }  // namespace
 
 SparseSolver::SparseSolver() {
-  // Before the first CHOLMOD object exists: every block it frees must come from the same allocator.
+  // Before the first CHOLMOD object exists, so that its arrays are aligned too.
   use_aligned_suitesparse_allocations();
   impl_ = std::make_unique<Impl>();
   use_single_threaded_blas();
-  // A softening tangent that is not positive definite is expected (UMFPACK takes over): no
+  // A softening tangent that is not positive definite is expected (LDL^T takes over): no
   // CHOLMOD warning on stderr for it.
   impl_->cholesky.cholmod().print = 0;
   impl_->ldlt.cholmod().print = 0;
