@@ -346,6 +346,84 @@ TEST(UnitCellVerification, DissipationControlWithTheHeldTangentFallsBackToTheCon
   expect_snap_back_of_a_softening_layer(false);
 }
 
+// run_load_case takes back an increment that changed the force too much by restoring the snapshot
+// taken before it, and retries with half the dissipation: the restored model must be the committed
+// state it was taken from, so that a retry gives the same bits as a first try from there would.
+TEST(UnitCellVerification, RestoredSnapshotRepeatsTheSameSofteningPathBitForBit) {
+  const double c = 1e-4, e = 60e9, st = 4e6;
+  const int nz = 20;
+  const Mesh mesh = column_mesh(c, nz, nz / 2);
+  const double l = nz * c;
+  MaterialParameters elastic{MaterialModel::kElastic, e, 0.0};
+  MaterialParameters soft{MaterialModel::kJ2Rankine, e, 0.0, 40e6, st, 3e-4, true};
+  soft.explicit_softening = false;
+  const double h = std::cbrt(6.0 * std::sqrt(2.0) * c * c * c / 6.0);  // the model's element size
+  soft.softening_reference_length = 0.5 * h;  // as the snap-back test above
+  const double kappa_u = crack_band_material(soft, h).tensile_ultimate_strain - st / e;
+  FeModel model(mesh, {elastic, elastic, soft});
+  model.set_tolerance(1e-10);
+  std::vector<int> top;
+  for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+    if (mesh.nodes[n].z() < 1e-12 * c) {
+      for (int k = 0; k < 3; ++k) model.set_node_target(static_cast<int>(n), k, 0.0);
+    }
+    if (mesh.nodes[n].z() > l * (1 - 1e-12)) top.push_back(static_cast<int>(n));
+  }
+  const int plate = model.add_rigid_body(top, Vec3(0, 0, l));
+  // The start of the snap-back test above, to the bit: with the target written 0.99 * st / e * l
+  // (one rounding apart) the first increment failed at every halving. The uniformly softening bar
+  // has a singular held-strength tangent (see above), and round-off decides how Newton ends there.
+  const double u_peak = st / e * l;
+  model.set_rigid_dof_target(plate, 2, 0.99 * u_peak);
+  ASSERT_TRUE(model.solve());
+  const double fracture_energy = 0.5 * st * kappa_u * c * c * c;
+  // As run_load_case: an increment that fails is halved (deterministic, so both paths below
+  // halve alike).
+  double increment = fracture_energy / 16, predictor = 0.02;
+  auto step = [&]() {
+    for (int halvings = 0; !model.solve_dissipation_controlled(plate, 2, increment, predictor);
+         ++halvings) {
+      if (halvings == 6) return false;
+      increment *= 0.5;
+      predictor *= 0.5;
+    }
+    predictor = 1.0;
+    return true;
+  };
+  // Two softening increments, so that the snapshot holds plastic history and a last increment.
+  for (int k = 0; k < 2; ++k) ASSERT_TRUE(step());
+  const FeModel::Snapshot saved = model.snapshot();
+  const auto reaction_saved = model.rigid_body_reaction(plate);
+  const auto displacement_saved = model.rigid_body_displacement(plate);
+  const double dissipated_saved = model.dissipated_energy();
+  ASSERT_GT(dissipated_saved, 0.0);
+  const double increment_saved = increment;
+  auto advance = [&]() {
+    increment = increment_saved;
+    predictor = 1.0;
+    std::vector<double> path;
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_TRUE(step());
+      path.push_back(model.rigid_body_reaction(plate)[2]);
+      path.push_back(model.rigid_body_displacement(plate)[2]);
+      path.push_back(model.dissipated_energy());
+    }
+    return path;
+  };
+  const std::vector<double> first = advance();
+  // A failed attempt in between (a dissipation increment far beyond what the crack has left)
+  // leaves its trial state behind; restore must not see it.
+  EXPECT_FALSE(model.solve_dissipation_controlled(plate, 2, 100 * fracture_energy, 1.0, 3));
+  model.restore(saved);
+  EXPECT_EQ(model.rigid_body_reaction(plate), reaction_saved);
+  EXPECT_EQ(model.rigid_body_displacement(plate), displacement_saved);
+  EXPECT_EQ(model.dissipated_energy(), dissipated_saved);
+  const std::vector<double> second = advance();
+  ASSERT_EQ(first.size(), second.size());
+  for (std::size_t i = 0; i < first.size(); ++i) EXPECT_EQ(first[i], second[i]) << i;
+  EXPECT_LT(first[first.size() - 3], reaction_saved[2]);  // the path went on down the softening
+}
+
 TEST(UnitCellVerification, ShearWithTensionSofteningPeaksAndFallsAtZeroNormalForce) {
   // With the cut-off alone a cracked bridge keeps carrying shear on compression struts; with the
   // tensile strength softening to zero a fully cracked section carries nothing at F_n = 0, so the
