@@ -1,7 +1,8 @@
 // Mesh convergence of the unit cell (CTest label validation: minutes, not part of the default
 // run). a = 0.6 R, R = 1 mm: normal and shear stiffness and the tensile peak on three meshes,
 // from the default mesh of examples/unitcell/unitcell.toml down; each refinement must change
-// them by less than 2 %; and a = 0.2 R on the bridge-relative mesh. The numbers it prints are in
+// them by less than 2 %; a = 0.2 R on the bridge-relative mesh; and why the softening peaks do
+// not converge (a = 0.2 R cracks throughout before its shear peak). The numbers it prints are in
 // docs/unitcell.md.
 #include <gtest/gtest.h>
 
@@ -91,4 +92,61 @@ TEST(UnitCellValidation, ThinBridgeStiffnessesOnTheBridgeRelativeMesh) {
   }
   // The plain size field is far off in bending: the reason for the cap.
   EXPECT_GT(k[3][2], 1.10 * finest[2]);
+}
+
+// Why the softening peaks in shear, bending and twist do not converge on refinement
+// (docs/unitcell.md, Mesh convergence, "Cause"): the 20 % bridge of the softening example cracks
+// throughout before its shear peak, while the crack band assumes one localised band. Asserted:
+// almost every cement Gauss point yields in the peak increment, and up to 80 % of the peak's
+// displacement the curve with softening stays within 2 % of the cut-off curve (no softening, the
+// same mesh), so that a law made more ductile (the crack band on a finer mesh) follows that ever
+// rising curve further.
+TEST(UnitCellValidation, ThinBridgeCracksThroughoutBeforeItsShearPeak) {
+  const double r = 2.125e-4;
+  const MaterialParameters grain{MaterialModel::kElastic, 70e9, 0.3};
+  MaterialParameters cut_off{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, false};
+  MaterialParameters softening = cut_off;
+  softening.tension_softening = true;
+  softening.explicit_softening = false;
+  softening.softening_reference_length = r;  // the example's crack band
+  const UnitCell cell =
+      make_unit_cell({r, 0.02, 0.2}, {0.4, 0.004, 2.0, 0.1, 1.0, 0.2}, kDefaultCouplingOffsetRatio);
+  int cement_points = 0;
+  for (int region : cell.mesh.region) cement_points += region == kCement ? 4 : 0;
+  LoadCaseOptions o;  // as examples/unitcell/unitcell_softening.toml
+  o.steps = 8;
+  o.final_multiple = 3;
+  o.stop_fraction = 0.5;
+  const LoadCaseResult soft = run_load_case(cell, {grain, grain, softening}, LoadCase::kShear, o);
+  const LoadCaseResult plain = run_load_case(cell, {grain, grain, cut_off}, LoadCase::kShear, o);
+  ASSERT_TRUE(soft.peak_found);
+  ASSERT_FALSE(plain.peak_found);  // the cut-off curve is still rising where it ends
+  int peak_points = 0;
+  for (const CurvePoint& p : soft.curve) {
+    if (p.force == soft.peak) peak_points = p.plastic_points;
+  }
+  std::printf("peak %.5g N at %.4g m; %d of %d cement Gauss points yield in the peak increment\n",
+              soft.peak, soft.peak_displacement, peak_points, cement_points);
+  EXPECT_GT(peak_points, 0.9 * cement_points);
+  // The cut-off curve, linearly interpolated at the displacements of the softening one.
+  auto cut_off_force = [&](double u) {
+    for (std::size_t i = 1; i < plain.curve.size(); ++i) {
+      const CurvePoint &a = plain.curve[i - 1], &b = plain.curve[i];
+      if (u <= b.displacement) {
+        return a.force +
+               (b.force - a.force) * (u - a.displacement) / (b.displacement - a.displacement);
+      }
+    }
+    return plain.curve.back().force;
+  };
+  // The rising branch only (past the peak the curve snaps back to smaller displacements).
+  int compared = 0;
+  for (const CurvePoint& p : soft.curve) {
+    if (p.force == soft.peak) break;
+    if (p.displacement <= 0 || p.displacement > 0.8 * soft.peak_displacement) continue;
+    const double reference = cut_off_force(p.displacement);
+    EXPECT_NEAR(p.force, reference, 0.02 * reference) << "at " << p.displacement << " m";
+    ++compared;
+  }
+  EXPECT_GE(compared, 5);
 }
