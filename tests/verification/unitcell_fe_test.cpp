@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "unitcell/config.hpp"
 #include "unitcell/fe_model.hpp"
@@ -241,6 +242,40 @@ Mesh column_mesh(double c, int nz, int soft_layer) {
   return m;
 }
 
+// The bar of the softening tests: 19 elastic cubes in series with one softening cube (nu = 0:
+// uniaxial stress, uniform in each cube), fixed at z = 0 and pulled at z = L through a rigid
+// plate; the crack band regularised to half the strain of the law.
+struct SofteningBar {
+  static constexpr double c = 1e-4, e = 60e9, st = 4e6;
+  static constexpr int nz = 20;
+  const double l = nz * c, area = c * c, ft = st * area, u_peak = st / e * l;
+  const double h = std::cbrt(6.0 * std::sqrt(2.0) * c * c * c / 6.0);  // the model's element size
+  const Mesh mesh = column_mesh(c, nz, nz / 2);
+  double kappa_u = 0;
+  std::unique_ptr<FeModel> model;
+  int plate = -1;
+
+  explicit SofteningBar(bool consistent_tangent) {
+    MaterialParameters elastic{MaterialModel::kElastic, e, 0.0};
+    MaterialParameters soft{MaterialModel::kJ2Rankine, e, 0.0, 40e6, st, 3e-4, true};
+    soft.explicit_softening = false;
+    soft.consistent_softening_tangent = consistent_tangent;
+    soft.softening_reference_length = 0.5 * h;  // regularised: half the strain of the law
+    kappa_u = crack_band_material(soft, h).tensile_ultimate_strain - st / e;
+    model =
+        std::make_unique<FeModel>(mesh, std::vector<MaterialParameters>{elastic, elastic, soft});
+    model->set_tolerance(1e-10);
+    std::vector<int> top;
+    for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+      if (mesh.nodes[n].z() < 1e-12 * c) {
+        for (int k = 0; k < 3; ++k) model->set_node_target(static_cast<int>(n), k, 0.0);
+      }
+      if (mesh.nodes[n].z() > l * (1 - 1e-12)) top.push_back(static_cast<int>(n));
+    }
+    plate = model->add_rigid_body(top, Vec3(0, 0, l));
+  }
+};
+
 }  // namespace
 
 TEST(UnitCellVerification, CrackBandRescalesTheSofteningStrainByTheElementSize) {
@@ -267,34 +302,17 @@ void expect_snap_back_of_a_softening_layer(bool consistent_tangent) {
   // F/F_t): it decreases as F falls (a snap-back) because L sigma_t / E > c kappa_u. Displacement
   // control cannot pass the peak; dissipation control must trace this line, with the dissipation
   // equal to the sum of F_(n+1)/A dkappa_n c A (backward Euler).
-  const double c = 1e-4, e = 60e9, st = 4e6;
-  const int nz = 20;
-  const Mesh mesh = column_mesh(c, nz, nz / 2);
-  const double l = nz * c, area = c * c, ft = st * area;
-  MaterialParameters elastic{MaterialModel::kElastic, e, 0.0};
-  MaterialParameters soft{MaterialModel::kJ2Rankine, e, 0.0, 40e6, st, 3e-4, true};
-  soft.explicit_softening = false;
   // The held-strength tangent breaks down here: the whole response is one uniformly softening
   // layer, whose stiffness along the bar it sets to zero. Dissipation control then starts again
   // with the consistent tangent (FeModel::solve_dissipation_controlled); both ways must give the
   // closed form.
-  soft.consistent_softening_tangent = consistent_tangent;
-  const double h = std::cbrt(6.0 * std::sqrt(2.0) * c * c * c / 6.0);  // the model's element size
-  soft.softening_reference_length = 0.5 * h;  // regularised: half the strain of the law
-  const double kappa_u = crack_band_material(soft, h).tensile_ultimate_strain - st / e;
+  SofteningBar bar(consistent_tangent);
+  FeModel& model = *bar.model;
+  const int plate = bar.plate;
+  const double c = bar.c, e = bar.e, st = bar.st, l = bar.l, area = bar.area, ft = bar.ft;
+  const double kappa_u = bar.kappa_u, u_peak = bar.u_peak;
   ASSERT_NEAR(kappa_u, 0.5 * (3e-4 - st / e), 1e-15);
   ASSERT_GT(l * st / e, c * kappa_u);  // the line snaps back
-  FeModel model(mesh, {elastic, elastic, soft});
-  model.set_tolerance(1e-10);
-  std::vector<int> top;
-  for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
-    if (mesh.nodes[n].z() < 1e-12 * c) {
-      for (int k = 0; k < 3; ++k) model.set_node_target(static_cast<int>(n), k, 0.0);
-    }
-    if (mesh.nodes[n].z() > l * (1 - 1e-12)) top.push_back(static_cast<int>(n));
-  }
-  const int plate = model.add_rigid_body(top, Vec3(0, 0, l));
-  const double u_peak = st / e * l;
   model.set_rigid_dof_target(plate, 2, 0.99 * u_peak);
   ASSERT_TRUE(model.solve());
   EXPECT_NEAR(model.rigid_body_reaction(plate)[2], 0.99 * ft, 1e-8 * ft);
@@ -350,33 +368,15 @@ TEST(UnitCellVerification, DissipationControlWithTheHeldTangentFallsBackToTheCon
 // taken before it, and retries with half the dissipation: the restored model must be the committed
 // state it was taken from, so that a retry gives the same bits as a first try from there would.
 TEST(UnitCellVerification, RestoredSnapshotRepeatsTheSameSofteningPathBitForBit) {
-  const double c = 1e-4, e = 60e9, st = 4e6;
-  const int nz = 20;
-  const Mesh mesh = column_mesh(c, nz, nz / 2);
-  const double l = nz * c;
-  MaterialParameters elastic{MaterialModel::kElastic, e, 0.0};
-  MaterialParameters soft{MaterialModel::kJ2Rankine, e, 0.0, 40e6, st, 3e-4, true};
-  soft.explicit_softening = false;
-  const double h = std::cbrt(6.0 * std::sqrt(2.0) * c * c * c / 6.0);  // the model's element size
-  soft.softening_reference_length = 0.5 * h;  // as the snap-back test above
-  const double kappa_u = crack_band_material(soft, h).tensile_ultimate_strain - st / e;
-  FeModel model(mesh, {elastic, elastic, soft});
-  model.set_tolerance(1e-10);
-  std::vector<int> top;
-  for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
-    if (mesh.nodes[n].z() < 1e-12 * c) {
-      for (int k = 0; k < 3; ++k) model.set_node_target(static_cast<int>(n), k, 0.0);
-    }
-    if (mesh.nodes[n].z() > l * (1 - 1e-12)) top.push_back(static_cast<int>(n));
-  }
-  const int plate = model.add_rigid_body(top, Vec3(0, 0, l));
+  SofteningBar bar(false);
+  FeModel& model = *bar.model;
+  const int plate = bar.plate;
   // The start of the snap-back test above, to the bit: with the target written 0.99 * st / e * l
   // (one rounding apart) the first increment failed at every halving. The uniformly softening bar
   // has a singular held-strength tangent (see above), and round-off decides how Newton ends there.
-  const double u_peak = st / e * l;
-  model.set_rigid_dof_target(plate, 2, 0.99 * u_peak);
+  model.set_rigid_dof_target(plate, 2, 0.99 * bar.u_peak);
   ASSERT_TRUE(model.solve());
-  const double fracture_energy = 0.5 * st * kappa_u * c * c * c;
+  const double fracture_energy = 0.5 * bar.st * bar.kappa_u * bar.c * bar.c * bar.c;
   // As run_load_case: an increment that fails is halved (deterministic, so both paths below
   // halve alike).
   double increment = fracture_energy / 16, predictor = 0.02;
