@@ -1,14 +1,11 @@
 #include "unitcell/linear_solver.hpp"
 
 #include <dlfcn.h>
-#include <malloc.h>
 #include <omp.h>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
 #include <algorithm>
-#include <cstdlib>
-#include <cstring>
 #include <mutex>
 
 namespace micpdem::unitcell {
@@ -22,44 +19,6 @@ struct SparseSolver::Impl {
 };
 
 namespace {
-
-// OpenBLAS's kernels sum in an order that depends on the alignment of their operands (OpenBLAS
-// issue 317). CHOLMOD hands BLAS its own allocations (the factor, the solve's work arrays), and
-// glibc's malloc aligns those to 16 bytes at addresses that depend on the thread's arena and the
-// allocation history: with two load cases on two threads the results differed in their last bits
-// from the one-thread run in about one run in seven (CTest cli_unitcell_reproducible). Every
-// SuiteSparse allocation is therefore 64-byte aligned, so the alignment of each operand is a
-// fixed offset from it.
-constexpr std::size_t kAlignment = 64;
-void* aligned_malloc(std::size_t size) {
-  if (size > SIZE_MAX - kAlignment) return nullptr;
-  const std::size_t rounded =
-      (std::max<std::size_t>(size, 1) + kAlignment - 1) / kAlignment * kAlignment;
-  return std::aligned_alloc(kAlignment, rounded);
-}
-void* aligned_calloc(std::size_t count, std::size_t size) {
-  if (size != 0 && count > SIZE_MAX / size) return nullptr;
-  void* p = aligned_malloc(count * size);
-  if (p) std::memset(p, 0, count * size);
-  return p;
-}
-void* aligned_realloc(void* old, std::size_t size) {
-  if (!old) return aligned_malloc(size);
-  void* p = aligned_malloc(size);
-  if (!p) return nullptr;  // the old block stays valid, as realloc's contract says
-  std::memcpy(p, old, std::min(size, malloc_usable_size(old)));
-  std::free(old);
-  return p;
-}
-void use_aligned_suitesparse_allocations() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    SuiteSparse_config.malloc_func = aligned_malloc;
-    SuiteSparse_config.calloc_func = aligned_calloc;
-    SuiteSparse_config.realloc_func = aligned_realloc;
-    SuiteSparse_config.free_func = std::free;
-  });
-}
 
 // CHOLMOD's supernodal factorisation calls the system BLAS. Debian's OpenBLAS (pthreads) runs its
 // own threads in every call; they spin-wait (sched_yield) between calls and compete with the
@@ -95,11 +54,25 @@ void with_one_openmp_thread(Call&& call) {
   call();
 }
 
+// CHOLMOD's analysis orders the matrix with METIS here (it tries AMD, then METIS when AMD's
+// factor is costly, as on these 3D meshes, and keeps the better). METIS 5 draws from one
+// random-number state for the whole process (GKlib's), seeded at the start of every call: two load
+// cases analysed at the same time on two threads interleave their draws and get different
+// orderings, hence factors that differ in the last bits (measured: 4 of 6 runs of two cases on two
+// threads gave peaks differing from the one-thread run from the 14th digit on; the tangent and
+// right-hand side of the first solve were bit-identical, its solution was not). Every ordering
+// (CHOLMOD's and UMFPACK's) is therefore computed under one lock; it runs once per load case and
+// factorisation kind.
+template <typename Call>
+void with_ordering_lock(Call&& call) {
+  static std::mutex ordering_mutex;
+  const std::lock_guard<std::mutex> lock(ordering_mutex);
+  call();
+}
+
 }  // namespace
 
 SparseSolver::SparseSolver() {
-  // Before the first CHOLMOD object exists, so that its arrays are aligned too.
-  use_aligned_suitesparse_allocations();
   impl_ = std::make_unique<Impl>();
   use_single_threaded_blas();
   // A softening tangent that is not positive definite is expected (LDL^T takes over): no
@@ -118,7 +91,7 @@ bool SparseSolver::factorize(const Eigen::SparseMatrix<double>& matrix) {
 bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {
   Impl& s = *impl_;
   if (!s.cholesky_analysed) {
-    s.cholesky.analyzePattern(matrix);
+    with_ordering_lock([&] { s.cholesky.analyzePattern(matrix); });
     s.cholesky_analysed = true;
   }
   s.cholesky.factorize(matrix);
@@ -130,7 +103,7 @@ bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {
   // pivoting, measured 1.4 s per Newton iteration against 1.7 s with UMFPACK on the 60 % shear
   // curve; LU only if a pivot vanishes.
   if (!s.ldlt_analysed) {
-    s.ldlt.analyzePattern(matrix);
+    with_ordering_lock([&] { s.ldlt.analyzePattern(matrix); });
     s.ldlt_analysed = true;
   }
   s.ldlt.factorize(matrix);
@@ -139,7 +112,7 @@ bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {
     return true;
   }
   if (!s.lu_analysed) {
-    s.lu.analyzePattern(matrix);
+    with_ordering_lock([&] { s.lu.analyzePattern(matrix); });
     s.lu_analysed = true;
   }
   s.lu.factorize(matrix);
