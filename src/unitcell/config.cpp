@@ -55,6 +55,10 @@ class Reader {
     }
     return v;
   }
+  // Present in the table (without counting as read).
+  const toml::node* peek(const std::string& key) const {
+    return table_ ? table_->get(key) : nullptr;
+  }
   const toml::array* array(const std::string& key) {
     const toml::node* n = get(key);
     if (!n) return nullptr;
@@ -173,10 +177,40 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
       const std::string integration =
           r.string("softening_integration", "explicit", {"explicit", "implicit"});
       m.explicit_softening = integration == "explicit";
-      m.softening_reference_length =
-          c.grain_radius *
-          r.number("softening_band_ratio", kDefaultSofteningBandRatio, 0.0, 100.0,
-                   "must be a crack-band width / R in [0, 100] (0: no regularisation)");
+      const std::string regularisation =
+          r.string("softening_regularisation", "crack_band", {"crack_band", "gradient"});
+      if (regularisation == "gradient") {
+        // The field equation needs the implicit update, and the crack band would regularise twice.
+        if (const toml::node* n = r.peek("softening_band_ratio")) {
+          r.fail("softening_band_ratio", Reader::describe(*n),
+                 "is the crack band's width; with softening_regularisation = \"gradient\" the "
+                 "length is gradient_length_ratio");
+        }
+        if (const toml::node* n = r.peek("softening_integration"); n && m.explicit_softening) {
+          r.fail("softening_integration", Reader::describe(*n),
+                 "must be \"implicit\" with softening_regularisation = \"gradient\"");
+        }
+        m.explicit_softening = false;
+        m.softening_reference_length = 0;
+        m.nonlocal_length =
+            c.grain_radius * r.number("gradient_length_ratio", kDefaultGradientLengthRatio, 1e-4,
+                                      10.0, "must be a gradient length l / R in [1e-4, 10]");
+        m.nonlocal_weight =
+            r.number("nonlocal_weight", m.nonlocal_weight, 1.0, 10.0,
+                     "must be the over-nonlocal weight w in [1, 10] (w > 1 regularises)");
+      } else {
+        for (const char* key : {"gradient_length_ratio", "nonlocal_weight"}) {
+          if (const toml::node* n = r.peek(key)) {
+            r.fail(key, Reader::describe(*n),
+                   "needs softening_regularisation = \"gradient\" (the crack band's length is "
+                   "softening_band_ratio)");
+          }
+        }
+        m.softening_reference_length =
+            c.grain_radius *
+            r.number("softening_band_ratio", kDefaultSofteningBandRatio, 0.0, 100.0,
+                     "must be a crack-band width / R in [0, 100] (0: no regularisation)");
+      }
     }
     r.finish();
   };

@@ -14,6 +14,8 @@ namespace micpdem::unitcell {
 // model): the ultimate strain holds over a band as wide as the grain radius, so the fracture energy
 // scales with R and the cell stays geometrically similar at any grain size.
 inline constexpr double kDefaultSofteningBandRatio = 1.0;
+// Gradient length / R of softening_regularisation = "gradient" (docs/unitcell.md).
+inline constexpr double kDefaultGradientLengthRatio = 0.05;
 
 // Everything `micpdem unitcell CONFIG.toml` needs (docs/unitcell.md lists the keys).
 struct UnitCellConfig {

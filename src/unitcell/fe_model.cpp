@@ -33,6 +33,23 @@ Eigen::Matrix<double, 6, 30> b_matrix(const Eigen::Matrix<double, 10, 3>& g) {
   }
   return b;
 }
+// Elements whose softening variable is regularised by the implicit gradient.
+bool gradient_element(const MaterialParameters& m) {
+  return m.model == MaterialModel::kJ2Rankine && m.tension_softening && m.nonlocal_length > 0;
+}
+
+// Gradients of the four corner (linear) shape functions from those of the tet10 at a point:
+// L_i = N_i + (1/2) sum of the N of the edges at i (exact on curved elements too).
+Eigen::Matrix<double, 4, 3> linear_gradients(const Eigen::Matrix<double, 10, 3>& g) {
+  constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {2, 0}, {3, 0}, {3, 2}, {3, 1}};
+  Eigen::Matrix<double, 4, 3> l = g.topRows<4>();
+  for (int e = 0; e < 6; ++e) {
+    l.row(kEdges[e][0]) += 0.5 * g.row(4 + e);
+    l.row(kEdges[e][1]) += 0.5 * g.row(4 + e);
+  }
+  return l;
+}
+
 }  // namespace
 
 FeModel::FeModel(const Mesh& mesh, std::vector<MaterialParameters> region_materials)
@@ -87,7 +104,18 @@ void FeModel::build_dof_map() {
   const int n = static_cast<int>(mesh_.nodes.size());
   node_dof_.assign(n, {-1, -1, -1});
   body_dof_.assign(body_nodes_.size(), {-1, -1, -1, -1, -1, -1});
-  // Free DOFs first, in node order, then the free rigid-body DOFs; then the prescribed ones.
+  // Nodes that carry the gradient field: the corners of its elements.
+  node_kappa_dof_.assign(n, -1);
+  gradient_ = false;
+  std::vector<char> has_kappa(n, 0);
+  for (std::size_t e = 0; e < mesh_.elements.size(); ++e) {
+    const MaterialParameters& mat = materials_[mesh_.region[e]];
+    if (!gradient_element(mat)) continue;
+    gradient_ = true;
+    for (int a = 0; a < 4; ++a) has_kappa[mesh_.elements[e][a]] = 1;
+  }
+  // Free DOFs first, in node order, then the free rigid-body DOFs and the gradient field; then the
+  // prescribed ones.
   int next = 0;
   for (int pass = 0; pass < 2; ++pass) {
     const bool want_prescribed = pass == 1;
@@ -102,7 +130,12 @@ void FeModel::build_dof_map() {
         if ((body_control_[b][k] == 1) == want_prescribed) body_dof_[b][k] = next++;
       }
     }
-    if (pass == 0) free_count_ = next;
+    if (pass == 0) {
+      for (int i = 0; i < n; ++i) {
+        if (has_kappa[i]) node_kappa_dof_[i] = next++;
+      }
+      free_count_ = next;
+    }
   }
   dof_count_ = next;
   full_dof_map_.assign(3 * n, {});
@@ -134,6 +167,7 @@ void FeModel::build_dof_map() {
   // displacements (identity rows for free nodes, U + theta x d for coupled ones): fixed once the
   // DOFs are numbered, so made once. So are the reduced stiffness matrices of elastic elements.
   element_dofs_.assign(ne, {});
+  element_displacement_dofs_.assign(ne, 0);
   element_map_.assign(ne, Eigen::MatrixXd());
   element_k_.assign(ne, Eigen::MatrixXd());
   element_r_.assign(ne, Eigen::VectorXd());
@@ -156,7 +190,11 @@ void FeModel::build_dof_map() {
       }
     }
     element_map_[e] = tr.leftCols(static_cast<int>(dofs.size()));
+    element_displacement_dofs_[e] = static_cast<int>(dofs.size());
     const MaterialParameters& mat = materials_[mesh_.region[e]];
+    if (gradient_element(mat)) {
+      for (int a = 0; a < 4; ++a) dofs.push_back(node_kappa_dof_[t[a]]);
+    }
     if (mat.model == MaterialModel::kElastic) {
       const Matrix6 c = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
       Matrix30 ke = Matrix30::Zero();
@@ -193,6 +231,8 @@ void FeModel::build_dof_map() {
   for (const Vec3& x : mesh_.nodes) box.extend(x);
   force_scale_ = e_max * box.sizes().squaredNorm();
   solver_ = std::make_unique<SparseSolver>();
+  // The coupled tangent of the gradient model is not symmetric: LU.
+  solver_->set_unsymmetric(gradient_);
   built_ = true;
 }
 
@@ -225,6 +265,10 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
       // Linear elastic elements (the grains, most of the mesh): reduced stiffness made once.
       element_r_[e].noalias() = element_k_[e] * qe;
       element_dissipation_[e] = 0;
+      continue;
+    }
+    if (gradient_element(mat)) {
+      assemble_gradient_element(e, mat, compliance, qe, with_matrix, assembly_failed);
       continue;
     }
     const Vector30 ue = tr * qe;
@@ -350,6 +394,90 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
       }
     }
   }
+}
+
+// A cement element with the implicit gradient: unknowns (reduced displacements, kappa_bar at the
+// four corners). Residuals: the internal forces, and s (N^T (kappa_bar - kappa) + l^2 G^T G
+// kappa_bar) integrated, with s = E / l; tangent (not symmetric)
+//   [ B^T D B            B^T dsigma/dkappa_bar N^T                        ]
+//   [ -s N dkappa/deps B  s (N N^T (1 - dkappa/dkappa_bar) + l^2 G G^T)   ].
+void FeModel::assemble_gradient_element(int e, const MaterialParameters& mat,
+                                        const Matrix6& compliance, const Eigen::VectorXd& qe,
+                                        bool with_matrix, bool& assembly_failed) {
+  const int mu = element_displacement_dofs_[e];
+  const int m = mu + 4;
+  const Eigen::MatrixXd& tr = element_map_[e];
+  const Vector30 ue = tr * qe.head(mu);
+  const Eigen::Vector4d kbar = qe.tail<4>();
+  const double l2 = mat.nonlocal_length * mat.nonlocal_length;
+  const double s = mat.young_modulus / mat.nonlocal_length;
+  Matrix30 kuu = Matrix30::Zero();
+  Eigen::Matrix<double, 30, 4> kuk = Eigen::Matrix<double, 30, 4>::Zero();
+  Eigen::Matrix<double, 4, 30> kku = Eigen::Matrix<double, 4, 30>::Zero();
+  Eigen::Matrix4d kkk = Eigen::Matrix4d::Zero();
+  Vector30 fe = Vector30::Zero();
+  Eigen::Vector4d rk = Eigen::Vector4d::Zero();
+  Vector30 dissipation_gradient = Vector30::Zero();
+  Eigen::Vector4d dissipation_gradient_k = Eigen::Vector4d::Zero();
+  double dissipation = 0;
+  for (int gp = 0; gp < kGaussPoints; ++gp) {
+    const std::array<double, 3> xi = gauss_point(gp);
+    const Eigen::Vector4d n(1.0 - xi[0] - xi[1] - xi[2], xi[0], xi[1], xi[2]);
+    const Eigen::Matrix<double, 4, 3> g = linear_gradients(gradients_[e][gp]);
+    const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][gp]);
+    const Vector6 strain = b * ue;
+    const double kbar_point = n.dot(kbar);
+    const std::size_t p = static_cast<std::size_t>(e) * kGaussPoints + gp;
+    GradientTangent t;
+    Vector6 stress;
+    try {
+      stress = update_stress_gradient(mat, strain, kbar_point, committed_[p], trial_[p],
+                                      with_matrix ? &t : nullptr);
+    } catch (const std::runtime_error&) {
+      assembly_failed = true;
+      stress.setZero();
+      t = GradientTangent{elastic_matrix(mat.young_modulus, mat.poisson_ratio), Vector6::Zero(),
+                          Vector6::Zero(), 0.0};
+      trial_[p] = committed_[p];
+    }
+    const double w = kGaussWeight * det_j_[e][gp];
+    const double kappa = trial_[p].tensile_plastic_strain;
+    fe.noalias() += w * b.transpose() * stress;
+    rk.noalias() += w * s * (n * (kbar_point - kappa) + l2 * g * (g.transpose() * kbar));
+    if (with_matrix) {
+      kuu.noalias() += w * b.transpose() * t.stress_by_strain * b;
+      kuk.noalias() += w * b.transpose() * t.stress_by_nonlocal * n.transpose();
+      kku.noalias() -= w * s * n * (t.kappa_by_strain.transpose() * b);
+      kkk.noalias() +=
+          w * s * ((1.0 - t.kappa_by_nonlocal) * n * n.transpose() + l2 * g * g.transpose());
+    }
+    if (trial_[p].plastic) {
+      const Vector6 plastic_increment = trial_[p].plastic_strain - committed_[p].plastic_strain;
+      dissipation += w * stress.dot(plastic_increment);
+      if (with_matrix) {
+        const Vector6 elastic_part = plastic_increment - compliance * stress;
+        dissipation_gradient.noalias() +=
+            w * b.transpose() * (stress + t.stress_by_strain.transpose() * elastic_part);
+        dissipation_gradient_k.noalias() += w * t.stress_by_nonlocal.dot(elastic_part) * n;
+      }
+    }
+  }
+  element_dissipation_[e] = dissipation;
+  Eigen::VectorXd r(m);
+  r.head(mu) = tr.transpose() * fe;
+  r.tail<4>() = rk;
+  element_r_[e] = r;
+  if (!with_matrix) return;
+  Eigen::VectorXd dg(m);
+  dg.head(mu) = tr.transpose() * dissipation_gradient;
+  dg.tail<4>() = dissipation_gradient_k;
+  element_dissipation_gradient_[e] = dg;
+  Eigen::MatrixXd k(m, m);
+  k.topLeftCorner(mu, mu) = tr.transpose() * kuu * tr;
+  k.topRightCorner(mu, 4) = tr.transpose() * kuk;
+  k.bottomLeftCorner(4, mu) = kku * tr;
+  k.bottomRightCorner<4, 4>() = kkk;
+  element_k_[e] = k;
 }
 
 Eigen::VectorXd FeModel::prescribed_targets() const {

@@ -98,6 +98,9 @@ class FeModel {
   };
   void build_dof_map();
   void assemble(const Eigen::VectorXd& q, bool with_matrix);
+  void assemble_gradient_element(int e, const MaterialParameters& material,
+                                 const Matrix6& compliance, const Eigen::VectorXd& qe,
+                                 bool with_matrix, bool& assembly_failed);
   Eigen::VectorXd prescribed_targets() const;
   bool converged(double unbalance, double reaction) const;
   void commit(const Eigen::VectorXd& q, double reaction);
@@ -127,6 +130,13 @@ class FeModel {
   std::vector<std::array<double, 3>> node_target_;
   std::vector<std::array<bool, 3>> node_prescribed_;
   std::vector<int> node_body_;  // -1: not coupled
+  // Implicit gradient (MaterialParameters::nonlocal_length): one unknown kappa_bar per corner node
+  // of the elements whose material has it, interpolated linearly (tet4 inside the tet10), free,
+  // numbered after the free displacement and rigid-body DOFs. Its equation is scaled by E / l so
+  // that its residual is a force-like quantity of the size of the others.
+  bool gradient_ = false;
+  std::vector<int> node_kappa_dof_;  // -1: none
+  std::vector<int> element_displacement_dofs_;  // leading entries of element_dofs_ that move nodes
 
   // Reduced system: free DOFs first (0 .. free_count_-1), then prescribed ones.
   bool built_ = false;

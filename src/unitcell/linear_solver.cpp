@@ -5,7 +5,6 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
-#include <algorithm>
 #include <mutex>
 
 namespace micpdem::unitcell {
@@ -15,6 +14,7 @@ struct SparseSolver::Impl {
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
   bool cholesky_analysed = false, ldlt_analysed = false, lu_analysed = false;
+  bool unsymmetric = false;
   enum class Used { kCholesky, kLdlt, kLu } used = Used::kCholesky;
 };
 
@@ -88,8 +88,17 @@ bool SparseSolver::factorize(const Eigen::SparseMatrix<double>& matrix) {
   return ok;
 }
 
+void SparseSolver::set_unsymmetric(bool unsymmetric) {
+  impl_->unsymmetric = unsymmetric;
+  // METIS instead of UMFPACK's default AMD: measured on the gradient model's 20 % shear curve
+  // (14 624 unknowns, 50 factorisations), 53.6 s of factorisation and solves against 66.5 s, the
+  // same curve to every printed digit. (It runs under the ordering lock like CHOLMOD's.)
+  if (unsymmetric) impl_->lu.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
+}
+
 bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {
   Impl& s = *impl_;
+  if (s.unsymmetric) return factorize_lu(matrix);
   if (!s.cholesky_analysed) {
     with_ordering_lock([&] { s.cholesky.analyzePattern(matrix); });
     s.cholesky_analysed = true;
@@ -111,6 +120,11 @@ bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {
     s.used = Impl::Used::kLdlt;
     return true;
   }
+  return factorize_lu(matrix);
+}
+
+bool SparseSolver::factorize_lu(const Eigen::SparseMatrix<double>& matrix) {
+  Impl& s = *impl_;
   if (!s.lu_analysed) {
     with_ordering_lock([&] { s.lu.analyzePattern(matrix); });
     s.lu_analysed = true;

@@ -13,12 +13,16 @@ class SparseSolver {
  public:
   SparseSolver();
   ~SparseSolver();
+  // A matrix that is not symmetric (the gradient model's coupled tangent): UMFPACK LU of the whole
+  // matrix only (the others read the lower triangle).
+  void set_unsymmetric(bool unsymmetric);
   // Factorises; returns false if neither factorisation succeeded.
   bool factorize(const Eigen::SparseMatrix<double>& matrix);
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
 
  private:
   bool factorize_here(const Eigen::SparseMatrix<double>& matrix);
+  bool factorize_lu(const Eigen::SparseMatrix<double>& matrix);
   Eigen::VectorXd solve_here(const Eigen::VectorXd& rhs) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace micpdem::unitcell {
@@ -152,12 +154,25 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   // the stiffness, the force fell, or Newton failed with the crack already opening.
   bool by_dissipation = false;
   const bool can_switch = follow_softening && base_dissipation > 0;
+  const char* trace_variable = std::getenv("MICPDEM_UNITCELL_TRACE");
+  const bool trace = trace_variable != nullptr && std::string(trace_variable) == "1";
   auto accept = [&](double next) {
     const double previous_force = result.curve.back().force;
     last_dd = model.last_step_dissipation();
     u = next;
     record(u);
     const double f = result.curve.back().force;
+    // MICPDEM_UNITCELL_TRACE=1: one line per accepted increment on stderr (docs/unitcell.md).
+    if (trace) {
+      std::fprintf(stderr,
+                   "unitcell trace: %s u %.6e force %.6e dissipated %.6e J newton %d tangents %d "
+                   "%s %.1f s plastic points %d\n",
+                   to_string(load_case).c_str(), u, f, model.dissipated_energy(),
+                   model.last_iterations(), model.last_tangents(),
+                   by_dissipation ? "dissipation" : "displacement",
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                   model.plastic_points());
+    }
     if (std::abs(f) > result.peak) {
       result.peak = std::abs(f);
       result.peak_displacement = u;

@@ -120,8 +120,30 @@ double softening_slope(const MaterialParameters& m, double kappa) {
   return -m.tensile_yield_stress / kappa_ultimate;
 }
 
+// The softening variable the strength is taken at: the local one, or with the implicit gradient
+// (MaterialParameters::nonlocal_length > 0) the over-nonlocal combination
+// kappa_hat = w kappa_bar + (1 - w) kappa of the field kappa_bar at the point. kappa_hat < 0 (a
+// point that has yielded more than its neighbourhood) raises the strength above sigma_t along the
+// same line: that local hardening is what spreads the plastic zone over a width set by l before
+// the strength falls (Vermeer & Brinkgreve 1994). A floor at zero instead makes a point that
+// yields alone perfectly plastic with no coupling to the field: the bar of the verification test
+// then sat on a plateau at sigma_t with a singular tangent.
+bool is_gradient(const MaterialParameters& m) {
+  return m.model == MaterialModel::kJ2Rankine && m.tension_softening && m.nonlocal_length > 0;
+}
+
 PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vector3d& trial,
-                                 double kappa_committed) {
+                                 double kappa_committed, double nonlocal_kappa) {
+  const bool gradient = is_gradient(m);
+  const double w = m.nonlocal_weight;
+  auto effective = [&](double kappa) {
+    return gradient ? w * nonlocal_kappa + (1.0 - w) * kappa : kappa;
+  };
+  // d strength / d kappa (local) at kappa
+  auto local_slope = [&](double kappa) {
+    if (!gradient) return softening_slope(m, kappa);
+    return (1.0 - w) * softening_slope(m, w * nonlocal_kappa + (1.0 - w) * kappa);
+  };
   const double e = m.young_modulus, nu = m.poisson_ratio;
   Eigen::Matrix3d d;  // principal elastic matrix
   const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
@@ -139,7 +161,9 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
                   : s[k - 1] -
                         (fully_softened
                              ? 0.0
-                             : tensile_strength(m, m.explicit_softening ? kappa_committed : kappa));
+                             : tensile_strength(m, effective(m.explicit_softening && !gradient
+                                                                 ? kappa_committed
+                                                                 : kappa)));
   };
   const double tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
   std::vector<int> active;
@@ -190,7 +214,8 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
         r[3 + i] = value(k, s, kappa);
         jac.block(3 + i, 0, 1, 3) = a.transpose();
         if (k > 0) {
-          const double h = fully_softened || m.explicit_softening ? 0.0 : softening_slope(m, kappa);
+          const double h =
+              fully_softened || (m.explicit_softening && !gradient) ? 0.0 : local_slope(kappa);
           for (int j = 0; j < na; ++j) {
             if (active[j] > 0) jac(3 + i, 3 + j) = -h / e;
           }
@@ -266,7 +291,7 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
       }
       int drop, add;
       if (solve_set(set, s, dl, kappa) && admissible(set, s, dl, kappa, drop, add)) {
-        if (fully_softened) {
+        if (fully_softened && !gradient) {
           kappa =
               std::max(kappa, m.tensile_ultimate_strain - m.tensile_yield_stress / m.young_modulus);
         }
@@ -283,14 +308,16 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
 }
 
 Vector6 j2_rankine_stress(const MaterialParameters& m, const Vector6& strain,
-                          const PointState& committed, PointState& trial) {
+                          const PointState& committed, PointState& trial,
+                          double nonlocal_kappa = 0.0) {
   const Matrix6 c = elastic_matrix(m.young_modulus, m.poisson_ratio);
   const Vector6 trial_stress = c * (strain - committed.plastic_strain);
   trial = committed;
   trial.plastic = false;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(to_tensor(trial_stress, 1.0));
   const Eigen::Vector3d principal = eig.eigenvalues();
-  const PrincipalReturn r = principal_return(m, principal, committed.tensile_plastic_strain);
+  const PrincipalReturn r =
+      principal_return(m, principal, committed.tensile_plastic_strain, nonlocal_kappa);
   if (!r.plastic) return trial_stress;
   const Eigen::Matrix3d& v = eig.eigenvectors();
   const Eigen::Matrix3d stress = v * r.stress.asDiagonal() * v.transpose();
@@ -385,6 +412,42 @@ Vector6 update_stress(const MaterialParameters& m, const Vector6& strain,
     }
   }
   return Vector6::Zero();
+}
+
+Vector6 update_stress_gradient(const MaterialParameters& m, const Vector6& strain,
+                               double nonlocal_kappa, const PointState& committed,
+                               PointState& trial, GradientTangent* tangent) {
+  const Vector6 stress = j2_rankine_stress(m, strain, committed, trial, nonlocal_kappa);
+  if (tangent == nullptr) return stress;
+  GradientTangent& t = *tangent;
+  t.stress_by_strain = elastic_matrix(m.young_modulus, m.poisson_ratio);
+  t.stress_by_nonlocal.setZero();
+  t.kappa_by_strain.setZero();
+  t.kappa_by_nonlocal = 0;
+  if (!trial.plastic) return stress;
+  // Forward differences of the same update, as in update_stress: six in the strain and one in the
+  // field. The local softening variable enters with the weight 1 - w < 0 (w > 1), i.e. locally the
+  // point hardens, so the stress-strain part is the consistent tangent of a hardening return
+  // and the softening is carried by the coupling to the field.
+  const double h =
+      1e-7 * std::max(strain.cwiseAbs().maxCoeff(), m.tensile_yield_stress / m.young_modulus);
+  const double kappa = trial.tensile_plastic_strain;
+  for (int j = 0; j < 6; ++j) {
+    Vector6 perturbed = strain;
+    perturbed[j] += h;
+    PointState scratch;
+    t.stress_by_strain.col(j) =
+        (j2_rankine_stress(m, perturbed, committed, scratch, nonlocal_kappa) - stress) / h;
+    t.kappa_by_strain[j] = (scratch.tensile_plastic_strain - kappa) / h;
+  }
+  const double kappa_ultimate =
+      m.tensile_ultimate_strain - m.tensile_yield_stress / m.young_modulus;
+  const double hk = 1e-7 * std::max(std::abs(nonlocal_kappa), std::max(kappa_ultimate, 1e-12));
+  PointState scratch;
+  t.stress_by_nonlocal =
+      (j2_rankine_stress(m, strain, committed, scratch, nonlocal_kappa + hk) - stress) / hk;
+  t.kappa_by_nonlocal = (scratch.tensile_plastic_strain - kappa) / hk;
+  return stress;
 }
 
 }  // namespace micpdem::unitcell

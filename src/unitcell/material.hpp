@@ -41,6 +41,15 @@ struct MaterialParameters {
   // that the energy dissipated per unit crack area, G_f = sigma_t (ultimate - yield) length / 2,
   // does not depend on the mesh. 0: the strain law as given in every element (unregularised).
   double softening_reference_length = 0;
+  // Implicit gradient regularisation (Peerlings et al. 1996's Helmholtz equation, applied to the
+  // softening variable as in Engelen et al. 2003, with Vermeer & Brinkgreve's over-nonlocal
+  // weight): the tensile strength is taken at kappa_hat = w kappa_bar + (1 - w) kappa, where the
+  // field kappa_bar solves kappa_bar - l^2 laplace(kappa_bar) = kappa over the cement with zero
+  // normal gradient on its boundary (FeModel: extra nodal unknowns). l = this length (m); 0: off.
+  // w > 1 is needed for plasticity (Jirasek & Rolshoven 2003: with w = 1 the plastic zone
+  // shrinks); the crack band is not used with it.
+  double nonlocal_length = 0;
+  double nonlocal_weight = 2.0;
 };
 
 // The material of an element of characteristic size h (m) under the crack band: the tensile
@@ -66,5 +75,18 @@ Matrix6 elastic_matrix(double young_modulus, double poisson_ratio);
 Vector6 update_stress(const MaterialParameters& material, const Vector6& strain,
                       const PointState& committed, PointState& trial, Matrix6& tangent,
                       bool need_tangent = true);
+
+// The stress update with the implicit gradient (nonlocal_length > 0) at the field value
+// `nonlocal_kappa` of the point, with, where `tangent` is given, the derivatives the coupled
+// system needs (forward differences of the same update).
+struct GradientTangent {
+  Matrix6 stress_by_strain;     // d sigma / d eps at fixed kappa_bar
+  Vector6 stress_by_nonlocal;   // d sigma / d kappa_bar
+  Vector6 kappa_by_strain;      // d kappa / d eps (engineering shear)
+  double kappa_by_nonlocal = 0; // d kappa / d kappa_bar
+};
+Vector6 update_stress_gradient(const MaterialParameters& material, const Vector6& strain,
+                               double nonlocal_kappa, const PointState& committed,
+                               PointState& trial, GradientTangent* tangent);
 
 }  // namespace micpdem::unitcell

@@ -331,6 +331,10 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   summary["softening_integration"] = config.cement.explicit_softening ? "explicit" : "implicit";
   summary["tensile_ultimate_strain"] = config.cement.tensile_ultimate_strain;
   summary["softening_reference_length_m"] = config.cement.softening_reference_length;
+  summary["softening_regularisation"] =
+      config.cement.nonlocal_length > 0 ? "gradient" : "crack_band";
+  summary["gradient_length_m"] = config.cement.nonlocal_length;
+  summary["nonlocal_weight"] = config.cement.nonlocal_weight;
   summary["mesh"] = {{"size_max", config.mesh.size_max},
                      {"size_min", config.mesh.size_min},
                      {"neck_factor", config.mesh.neck_factor},

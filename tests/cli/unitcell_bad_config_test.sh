@@ -29,6 +29,21 @@ check '[cement]
 softening_integration = "arc_length"' "softening_integration"
 check '[cement]
 softening_band_ratio = -1' "softening_band_ratio"
+check '[cement]
+softening_regularisation = "nonlocal"' "softening_regularisation"
+check '[cement]
+softening_regularisation = "gradient"
+softening_integration = "implicit"
+gradient_length_ratio = 0' "gradient_length_ratio"
+check '[cement]
+softening_regularisation = "gradient"
+softening_integration = "explicit"' "must be \"implicit\""
+check '[cement]
+softening_regularisation = "gradient"
+softening_integration = "implicit"
+softening_band_ratio = 1' "crack band"
+check '[cement]
+nonlocal_weight = 2' "needs softening_regularisation"
 check '[load]
 softening_steps = 1' "softening_steps"
 check '[load]
