@@ -135,7 +135,7 @@ class FeModel {
   // numbered after the free displacement and rigid-body DOFs. Its equation is scaled by E / l so
   // that its residual is a force-like quantity of the size of the others.
   bool gradient_ = false;
-  std::vector<int> node_kappa_dof_;  // -1: none
+  std::vector<int> node_kappa_dof_;             // -1: none
   std::vector<int> element_displacement_dofs_;  // leading entries of element_dofs_ that move nodes
 
   // Reduced system: free DOFs first (0 .. free_count_-1), then prescribed ones.

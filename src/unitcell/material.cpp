@@ -157,13 +157,13 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
   // Surfaces: 0 = von Mises, 1..3 = Rankine on principal 0..2.
   bool fully_softened = false;  // strength held at zero: the convex fallback below
   auto value = [&](int k, const Eigen::Vector3d& s, double kappa) {
-    return k == 0 ? von_mises(s) - m.compressive_yield_stress
-                  : s[k - 1] -
-                        (fully_softened
-                             ? 0.0
-                             : tensile_strength(m, effective(m.explicit_softening && !gradient
-                                                                 ? kappa_committed
-                                                                 : kappa)));
+    return k == 0
+               ? von_mises(s) - m.compressive_yield_stress
+               : s[k - 1] - (fully_softened
+                                 ? 0.0
+                                 : tensile_strength(m, effective(m.explicit_softening && !gradient
+                                                                     ? kappa_committed
+                                                                     : kappa)));
   };
   const double tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
   std::vector<int> active;

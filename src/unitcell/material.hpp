@@ -80,10 +80,10 @@ Vector6 update_stress(const MaterialParameters& material, const Vector6& strain,
 // `nonlocal_kappa` of the point, with, where `tangent` is given, the derivatives the coupled
 // system needs (forward differences of the same update).
 struct GradientTangent {
-  Matrix6 stress_by_strain;     // d sigma / d eps at fixed kappa_bar
-  Vector6 stress_by_nonlocal;   // d sigma / d kappa_bar
-  Vector6 kappa_by_strain;      // d kappa / d eps (engineering shear)
-  double kappa_by_nonlocal = 0; // d kappa / d kappa_bar
+  Matrix6 stress_by_strain;      // d sigma / d eps at fixed kappa_bar
+  Vector6 stress_by_nonlocal;    // d sigma / d kappa_bar
+  Vector6 kappa_by_strain;       // d kappa / d eps (engineering shear)
+  double kappa_by_nonlocal = 0;  // d kappa / d kappa_bar
 };
 Vector6 update_stress_gradient(const MaterialParameters& material, const Vector6& strain,
                                double nonlocal_kappa, const PointState& committed,

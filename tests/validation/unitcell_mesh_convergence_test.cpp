@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "unitcell/config.hpp"
 #include "unitcell/load_cases.hpp"
 
 using namespace micpdem::unitcell;
@@ -149,4 +150,32 @@ TEST(UnitCellValidation, ThinBridgeCracksThroughoutBeforeItsShearPeak) {
     ++compared;
   }
   EXPECT_GE(compared, 5);
+}
+
+// With the implicit gradient (the softening example's regularisation) the thin bridge's shear
+// peak converges with the mesh where the crack band's rose by 8 % per refinement
+// (docs/unitcell.md, Mesh convergence): the 20 % cell with its bridge meshed at 0.4 a and at
+// 0.2 a (the default) must give peaks within 2 % (measured: 0.020872 and 0.020844 N, -0.14 %;
+// 0.020930 N at 0.14 a).
+TEST(UnitCellValidation, GradientShearPeakOfTheThinBridgeConvergesWithTheMesh) {
+  const double r = 2.125e-4;
+  const MaterialParameters grain{MaterialModel::kElastic, 70e9, 0.3};
+  MaterialParameters cement{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
+  cement.explicit_softening = false;
+  cement.nonlocal_length = kDefaultGradientLengthRatio * r;
+  LoadCaseOptions o;  // as examples/unitcell/unitcell_softening.toml
+  o.steps = 8;
+  o.final_multiple = 3;
+  o.stop_fraction = 0.5;
+  std::vector<double> peaks;
+  for (double bridge_size : {0.4, 0.2}) {
+    const UnitCell cell = make_unit_cell({r, 0.02, 0.2}, {0.4, 0.004, 2.0, 0.1, 1.0, bridge_size},
+                                         kDefaultCouplingOffsetRatio);
+    const LoadCaseResult s = run_load_case(cell, {grain, grain, cement}, LoadCase::kShear, o);
+    ASSERT_TRUE(s.peak_found) << "bridge meshed at " << bridge_size << " a";
+    std::printf("bridge at %.2f a: %d free DOFs, shear peak %.6g N\n", bridge_size, s.free_dofs,
+                s.peak);
+    peaks.push_back(s.peak);
+  }
+  EXPECT_NEAR(peaks[1] / peaks[0], 1.0, 0.02);
 }

@@ -465,8 +465,10 @@ TEST(UnitCellVerification, SofteningExampleDiffersFromTheDefaultOnlyInTheTension
   EXPECT_FALSE(base.cement.tension_softening);
   EXPECT_TRUE(soft.cement.tension_softening);
   EXPECT_FALSE(soft.cement.explicit_softening);
-  EXPECT_DOUBLE_EQ(soft.cement.softening_reference_length,
-                   kDefaultSofteningBandRatio * soft.grain_radius);
+  // Regularised by the implicit gradient, not the crack band (docs/unitcell.md).
+  EXPECT_EQ(soft.cement.softening_reference_length, 0.0);
+  EXPECT_DOUBLE_EQ(soft.cement.nonlocal_length, kDefaultGradientLengthRatio * soft.grain_radius);
+  EXPECT_EQ(soft.cement.nonlocal_weight, 2.0);
   EXPECT_EQ(soft.levels, base.levels);
   EXPECT_EQ(soft.mesh.size_max, base.mesh.size_max);
   EXPECT_EQ(soft.mesh.bridge_size_ratio, base.mesh.bridge_size_ratio);

@@ -29,7 +29,9 @@ Mesh prism_bar(double width, double length, int nz, const std::function<int(int)
   auto id = [](int i, int j, int k) { return i + 3 * (j + 3 * k); };  // half-spacing grid
   for (int k = 0; k <= 2 * nz; ++k) {
     for (int j = 0; j <= 2; ++j) {
-      for (int i = 0; i <= 2; ++i) m.nodes.emplace_back(0.5 * width * i, 0.5 * width * j, 0.5 * dz * k);
+      for (int i = 0; i <= 2; ++i) {
+        m.nodes.emplace_back(0.5 * width * i, 0.5 * width * j, 0.5 * dz * k);
+      }
     }
   }
   const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
@@ -140,7 +142,8 @@ double energy_to_half_the_peak(int nz, bool gradient) {
     weakest = std::min(weakest, st);
     materials.push_back(gradient_cement(st, gradient ? l : 0.0));
   }
-  Bar bar(w, length, nz, [](int k) { return k + 1; }, materials);
+  const auto own_region = [](int layer) { return layer + 1; };  // one material per layer
+  Bar bar(w, length, nz, own_region, materials);
   const double area = w * w, ft = weakest * area;
   bar.model->set_rigid_dof_target(bar.plate, 2, 0.995 * weakest / kE * length);
   EXPECT_TRUE(bar.model->solve());
