@@ -33,11 +33,6 @@ Eigen::Matrix<double, 6, 30> b_matrix(const Eigen::Matrix<double, 10, 3>& g) {
   }
   return b;
 }
-// Elements whose softening variable is regularised by the implicit gradient.
-bool gradient_element(const MaterialParameters& m) {
-  return m.model == MaterialModel::kJ2Rankine && m.tension_softening && m.nonlocal_length > 0;
-}
-
 // Gradients of the four corner (linear) shape functions from those of the tet10 at a point:
 // L_i = N_i + (1/2) sum of the N of the edges at i (exact on curved elements too).
 Eigen::Matrix<double, 4, 3> linear_gradients(const Eigen::Matrix<double, 10, 3>& g) {
@@ -110,7 +105,7 @@ void FeModel::build_dof_map() {
   std::vector<char> has_kappa(n, 0);
   for (std::size_t e = 0; e < mesh_.elements.size(); ++e) {
     const MaterialParameters& mat = materials_[mesh_.region[e]];
-    if (!gradient_element(mat)) continue;
+    if (!uses_implicit_gradient(mat)) continue;
     gradient_ = true;
     for (int a = 0; a < 4; ++a) has_kappa[mesh_.elements[e][a]] = 1;
   }
@@ -192,7 +187,7 @@ void FeModel::build_dof_map() {
     element_map_[e] = tr.leftCols(static_cast<int>(dofs.size()));
     element_displacement_dofs_[e] = static_cast<int>(dofs.size());
     const MaterialParameters& mat = materials_[mesh_.region[e]];
-    if (gradient_element(mat)) {
+    if (uses_implicit_gradient(mat)) {
       for (int a = 0; a < 4; ++a) dofs.push_back(node_kappa_dof_[t[a]]);
     }
     if (mat.model == MaterialModel::kElastic) {
@@ -267,7 +262,7 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
       element_dissipation_[e] = 0;
       continue;
     }
-    if (gradient_element(mat)) {
+    if (uses_implicit_gradient(mat)) {
       assemble_gradient_element(e, mat, compliance, qe, with_matrix, assembly_failed);
       continue;
     }

@@ -128,13 +128,9 @@ double softening_slope(const MaterialParameters& m, double kappa) {
 // the strength falls (Vermeer & Brinkgreve 1994). A floor at zero instead makes a point that
 // yields alone perfectly plastic with no coupling to the field: the bar of the verification test
 // then sat on a plateau at sigma_t with a singular tangent.
-bool is_gradient(const MaterialParameters& m) {
-  return m.model == MaterialModel::kJ2Rankine && m.tension_softening && m.nonlocal_length > 0;
-}
-
 PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vector3d& trial,
                                  double kappa_committed, double nonlocal_kappa) {
-  const bool gradient = is_gradient(m);
+  const bool gradient = uses_implicit_gradient(m);
   const double w = m.nonlocal_weight;
   auto effective = [&](double kappa) {
     return gradient ? w * nonlocal_kappa + (1.0 - w) * kappa : kappa;
@@ -329,6 +325,10 @@ Vector6 j2_rankine_stress(const MaterialParameters& m, const Vector6& strain,
 }
 
 }  // namespace
+
+bool uses_implicit_gradient(const MaterialParameters& m) {
+  return m.model == MaterialModel::kJ2Rankine && m.tension_softening && m.nonlocal_length > 0;
+}
 
 Matrix6 elastic_matrix(double young_modulus, double poisson_ratio) {
   const double e = young_modulus, nu = poisson_ratio;

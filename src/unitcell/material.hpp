@@ -68,6 +68,10 @@ struct PointState {
 
 Matrix6 elastic_matrix(double young_modulus, double poisson_ratio);
 
+// Softening regularised by the implicit gradient (nonlocal_length > 0 on a softening J2-Rankine
+// cement): its elements carry the kappa_bar field (FeModel).
+bool uses_implicit_gradient(const MaterialParameters& material);
+
 // Backward-Euler stress update from the committed state for the total strain; returns the stress
 // and the consistent (algorithmic) tangent, writes the trial state. Without `need_tangent` the
 // tangent is the elastic one (the J2-Rankine tangent is a forward difference of seven more
