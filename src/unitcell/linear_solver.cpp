@@ -5,7 +5,11 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
+#include <limits>
 #include <mutex>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 namespace micpdem::unitcell {
 
@@ -36,6 +40,22 @@ void use_single_threaded_blas() {
       omp_set_num_threads(threads);
     }
   });
+}
+
+// Every factorisation allocates its factor afresh (UMFPACK: one block of tens to hundreds of MB)
+// and frees the previous one. glibc serves blocks that large by mmap and returns them with munmap,
+// so the kernel zero-fills every page of every factor again: measured 13 s of system time in a
+// 79 s run (60 % shear, gradient, --threads 1), and 59 s in all without it. Keeping freed memory
+// in the heap (no mmap, no trimming) reuses the same pages; the peak memory is that of the largest
+// factors alive at once, as before.
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  });
+#endif
 }
 
 // CHOLMOD 3 opens OpenMP regions of a fixed 4 threads (CHOLMOD_OMP_NUM_THREADS, not settable at
@@ -75,6 +95,7 @@ void with_ordering_lock(Call&& call) {
 SparseSolver::SparseSolver() {
   impl_ = std::make_unique<Impl>();
   use_single_threaded_blas();
+  keep_freed_memory();
   // A softening tangent that is not positive definite is expected (LDL^T takes over): no
   // CHOLMOD warning on stderr for it.
   impl_->cholesky.cholmod().print = 0;
@@ -90,10 +111,23 @@ bool SparseSolver::factorize(const Eigen::SparseMatrix<double>& matrix) {
 
 void SparseSolver::set_unsymmetric(bool unsymmetric) {
   impl_->unsymmetric = unsymmetric;
-  // METIS instead of UMFPACK's default AMD: measured on the gradient model's 20 % shear curve
-  // (14 624 unknowns, 50 factorisations), 53.6 s of factorisation and solves against 66.5 s, the
-  // same curve to every printed digit. (It runs under the ordering lock like CHOLMOD's.)
-  if (unsymmetric) impl_->lu.umfpackControl()(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
+  // UMFPACK's defaults are made for general unsymmetric matrices; this one is structurally
+  // symmetric with a strong diagonal and differs from its transpose by 1-3 % (the coupling of
+  // kappa_bar). Measured on the gradient model's 60 % shear curve (11 841 unknowns, 206
+  // factorisations, the same curve to every printed digit): 103 s of factorisations and solves
+  // with the defaults and METIS, 64 s with
+  // - METIS instead of AMD (53.6 s against 66.5 s on the 20 % curve),
+  // - the symmetric strategy (diagonal pivots preferred, the ordering of A + A^T), no row scaling
+  //   (the kappa_bar rows are scaled by E / l already) and
+  // - no iterative refinement in the solve (0.01 s instead of 0.06 s a solve; the relative
+  //   residual of a solve stays below 1e-12, the Newton tolerance is 1e-9).
+  // The orderings run under the ordering lock like CHOLMOD's.
+  if (!unsymmetric) return;
+  auto& control = impl_->lu.umfpackControl();
+  control(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
+  control(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
+  control(UMFPACK_SCALE) = UMFPACK_SCALE_NONE;
+  control(UMFPACK_IRSTEP) = 0;
 }
 
 bool SparseSolver::factorize_here(const Eigen::SparseMatrix<double>& matrix) {

@@ -156,6 +156,15 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   const bool can_switch = follow_softening && base_dissipation > 0;
   const char* trace_variable = std::getenv("MICPDEM_UNITCELL_TRACE");
   const bool trace = trace_variable != nullptr && std::string(trace_variable) == "1";
+  // Attempts that are not accepted, for the same trace.
+  auto trace_rejected = [&](const char* why, double dissipation_or_step) {
+    if (!trace) return;
+    std::fprintf(stderr,
+                 "unitcell trace: %s rejected (%s) at %.6e newton %d tangents %d %.1f s\n",
+                 to_string(load_case).c_str(), why, dissipation_or_step, model.last_iterations(),
+                 model.last_tangents(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
   auto accept = [&](double next) {
     const double previous_force = result.curve.back().force;
     last_dd = model.last_step_dissipation();
@@ -209,6 +218,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       const bool solved =
           model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
       if (!solved) {
+        trace_rejected("dissipation control: Newton failed", dissipation_step);
         result.newton_iterations += model.last_iterations();
         if (++failures > 2 * options.max_cutbacks) break;
         dissipation_step *= 0.5;
@@ -223,6 +233,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       const double force_after = model.rigid_body_reaction(body)[driven] * sign;
       if (std::abs(force_after - force_before) > 2 * options.max_force_drop * result.peak &&
           dissipation_step > base_dissipation / 256) {
+        trace_rejected("force changed too much", dissipation_step);
         result.newton_iterations += model.last_iterations();
         model.restore(before);
         dissipation_step *= 0.5;
@@ -246,6 +257,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       // control, so there is no point in spending the full Newton budget first.
       const int max_tangents = can_switch && last_dd > 0 ? kTangentsBeforeSwitch : 25;
       if (!model.solve(max_tangents)) {
+        trace_rejected("displacement control: Newton failed", next);
         result.newton_iterations += model.last_iterations();
         if (can_switch && model.dissipated_energy() > 0 && last_dd > 0) {
           by_dissipation = true;
