@@ -42,22 +42,6 @@ void use_single_threaded_blas() {
   });
 }
 
-// Every factorisation allocates its factor afresh (UMFPACK: one block of tens to hundreds of MB)
-// and frees the previous one. glibc serves blocks that large by mmap and returns them with munmap,
-// so the kernel zero-fills every page of every factor again: measured 13 s of system time in a
-// 79 s run (60 % shear, gradient, --threads 1), and 59 s in all without it. Keeping freed memory
-// in the heap (no mmap, no trimming) reuses the same pages; the peak memory is that of the largest
-// factors alive at once, as before.
-void keep_freed_memory() {
-#ifdef __GLIBC__
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_MAX, 0);
-    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
-  });
-#endif
-}
-
 // CHOLMOD 3 opens OpenMP regions of a fixed 4 threads (CHOLMOD_OMP_NUM_THREADS, not settable at
 // run time) around small loops of every supernode, whatever --threads says: on 2 cores their
 // futex wake-ups took 30 % of a softening run (measured: 170 s with, 119 s without, 60 % shear,
@@ -91,6 +75,25 @@ void with_ordering_lock(Call&& call) {
 }
 
 }  // namespace
+
+// Every factorisation allocates its factor afresh (UMFPACK: one block of tens to hundreds of MB)
+// and frees the previous one. glibc serves blocks that large by mmap and returns them with munmap,
+// and trims or unmaps the heaps of its per-thread arenas, so the kernel zero-fills every page of
+// every factor again. Measured on 60 % shear with the gradient: 13 s of system time in a 78 s run
+// at --threads 1, 59 s and 0.3 s of system time without mmap and trimming; with two cases on two
+// threads still 14 s of system time (5.4 million page faults) in 88 s, 0.9 s and 73 s with one
+// arena as well (the same user time: no contention seen). Freed memory therefore stays in the one
+// heap and is reused; the peak memory is that of the largest factors alive at once, as before.
+void keep_freed_memory() {
+#ifdef __GLIBC__
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_ARENA_MAX, 1);
+    mallopt(M_MMAP_MAX, 0);
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  });
+#endif
+}
 
 SparseSolver::SparseSolver() {
   impl_ = std::make_unique<Impl>();

@@ -160,9 +160,10 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   auto trace_rejected = [&](const char* why, double dissipation_or_step) {
     if (!trace) return;
     std::fprintf(stderr,
-                 "unitcell trace: %s rejected (%s) at %.6e newton %d tangents %d %.1f s\n",
-                 to_string(load_case).c_str(), why, dissipation_or_step, model.last_iterations(),
-                 model.last_tangents(),
+                 "unitcell trace: a/R %.3f %s rejected (%s) at %.6e newton %d tangents %d "
+                 "%.1f s\n",
+                 cell.geometry.bridge_radius_ratio, to_string(load_case).c_str(), why,
+                 dissipation_or_step, model.last_iterations(), model.last_tangents(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
   auto accept = [&](double next) {
@@ -174,10 +175,10 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
     // MICPDEM_UNITCELL_TRACE=1: one line per accepted increment on stderr (docs/unitcell.md).
     if (trace) {
       std::fprintf(stderr,
-                   "unitcell trace: %s u %.6e force %.6e dissipated %.6e J newton %d tangents %d "
-                   "%s %.1f s plastic points %d\n",
-                   to_string(load_case).c_str(), u, f, model.dissipated_energy(),
-                   model.last_iterations(), model.last_tangents(),
+                   "unitcell trace: a/R %.3f %s u %.6e force %.6e dissipated %.6e J newton %d "
+                   "tangents %d %s %.1f s plastic points %d\n",
+                   cell.geometry.bridge_radius_ratio, to_string(load_case).c_str(), u, f,
+                   model.dissipated_energy(), model.last_iterations(), model.last_tangents(),
                    by_dissipation ? "dissipation" : "displacement",
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                    model.plastic_points());
@@ -220,7 +221,14 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       if (!solved) {
         trace_rejected("dissipation control: Newton failed", dissipation_step);
         result.newton_iterations += model.last_iterations();
-        if (++failures > 2 * options.max_cutbacks) break;
+        // The curve ends where dissipation control cannot follow it: after 2 max_cutbacks
+        // failures in a row, or once the increment would fall below 1/256 of the initial one (the
+        // floor of the force-change rule below). Without the floor, failures between rare
+        // successes took the 100 % shear increment down to 1/20 000 of it and spent the last 66 s
+        // of a 380 s curve that way, far down the falling branch.
+        if (++failures > 2 * options.max_cutbacks || dissipation_step < base_dissipation / 128) {
+          break;
+        }
         dissipation_step *= 0.5;
         predictor_cap *= 0.5;
         continue;

@@ -15,6 +15,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "micpdem/version.hpp"
+#include "unitcell/linear_solver.hpp"
 
 namespace micpdem::unitcell {
 
@@ -27,6 +28,7 @@ const LoadCaseResult* LevelResult::find(LoadCase c) const {
 
 std::vector<LevelResult> run_levels(const UnitCellConfig& config,
                                     const std::function<void(const std::string&)>& progress) {
+  keep_freed_memory();  // before the worker threads allocate (linear_solver.hpp)
   // Gmsh's initialisation sets the OpenMP thread count to its own (one): keep the caller's.
   const int threads = std::max(1, omp_get_max_threads());
   const std::vector<MaterialParameters> materials = {config.grain, config.grain, config.cement};
