@@ -98,7 +98,6 @@ void keep_freed_memory() {
 SparseSolver::SparseSolver() {
   impl_ = std::make_unique<Impl>();
   use_single_threaded_blas();
-  keep_freed_memory();
   // A softening tangent that is not positive definite is expected (LDL^T takes over): no
   // CHOLMOD warning on stderr for it.
   impl_->cholesky.cholmod().print = 0;
@@ -126,6 +125,7 @@ void SparseSolver::set_unsymmetric(bool unsymmetric) {
   //   residual of a solve stays below 1e-12, the Newton tolerance is 1e-9).
   // The orderings run under the ordering lock like CHOLMOD's.
   if (!unsymmetric) return;
+  keep_freed_memory();
   auto& control = impl_->lu.umfpackControl();
   control(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
   control(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;

@@ -7,7 +7,7 @@ namespace micpdem::unitcell {
 
 // Makes glibc keep freed memory for reuse (one arena, no mmap, no trimming; linear_solver.cpp
 // says why). Takes effect for threads that have not allocated yet: call it before they start.
-// SparseSolver's constructor calls it too.
+// SparseSolver::set_unsymmetric(true) calls it too (the LU factors are the ones allocated afresh).
 void keep_freed_memory();
 
 // Sparse direct solver: CHOLMOD supernodal Cholesky (SuiteSparse, with the system BLAS) while the

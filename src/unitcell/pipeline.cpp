@@ -28,7 +28,11 @@ const LoadCaseResult* LevelResult::find(LoadCase c) const {
 
 std::vector<LevelResult> run_levels(const UnitCellConfig& config,
                                     const std::function<void(const std::string&)>& progress) {
-  keep_freed_memory();  // before the worker threads allocate (linear_solver.hpp)
+  // The LU factors of the gradient model are allocated afresh in every factorisation: keep freed
+  // memory, before the worker threads allocate (linear_solver.hpp). Not for CHOLMOD, which reuses
+  // its factor: the cut-off example took 4 min 12-16 s with it and 3 min 52 s without (one run
+  // each, user time +5 %), so it is not set there.
+  if (uses_implicit_gradient(config.cement)) keep_freed_memory();
   // Gmsh's initialisation sets the OpenMP thread count to its own (one): keep the caller's.
   const int threads = std::max(1, omp_get_max_threads());
   const std::vector<MaterialParameters> materials = {config.grain, config.grain, config.cement};
