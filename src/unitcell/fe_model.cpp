@@ -544,7 +544,7 @@ Eigen::VectorXd FeModel::solve_tangent(const Eigen::VectorXd& rhs) {
 // tangent (a forward difference of seven more updates at every plastic point) and a factorisation.
 // The tangent is remade at the current iterate when convergence slows (see docs/unitcell.md
 // "Solver").
-bool FeModel::solve(int max_iterations) {
+bool FeModel::solve(int max_iterations, int stagnation_tangents) {
   if (!built_) build_dof_map();
   const int np = dof_count_ - free_count_;
   const Eigen::VectorXd target = prescribed_targets();
@@ -559,6 +559,10 @@ bool FeModel::solve(int max_iterations) {
   int tangents = 0;
   bool refresh = true;
   double previous_norm = 0, previous_unbalance = 0;
+  // Stagnation, as in dissipation_newton: the unbalance in units of its tolerance, and the tangent
+  // count when it last halved.
+  double merit_mark = std::numeric_limits<double>::infinity();
+  int mark_tangents = 0;
   for (int it = 0; it < kModifiedIterationsPerTangent * max_iterations; ++it) {
     ++last_iterations_;
     if (free_count_ > 0) {
@@ -599,6 +603,16 @@ bool FeModel::solve(int max_iterations) {
     if (converged(unbalance, reaction)) {
       commit(q, reaction);
       return true;
+    }
+    if (stagnation_tangents > 0) {
+      const double merit =
+          unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_);
+      if (merit <= 0.5 * merit_mark) {
+        merit_mark = merit;
+        mark_tangents = tangents;
+      } else if (tangents - mark_tangents >= stagnation_tangents) {
+        break;
+      }
     }
     if (it > 0 && !(unbalance <= refresh_ratio() * previous_unbalance)) {
       assemble(q, true);
@@ -669,7 +683,16 @@ bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
   int slow_fresh_tangents = 0;
   // Stagnation: an attempt whose merit has not halved within kStagnationTangents tangents fails at
   // once (the caller retries or halves the increment) instead of spending all max_iterations.
+  // Divergence: so does one whose merit, after falling below its first value, rises above
+  // kDivergenceRatio times the lowest it reached. Traced on 60 % twist with the gradient: the 17
+  // failed attempts rose to 57-550 000 times their lowest merit, 20 of the 22 accepted ones never
+  // above 40 times (one 465, one 110 000). With the rule the curve took 267 factorisations
+  // instead of 319, to the same peak. Applied from the first iterate as well it took 226, but then
+  // the uniformly softening bar, whose held-strength Newton rises from its first merit until it
+  // breaks down, never reached the consistent-tangent retry (verification test); treating
+  // divergence as a breakdown, with that retry, took 346.
   double merit_mark = std::numeric_limits<double>::infinity();
+  double best_merit = std::numeric_limits<double>::infinity(), first_merit = 0;
   int mark_tangents = 0;
   auto finish = [&](bool ok) {
     if (switched) set_consistent_softening_tangent(false);
@@ -700,6 +723,9 @@ bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
     } else if (tangents - mark_tangents >= kStagnationTangents) {
       return finish(fail());
     }
+    best_merit = std::min(best_merit, merit);
+    if (it == 0) first_merit = merit;
+    if (best_merit < first_merit && merit > kDivergenceRatio * best_merit) return finish(fail());
     if (!refresh && !(merit <= refresh_ratio() * previous_merit)) {
       slow_fresh_tangents = fresh && merit < previous_merit ? slow_fresh_tangents + 1 : 0;
       if (held_tangent && !switched && slow_fresh_tangents >= 2) {

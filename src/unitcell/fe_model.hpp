@@ -34,8 +34,10 @@ class FeModel {
   void set_node_target(int node, int component, double value);
 
   // Newton iterations from the committed state to the current targets; on success the state is
-  // committed and true returned; on failure the committed state is kept.
-  bool solve(int max_iterations = 25);
+  // committed and true returned; on failure the committed state is kept. stagnation_tangents > 0:
+  // gives up once the unbalance has not halved within that many tangents (0: only at
+  // max_iterations tangents).
+  bool solve(int max_iterations = 25, int stagnation_tangents = 0);
   // Dissipation control (the energy-release path following of Gutierrez 2004 and Verhoosel et
   // al. 2009, with the dissipation summed over the Gauss points): prescribed DOF k of body b
   // becomes the load factor, found together with the displacements so that the plastic work of
@@ -119,6 +121,9 @@ class FeModel {
   static constexpr int kModifiedIterationsPerTangent = 4;
   // Dissipation control gives up when its merit has not halved within this many tangents.
   static constexpr int kStagnationTangents = 6;
+  // ... and at once when its merit, having fallen below its first value, rises above this
+  // multiple of the lowest it reached (it is diverging; fe_model.cpp, docs/unitcell.md Solver).
+  static constexpr double kDivergenceRatio = 1000.0;
   double refresh_ratio() const;  // kRefreshRatio, or 0 (a new tangent every iteration)
 
   const Mesh& mesh_;

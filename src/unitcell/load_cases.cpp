@@ -132,8 +132,9 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   int cutbacks = 0;
   // Softening (not in compression, where the cement is confined and cracks play no part): past the
   // first plastic work, dissipation control, sized by the fracture energy of the bridge section.
-  const bool follow_softening = cement.model == MaterialModel::kJ2Rankine &&
-                                cement.tension_softening && load_case != LoadCase::kCompression;
+  const bool softening_cement =
+      cement.model == MaterialModel::kJ2Rankine && cement.tension_softening;
+  const bool follow_softening = softening_cement && load_case != LoadCase::kCompression;
   const double a = cell.geometry.bridge_radius_ratio * cell.geometry.grain_radius;
   const double band = cement.softening_reference_length > 0 ? cement.softening_reference_length
                                                             : 0.1 * cell.geometry.grain_radius;
@@ -147,6 +148,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   double last_dd = 0;  // dissipation of the last accepted increment
   constexpr double kPredictorCap = 4.0;
   constexpr int kTangentsBeforeSwitch = 8;
+  constexpr int kStagnationTangents = 6;  // FeModel's for dissipation control
   double predictor_cap = kPredictorCap;
   int failures = 0;
   // Displacement control follows the rising branch in few increments; dissipation control takes
@@ -264,7 +266,14 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       // Once the crack has started (energy dissipated), a failure hands over to dissipation
       // control, so there is no point in spending the full Newton budget first.
       const int max_tangents = can_switch && last_dd > 0 ? kTangentsBeforeSwitch : 25;
-      if (!model.solve(max_tangents)) {
+      // With softening, an increment whose unbalance has not halved within kStagnationTangents
+      // tangents is given up at once, as in dissipation control. Measured on 80 and 100 %
+      // compression with the gradient (softening not followed there): each failed increment
+      // wandered between 1e4 and 1e7 times the tolerance for all 25 tangents; with the rule the
+      // two curves took 84 and 59 factorisations instead of 157 and 149 (42 s and 41 s instead of
+      // 82 s and 94 s in the whole run), every point the same.
+      const int stagnation = softening_cement ? kStagnationTangents : 0;
+      if (!model.solve(max_tangents, stagnation)) {
         trace_rejected("displacement control: Newton failed", next);
         result.newton_iterations += model.last_iterations();
         if (can_switch && model.dissipated_energy() > 0 && last_dd > 0) {
