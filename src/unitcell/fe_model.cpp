@@ -499,6 +499,10 @@ bool FeModel::converged(double unbalance, double reaction) const {
   return unbalance <= tolerance_ * reference + 1e-15 * force_scale_;
 }
 
+double FeModel::unbalance_merit(double unbalance, double reaction) const {
+  return unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_);
+}
+
 void FeModel::commit(const Eigen::VectorXd& q, double reaction) {
   peak_reaction_ = std::max(reaction, peak_reaction_);
   last_increment_ = q - q_;
@@ -605,8 +609,7 @@ bool FeModel::solve(int max_iterations, int stagnation_tangents) {
       return true;
     }
     if (stagnation_tangents > 0) {
-      const double merit =
-          unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_);
+      const double merit = unbalance_merit(unbalance, reaction);
       if (merit <= 0.5 * merit_mark) {
         merit_mark = merit;
         mark_tangents = tangents;
@@ -714,9 +717,8 @@ bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
     }
     // Both residuals in units of their tolerances: the tangent is remade when the larger one
     // falls to more than refresh_ratio() of its previous value in an iteration.
-    const double merit = std::max(
-        unbalance / (tolerance_ * std::max(reaction, peak_reaction_) + 1e-15 * force_scale_),
-        std::abs(constraint) / (1e-6 * scale));
+    const double merit =
+        std::max(unbalance_merit(unbalance, reaction), std::abs(constraint) / (1e-6 * scale));
     if (merit <= 0.5 * merit_mark) {
       merit_mark = merit;
       mark_tangents = tangents;

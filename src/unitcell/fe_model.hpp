@@ -38,6 +38,9 @@ class FeModel {
   // gives up once the unbalance has not halved within that many tangents (0: only at
   // max_iterations tangents).
   bool solve(int max_iterations = 25, int stagnation_tangents = 0);
+  // Dissipation control gives up when its merit has not halved within this many tangents (and
+  // run_load_case passes it to solve with softening).
+  static constexpr int kStagnationTangents = 6;
   // Dissipation control (the energy-release path following of Gutierrez 2004 and Verhoosel et
   // al. 2009, with the dissipation summed over the Gauss points): prescribed DOF k of body b
   // becomes the load factor, found together with the displacements so that the plastic work of
@@ -105,6 +108,8 @@ class FeModel {
                                  bool with_matrix, bool& assembly_failed);
   Eigen::VectorXd prescribed_targets() const;
   bool converged(double unbalance, double reaction) const;
+  // The unbalance in units of the tolerance that converged() applies (the Newton merit).
+  double unbalance_merit(double unbalance, double reaction) const;
   void commit(const Eigen::VectorXd& q, double reaction);
   // Factorises K_FF of the last full assembly; solves with that factorisation.
   bool factorize_tangent();
@@ -119,10 +124,9 @@ class FeModel {
   // every iteration 351 and 34 s); at most this many iterations per tangent on average.
   static constexpr double kRefreshRatio = 0.8;
   static constexpr int kModifiedIterationsPerTangent = 4;
-  // Dissipation control gives up when its merit has not halved within this many tangents.
-  static constexpr int kStagnationTangents = 6;
-  // ... and at once when its merit, having fallen below its first value, rises above this
-  // multiple of the lowest it reached (it is diverging; fe_model.cpp, docs/unitcell.md Solver).
+  // Dissipation control also gives up at once when its merit, having fallen below its first value,
+  // rises above this multiple of the lowest it reached (it is diverging; fe_model.cpp,
+  // docs/unitcell.md Solver).
   static constexpr double kDivergenceRatio = 1000.0;
   double refresh_ratio() const;  // kRefreshRatio, or 0 (a new tangent every iteration)
 

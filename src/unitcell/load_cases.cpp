@@ -148,7 +148,6 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   double last_dd = 0;  // dissipation of the last accepted increment
   constexpr double kPredictorCap = 4.0;
   constexpr int kTangentsBeforeSwitch = 8;
-  constexpr int kStagnationTangents = 6;  // FeModel's for dissipation control
   double predictor_cap = kPredictorCap;
   int failures = 0;
   // Displacement control follows the rising branch in few increments; dissipation control takes
@@ -272,7 +271,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       // wandered between 1e4 and 1e7 times the tolerance for all 25 tangents; with the rule the
       // two curves took 84 and 59 factorisations instead of 157 and 149 (42 s and 41 s instead of
       // 82 s and 94 s in the whole run), every point the same.
-      const int stagnation = softening_cement ? kStagnationTangents : 0;
+      const int stagnation = softening_cement ? FeModel::kStagnationTangents : 0;
       if (!model.solve(max_tangents, stagnation)) {
         trace_rejected("displacement control: Newton failed", next);
         result.newton_iterations += model.last_iterations();
