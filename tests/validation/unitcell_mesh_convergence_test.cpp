@@ -109,12 +109,12 @@ TEST(UnitCellValidation, ThinBridgeCracksThroughoutBeforeItsShearPeak) {
   MaterialParameters softening = cut_off;
   softening.tension_softening = true;
   softening.explicit_softening = false;
-  softening.softening_reference_length = r;  // the example's crack band
+  softening.softening_reference_length = r;  // the crack band of the softening example before
   const UnitCell cell =
       make_unit_cell({r, 0.02, 0.2}, {0.4, 0.004, 2.0, 0.1, 1.0, 0.2}, kDefaultCouplingOffsetRatio);
   int cement_points = 0;
   for (int region : cell.mesh.region) cement_points += region == kCement ? 4 : 0;
-  LoadCaseOptions o;  // as examples/unitcell/unitcell_softening.toml
+  LoadCaseOptions o;  // the increments of examples/unitcell/unitcell.toml, to half the peak
   o.steps = 8;
   o.final_multiple = 3;
   o.stop_fraction = 0.5;
@@ -163,7 +163,7 @@ TEST(UnitCellValidation, GradientShearPeakOfTheThinBridgeConvergesWithTheMesh) {
   MaterialParameters cement{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
   cement.explicit_softening = false;
   cement.nonlocal_length = kDefaultGradientLengthRatio * r;
-  LoadCaseOptions o;  // as examples/unitcell/unitcell_softening.toml
+  LoadCaseOptions o;  // the increments of examples/unitcell/unitcell.toml, to half the peak
   o.steps = 8;
   o.final_multiple = 3;
   o.stop_fraction = 0.5;

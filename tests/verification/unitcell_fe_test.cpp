@@ -429,21 +429,25 @@ TEST(UnitCellVerification, ShearWithTensionSofteningPeaksAndFallsAtZeroNormalFor
   EXPECT_LT(r.peak, p.curve.back().force);
 }
 
-TEST(UnitCellVerification, SofteningExampleDiffersFromTheDefaultOnlyInTheTensionLaw) {
+// The default example softens (implicit gradient); unitcell_cutoff.toml is the same cell with the
+// perfectly plastic tension cut-off.
+TEST(UnitCellVerification, CutOffExampleDiffersFromTheDefaultOnlyInTheTensionLaw) {
   const std::string dir = std::string(MICPDEM_SOURCE_DIR) + "/examples/unitcell/";
-  const UnitCellConfig base = load_unit_cell_config(dir + "unitcell.toml");
-  const UnitCellConfig soft = load_unit_cell_config(dir + "unitcell_softening.toml");
-  EXPECT_FALSE(base.cement.tension_softening);
+  const UnitCellConfig soft = load_unit_cell_config(dir + "unitcell.toml");
+  const UnitCellConfig cut_off = load_unit_cell_config(dir + "unitcell_cutoff.toml");
   EXPECT_TRUE(soft.cement.tension_softening);
+  EXPECT_FALSE(cut_off.cement.tension_softening);
   EXPECT_FALSE(soft.cement.explicit_softening);
   // Regularised by the implicit gradient, not the crack band (docs/unitcell.md).
   EXPECT_EQ(soft.cement.softening_reference_length, 0.0);
   EXPECT_DOUBLE_EQ(soft.cement.nonlocal_length, kDefaultGradientLengthRatio * soft.grain_radius);
   EXPECT_EQ(soft.cement.nonlocal_weight, 2.0);
-  EXPECT_EQ(soft.levels, base.levels);
-  EXPECT_EQ(soft.mesh.size_max, base.mesh.size_max);
-  EXPECT_EQ(soft.mesh.bridge_size_ratio, base.mesh.bridge_size_ratio);
-  EXPECT_EQ(soft.load.steps, base.load.steps);
+  // The table needs the peak only: the curves end at 90 % of it (docs/unitcell.md, Results).
+  EXPECT_EQ(soft.load.stop_fraction, 0.9);
+  EXPECT_EQ(soft.levels, cut_off.levels);
+  EXPECT_EQ(soft.mesh.size_max, cut_off.mesh.size_max);
+  EXPECT_EQ(soft.mesh.bridge_size_ratio, cut_off.mesh.bridge_size_ratio);
+  EXPECT_EQ(soft.load.steps, cut_off.load.steps);
 }
 
 namespace {
