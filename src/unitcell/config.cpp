@@ -174,6 +174,17 @@ UnitCellConfig load_unit_cell_config(const std::filesystem::path& file) {
       m.tensile_ultimate_strain =
           r.number("tensile_ultimate_strain", m.tensile_ultimate_strain, 0.0, 1.0,
                    "must be a strain in [0, 1] (softening ends there)");
+      // The softening runs from the strain at the tensile strength to the ultimate strain; with
+      // the ultimate strain below the former the law has no softening branch and would silently be
+      // the cut-off (e.g. a porous-cement modulus of 60 MPa with the default 0.35e-3).
+      const double yield_strain = m.tensile_yield_stress / m.young_modulus;
+      if (m.model == MaterialModel::kJ2Rankine && m.tension_softening &&
+          !(m.tensile_ultimate_strain > yield_strain)) {
+        r.fail("tensile_ultimate_strain", fmt::format("{:g}", m.tensile_ultimate_strain),
+               fmt::format("must exceed the strain at the tensile strength, tensile_yield_stress / "
+                           "young_modulus = {:g}, with tension_softening = true",
+                           yield_strain));
+      }
       const std::string integration =
           r.string("softening_integration", "explicit", {"explicit", "implicit"});
       m.explicit_softening = integration == "explicit";

@@ -39,6 +39,9 @@ check '[cement]
 softening_regularisation = "gradient"
 softening_integration = "explicit"' "must be \"implicit\""
 check '[cement]
+young_modulus = 60e6
+tension_softening = true' "must exceed the strain at the tensile strength"
+check '[cement]
 softening_regularisation = "gradient"
 softening_integration = "implicit"
 softening_band_ratio = 1' "crack band"

@@ -1,8 +1,9 @@
 // Mesh convergence of the unit cell (CTest label validation: minutes, not part of the default
 // run). a = 0.6 R, R = 1 mm: normal and shear stiffness and the tensile peak on three meshes,
 // from the default mesh of examples/unitcell/unitcell.toml down; each refinement must change
-// them by less than 2 %; a = 0.2 R on the bridge-relative mesh; and why the softening peaks do
-// not converge (a = 0.2 R cracks throughout before its shear peak). The numbers it prints are in
+// them by less than 2 %; a = 0.2 R on the bridge-relative mesh; why the crack band's softening
+// peaks do not converge (a = 0.2 R cracks throughout before its shear peak); and that the implicit
+// gradient's do. The numbers it prints are in
 // docs/unitcell.md.
 #include <gtest/gtest.h>
 
@@ -95,8 +96,8 @@ TEST(UnitCellValidation, ThinBridgeStiffnessesOnTheBridgeRelativeMesh) {
   EXPECT_GT(k[3][2], 1.10 * finest[2]);
 }
 
-// Why the softening peaks in shear, bending and twist do not converge on refinement
-// (docs/unitcell.md, Mesh convergence, "Cause"): the 20 % bridge of the softening example cracks
+// Why the crack band's softening peaks in shear, bending and twist do not converge on refinement
+// (docs/unitcell.md, Mesh convergence, "Cause"): the 20 % bridge of the crack-band cell cracks
 // throughout before its shear peak, while the crack band assumes one localised band. Asserted:
 // almost every cement Gauss point yields in the peak increment, and up to 80 % of the peak's
 // displacement the curve with softening stays within 2 % of the cut-off curve (no softening, the
@@ -152,7 +153,7 @@ TEST(UnitCellValidation, ThinBridgeCracksThroughoutBeforeItsShearPeak) {
   EXPECT_GE(compared, 5);
 }
 
-// With the implicit gradient (the softening example's regularisation) the thin bridge's shear
+// With the implicit gradient (the default example's regularisation) the thin bridge's shear
 // peak converges with the mesh where the crack band's rose by 8 % per refinement
 // (docs/unitcell.md, Mesh convergence): the 20 % cell with its bridge meshed at 0.4 a and at
 // 0.2 a (the default) must give peaks within 2 % (measured: 0.020872 and 0.020844 N, -0.14 %;
