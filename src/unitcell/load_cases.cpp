@@ -148,6 +148,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
   double last_dd = 0;  // dissipation of the last accepted increment
   constexpr double kPredictorCap = 4.0;
   constexpr int kTangentsBeforeSwitch = 8;
+  constexpr int kCutbacksToTheCrackOnset = 4;
   double predictor_cap = kPredictorCap;
   int failures = 0;
   // Displacement control follows the rising branch in few increments; dissipation control takes
@@ -279,7 +280,15 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
           by_dissipation = true;
           continue;
         }
-        if (++cutbacks > options.max_cutbacks) break;
+        // Before the first dissipation the failure brackets the onset of cracking, and the first
+        // converged point past it hands over to dissipation control: four more halvings (to 1/256
+        // of the increment) are allowed for that. Measured on 100 % tension on the refined mesh
+        // of docs/unitcell.md (Mesh convergence): the neck cracks at once there, the increments
+        // to the onset failed five times and the curve stopped at its last elastic point.
+        const int allowed_cutbacks =
+            options.max_cutbacks +
+            (can_switch && model.dissipated_energy() == 0 ? kCutbacksToTheCrackOnset : 0);
+        if (++cutbacks > allowed_cutbacks) break;
         step *= 0.5;
         continue;
       }
