@@ -37,6 +37,10 @@ add_test(NAME ucs_small_bonded_column
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_small.toml)
 set_tests_properties(ucs_small_bonded_column PROPERTIES LABELS verification
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+add_test(NAME bond_moment_outputs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_outputs_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_moment_break.toml)
+set_tests_properties(bond_moment_outputs PROPERTIES LABELS verification)
 add_test(NAME triaxial_small_loose_sample
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/triaxial_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/triaxial_small.toml)

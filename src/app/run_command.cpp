@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -210,7 +211,7 @@ int run_command(const RunOptions& options) {
 
   const StopConfig& stop = scenario.stop;
   const OutputConfig& out = scenario.output;
-  HistoryWriter history(sim);
+  HistoryWriter history(sim, built.tracked_particles);
   VtkWriter vtk(options.out, out.particles_vtk, out.contacts_vtk);
   Progress progress(!options.quiet, stop.max_steps, stop.max_time);
   // [damage]: strain and pair-distance arrays in the ParaView output, maps at load levels.
@@ -396,6 +397,14 @@ int run_command(const RunOptions& options) {
                           {"broken_in_tension", by_mode[1]},
                           {"broken_in_shear", by_mode[2]},
                           {"broken_by_moment", by_mode[3]},
+                          {"sliding_after_break",
+                           static_cast<std::size_t>(std::count(sim.bonds().sliding.begin(),
+                                                               sim.bonds().sliding.end(), 1))},
+                          // null: the table's twist_resistance_coeff column, or elastic
+                          {"twist_friction_coefficient",
+                           scenario.bonds.twist_friction_given
+                               ? json(scenario.bonds.twist_friction_coefficient)
+                               : json(nullptr)},
                           {"cementation", scenario.cementation.source}};
     }
     if (sample.generated) {

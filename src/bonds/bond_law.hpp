@@ -47,6 +47,10 @@ struct BondForce {
   BondBreak broken = BondBreak::kNone;
   double trial_shear_force = 0;   // |F_s| before any cap, N (recorded at a break)
   double trial_normal_force = 0;  // signed F_n before a shear break zeroes a tension, N
+  // |M_b| and |M_tw| of this step (the previous step's where the break came before the moments),
+  // N m (recorded at a break).
+  double trial_bending_moment = 0;
+  double trial_twist_moment = 0;
 };
 
 // YADE 2023.02a Law2_ScGeom6D_CohFrictPhys_CohesionMoment for a fragile bond, incremental moment
@@ -58,6 +62,8 @@ struct BondForce {
 inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics& k, BondState& s,
                                double dt) {
   BondForce out;
+  out.trial_bending_moment = s.rolling_moment.norm();
+  out.trial_twist_moment = s.twist_moment.norm();
   const Vec3& n = k.normal;
   double fn = p.normal_stiffness * (k.penetration - s.reference_penetration);
   out.trial_normal_force = fn;
@@ -91,6 +97,8 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
     Vec3 mb = s.rolling_moment, mt = s.twist_moment;
     increment_moments(p.rolling_stiffness, p.twist_stiffness, k, rotation, dt, mb, mt);
+    out.trial_bending_moment = mb.norm();
+    out.trial_twist_moment = mt.norm();
     if (p.moment_breakage) {
       const double roll_strength =
           p.rolling_adhesion +
@@ -117,6 +125,31 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
     out.force.moment = mb + mt;
   }
   return out;
+}
+
+// A bond broken in shear or bending whose normal reference u_ref is not zero goes on as the
+// frictional contact of the same interaction, as YADE keeps its CohFrictPhys and `unp` (reference
+// section 2.3, "after a bond breaks"): F_n = k_n (u_n - u_ref) >= 0, |F_s| <= F_n tan(phi) with
+// the bond's stiffnesses and friction (`p`, no dashpot), and the moments of the pair's unbonded law
+// (`moments`, may be null). Returns false, applying nothing, once u_n < u_ref: YADE then erases
+// the interaction and a later contact starts afresh.
+inline bool evaluate_sliding_bond(const NormalShearParameters& p, const MomentParameters* moments,
+                                  const ContactKinematics& k, BondState& s, double dt,
+                                  ContactForce& out) {
+  if (k.penetration < s.reference_penetration) return false;
+  ContactKinematics shifted = k;
+  shifted.penetration = k.penetration - s.reference_penetration;
+  ContactHistory h{s.normal, s.shear_force, s.normal_force, shifted.penetration};
+  MomentHistory mh{s.rolling_moment, s.twist_moment};
+  const bool with_moments = moments != nullptr && moments->any();
+  out = evaluate_contact(p, with_moments ? moments : nullptr, shifted, h,
+                         with_moments ? &mh : nullptr, dt);
+  s.normal = h.normal;
+  s.shear_force = h.shear_force;
+  s.normal_force = h.normal_force;
+  s.rolling_moment = mh.rolling_moment;
+  s.twist_moment = mh.twist_moment;
+  return true;
 }
 
 }  // namespace micpdem

@@ -87,6 +87,9 @@ BondTable BondTable::read_csv(const std::filesystem::path& file) {
   const std::size_t c_kn = column(csv, file, "normal_stiffness_n_per_m");
   const std::size_t c_ks = column(csv, file, "shear_stiffness_n_per_m");
   const std::size_t c_roll = column(csv, file, "rolling_resistance_coeff");
+  const auto twist_it = std::find(csv.header.begin(), csv.header.end(), "twist_resistance_coeff");
+  const bool has_twist = twist_it != csv.header.end();
+  const auto c_twist = static_cast<std::size_t>(twist_it - csv.header.begin());
   BondTable table;
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     const auto& v = csv.rows[r];
@@ -106,6 +109,7 @@ BondTable BondTable::read_csv(const std::filesystem::path& file) {
     check(c_kn, v[c_kn] > 0, "must be > 0 (N/m)");
     check(c_ks, v[c_ks] >= 0, "must be >= 0 (N/m)");
     check(c_roll, v[c_roll] >= 0, "must be >= 0");
+    if (has_twist) check(c_twist, v[c_twist] >= 0, "must be >= 0");
     if (!table.rows_.empty() && v[c_level] <= table.rows_.back().level) {
       check(c_level, false, "levels must increase strictly from row to row");
     }
@@ -118,6 +122,7 @@ BondTable BondTable::read_csv(const std::filesystem::path& file) {
     row.elastic_modulus = v[c_e];
     row.stiffness_ratio = v[c_ks] / v[c_kn];
     row.rolling_resistance = v[c_roll];
+    if (has_twist) row.twist_resistance = v[c_twist];
     table.rows_.push_back(row);
   }
   return table;
@@ -150,6 +155,9 @@ BondTableRow BondTable::at(double level, LevelInterpolation interpolation) const
   out.friction_angle_deg = a.friction_angle_deg + t * (b.friction_angle_deg - a.friction_angle_deg);
   out.stiffness_ratio = a.stiffness_ratio + t * (b.stiffness_ratio - a.stiffness_ratio);
   out.rolling_resistance = a.rolling_resistance + t * (b.rolling_resistance - a.rolling_resistance);
+  out.twist_resistance = std::isfinite(a.twist_resistance) && std::isfinite(b.twist_resistance)
+                             ? a.twist_resistance + t * (b.twist_resistance - a.twist_resistance)
+                             : std::numeric_limits<double>::infinity();
   return out;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,10 @@ struct BondTableRow {
   double friction_angle_deg = 0;      // deg
   double elastic_modulus = 0;         // E_c of the bond, Pa: k_n = 2 E_c R1 R2 / (R1 + R2)
   double stiffness_ratio = 0;         // k_s / k_n, from the table's shear/normal stiffness columns
-  double rolling_resistance = 0;      // eta: plastic moment |M| <= eta R |F_n|
+  double rolling_resistance = 0;      // eta: plastic bending moment |M_b| <= eta R |F_n|
+  // eta_tw: plastic twisting moment |M_tw| <= eta_tw R |F_n| (optional column
+  // twist_resistance_coeff; +inf, elastic, when the table has none: YADE's etaTwist = -1).
+  double twist_resistance = std::numeric_limits<double>::infinity();
 };
 
 enum class LevelInterpolation { kLinear, kLogarithmic };

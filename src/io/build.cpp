@@ -96,7 +96,10 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
                                ? std::tan(row.friction_angle_deg * M_PI / 180.0)
                                : row.sliding_friction_coeff;
   p.rolling_limit_length = row.rolling_resistance * r_min;
-  p.twist_limit_length = row.rolling_resistance * r_min;
+  // Twist has its own limit (YADE etaTwist), elastic unless the table or [bonds] gives one.
+  p.twist_limit_length =
+      (config.twist_friction_given ? config.twist_friction_coefficient : row.twist_resistance) *
+      r_min;
   p.moment_breakage = config.moment_breakage;
   // Later YADE's cohesive moment strengths: 0.25 C_n r^3 (bending) and 0.5 C_s r^3 (twist).
   p.rolling_adhesion = 0.25 * row.normal_cohesion * r_min * r_min * r_min;
@@ -280,6 +283,11 @@ BuiltScenario build_simulation(const Scenario& s) {
     generate_sample(s, mat, particles, walls, clump_groups, built.sample);
   }
   std::mt19937_64 rng(s.seed);
+  struct Motion {
+    ParticleId id;
+    VectorPath velocity, angular_velocity;
+  };
+  std::vector<Motion> motions;
   for (const ParticleSourceConfig& src : s.particles) {
     const MaterialIndex mat = material_index.at(src.material);
     const double density = s.materials[mat].density;
@@ -302,10 +310,15 @@ BuiltScenario build_simulation(const Scenario& s) {
         }
         break;
       }
-      case ParticleSourceConfig::Kind::kSphere:
-        particles.add(src.center, src.radius, density, mat, src.velocity, src.angular_velocity,
-                      src.fixed);
+      case ParticleSourceConfig::Kind::kSphere: {
+        const ParticleId id = particles.add(src.center, src.radius, density, mat, src.velocity,
+                                            src.angular_velocity, src.fixed);
+        if (src.fixed) built.tracked_particles.push_back(id);
+        if (!src.velocity_path.empty() || !src.angular_velocity_path.empty()) {
+          motions.push_back({id, src.velocity_path, src.angular_velocity_path});
+        }
         break;
+      }
       case ParticleSourceConfig::Kind::kLattice: {
         const Vec3 extent = src.upper - src.lower;
         const int nx = static_cast<int>(std::floor(extent.x() / src.spacing + 1e-9)) + 1;
@@ -365,8 +378,25 @@ BuiltScenario build_simulation(const Scenario& s) {
   settings.skin = s.verlet_skin;
   settings.sort_interval = s.sort_interval;
   const std::size_t grain_count = particles.size();
+  for (const std::uint64_t id : s.output.track_particles) {
+    if (id >= grain_count) {
+      throw InputError(fmt::format(
+          "{}: [output] key 'track_particles' = {}: must name particle ids 0-{} (the scenario "
+          "makes {} particles)",
+          file, id, grain_count == 0 ? 0 : grain_count - 1, grain_count));
+    }
+    built.tracked_particles.push_back(static_cast<ParticleId>(id));
+  }
+  std::sort(built.tracked_particles.begin(), built.tracked_particles.end());
+  built.tracked_particles.erase(
+      std::unique(built.tracked_particles.begin(), built.tracked_particles.end()),
+      built.tracked_particles.end());
   built.simulation = std::make_unique<Simulation>(std::move(materials), std::move(particles),
                                                   std::move(walls), settings);
+  for (Motion& m : motions) {
+    built.simulation->set_prescribed_motion(m.id, std::move(m.velocity),
+                                            std::move(m.angular_velocity));
+  }
   for (const std::vector<ParticleId>& group : clump_groups) {
     try {
       built.simulation->add_clump(group);

@@ -46,6 +46,9 @@ struct BuiltScenario {
   BondFactory bond_factory;
   std::pair<double, double> bond_table_range{0, 100};  // levels outside use the nearest row
   SampleReport sample;
+  // Particles whose force and torque history.csv records (ascending ids, no repeats): the fixed
+  // spheres of [[particles]] type = "sphere" and [output] track_particles.
+  std::vector<ParticleId> tracked_particles;
 };
 
 // Parameters of a bond of cementation level `level` between grains of radii r1, r2 from one table

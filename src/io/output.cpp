@@ -13,15 +13,34 @@ namespace {
 std::string num(double v) {
   return fmt::format("{}", v);
 }
+
+// 1: the bending moment is at its plastic cap, 2: the twisting moment, 3: both (relative 1e-9).
+int moment_plastic_state(const Vec3& bending, const Vec3& twist, double bending_limit_length,
+                         double twist_limit_length, double abs_normal_force) {
+  auto at_cap = [&](const Vec3& m, double length) {
+    const double magnitude = m.norm();
+    return std::isfinite(length) && magnitude > 0.0 &&
+           magnitude >= (1.0 - 1e-9) * length * abs_normal_force;
+  };
+  return (at_cap(bending, bending_limit_length) ? 1 : 0) | (at_cap(twist, twist_limit_length) ? 2 : 0);
+}
 }  // namespace
 
-HistoryWriter::HistoryWriter(const Simulation& sim) {
+HistoryWriter::HistoryWriter(const Simulation& sim, std::vector<ParticleId> tracked)
+    : tracked_(std::move(tracked)) {
   text_ =
       "step,time [s],kinetic_energy [J],unbalanced_force_ratio [-],contact_count [-],"
       "wall_contact_count [-],mean_contact_force [N],intact_bonds [-],broken_bonds [-]";
   for (const Wall& w : sim.walls()) {
     text_ += fmt::format(",{0}_force_x [N],{0}_force_y [N],{0}_force_z [N]", w.name);
     if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}_radial_force [N]", w.name);
+    text_ += fmt::format(",{0}_torque_x [N m],{0}_torque_y [N m],{0}_torque_z [N m]", w.name);
+  }
+  for (const ParticleId id : tracked_) {
+    text_ += fmt::format(
+        ",particle_{0}_force_x [N],particle_{0}_force_y [N],particle_{0}_force_z [N],"
+        "particle_{0}_torque_x [N m],particle_{0}_torque_y [N m],particle_{0}_torque_z [N m]",
+        id);
   }
   text_ += '\n';
 }
@@ -36,6 +55,15 @@ void HistoryWriter::record(const Simulation& sim) {
   for (const Wall& w : sim.walls()) {
     text_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
     if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}", num(w.radial_force));
+    text_ += fmt::format(",{},{},{}", num(w.torque.x()), num(w.torque.y()), num(w.torque.z()));
+  }
+  const ParticleStore& p = sim.particles();
+  for (const ParticleId id : tracked_) {
+    const std::uint32_t i = p.index_of(id);
+    const Vec3& f = p.force[i];
+    const Vec3& t = p.torque[i];
+    text_ += fmt::format(",{},{},{},{},{},{}", num(f.x()), num(f.y()), num(f.z()), num(t.x()),
+                         num(t.y()), num(t.z()));
   }
   text_ += '\n';
   ++rows_;
@@ -157,27 +185,40 @@ std::string contacts_vtu(const Simulation& sim) {
   const NeighborList& nl = sim.neighbors();
   const ContactSlots& pairs = sim.pair_contacts();
   const ContactSlots& walls = sim.wall_contacts();
-  std::vector<Vec3> points, normal_force, shear_force;
+  std::vector<Vec3> points, normal_force, shear_force, bending, twist;
   std::vector<double> normal_magnitude;
-  std::vector<int> is_wall;
-  auto add = [&](const Vec3& a, const Vec3& b, const ContactHistory& h, bool wall) {
+  std::vector<int> is_wall, plastic;
+  auto add = [&](const Vec3& a, const Vec3& b, const ContactSlots& slots, std::size_t e,
+                 bool wall) {
+    const ContactHistory& h = slots.history[e];
     points.push_back(a);
     points.push_back(b);
     normal_force.push_back(h.normal_force * h.normal);
     shear_force.push_back(h.shear_force);
     normal_magnitude.push_back(h.normal_force);
     is_wall.push_back(wall ? 1 : 0);
+    if (slots.has_moments()) {
+      const MomentParameters& m = slots.moment_parameters[e];
+      const MomentHistory& mh = slots.moment_history[e];
+      bending.push_back(mh.rolling_moment);
+      twist.push_back(mh.twist_moment);
+      plastic.push_back(moment_plastic_state(mh.rolling_moment, mh.twist_moment,
+                                             m.rolling_limit_length, m.twist_limit_length,
+                                             h.normal_force));
+    } else {
+      bending.push_back(Vec3::Zero());
+      twist.push_back(Vec3::Zero());
+      plastic.push_back(0);
+    }
   };
   for (std::size_t i = 0; i < p.size() && nl.build_count() > 0; ++i) {
     for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-      if (pairs.active[e])
-        add(p.position[i], p.position[nl.pair_partner[e]], pairs.history[e], false);
+      if (pairs.active[e]) add(p.position[i], p.position[nl.pair_partner[e]], pairs, e, false);
     }
     for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
       if (!walls.active[e]) continue;
-      const ContactHistory& h = walls.history[e];
       // A line from the sphere centre to its contact point on the wall.
-      add(p.position[i], p.position[i] - p.radius[i] * h.normal, h, true);
+      add(p.position[i], p.position[i] - p.radius[i] * walls.history[e].normal, walls, e, true);
     }
   }
   const std::size_t cells = normal_force.size();
@@ -187,6 +228,9 @@ std::string contacts_vtu(const Simulation& sim) {
   append_vector_array(out, "shear_force", shear_force);
   append_scalar_array(out, "Float64", "normal_force_magnitude", normal_magnitude);
   append_scalar_array(out, "Int32", "wall_contact", is_wall);
+  append_vector_array(out, "bending_moment", bending);
+  append_vector_array(out, "twist_moment", twist);
+  append_scalar_array(out, "Int32", "moment_plastic_1bending_2twist", plastic);
   out += "      </CellData>\n      <Points>\n";
   append_vector_array(out, "position", points);
   out += "      </Points>\n";
@@ -198,16 +242,27 @@ std::string contacts_vtu(const Simulation& sim) {
 std::string bonds_vtu(const Simulation& sim) {
   const ParticleStore& p = sim.particles();
   const BondSlots& bonds = sim.bonds();
-  std::vector<Vec3> points, normal_force, shear_force;
+  std::vector<Vec3> points, normal_force, shear_force, bending, twist;
   std::vector<double> level;
+  std::vector<int> plastic;
+  auto add_state = [&](const BondState& s, const BondParameters& bp) {
+    normal_force.push_back(s.normal_force * s.normal);
+    shear_force.push_back(s.shear_force);
+    bending.push_back(s.rolling_moment);
+    twist.push_back(s.twist_moment);
+    // With moment breakage the limits are strengths, not caps: nothing is plastic.
+    plastic.push_back(bp.moment_breakage ? 0
+                                         : moment_plastic_state(s.rolling_moment, s.twist_moment,
+                                                                bp.rolling_limit_length,
+                                                                bp.twist_limit_length,
+                                                                std::abs(s.normal_force)));
+    level.push_back(bp.level);
+  };
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (!bonds.intact[b]) continue;
     points.push_back(p.position[p.index_of(bonds.id_1[b])]);
     points.push_back(p.position[p.index_of(bonds.id_2[b])]);
-    const BondState& s = bonds.state[b];
-    normal_force.push_back(s.normal_force * s.normal);
-    shear_force.push_back(s.shear_force);
-    level.push_back(bonds.parameters[b].level);
+    add_state(bonds.state[b], bonds.parameters[b]);
   }
   // Grain-wall bonds: a segment from the grain centre to its bond point on the wall.
   const WallBondSlots& wall_bonds = sim.wall_bonds();
@@ -218,15 +273,16 @@ std::string bonds_vtu(const Simulation& sim) {
     const double reach = p.radius[i] - s.reference_penetration;  // bond length at rest
     points.push_back(p.position[i]);
     points.push_back(s.normal.isZero() ? p.position[i] : Vec3(p.position[i] - reach * s.normal));
-    normal_force.push_back(s.normal_force * s.normal);
-    shear_force.push_back(s.shear_force);
-    level.push_back(wall_bonds.parameters[b].level);
+    add_state(s, wall_bonds.parameters[b]);
   }
   std::string out = vtu_header(points.size(), level.size());
   out += "      <CellData Scalars=\"bond_level\">\n";
   append_scalar_array(out, "Float64", "bond_level", level);
   append_vector_array(out, "normal_force", normal_force);
   append_vector_array(out, "shear_force", shear_force);
+  append_vector_array(out, "bending_moment", bending);
+  append_vector_array(out, "twist_moment", twist);
+  append_scalar_array(out, "Int32", "moment_plastic_1bending_2twist", plastic);
   out += "      </CellData>\n      <Points>\n";
   append_vector_array(out, "position", points);
   out += "      </Points>\n";
@@ -254,13 +310,14 @@ const char* mode_name(BondBreak mode) {
 std::string cracks_csv(const Simulation& sim) {
   std::string out =
       "time [s],step,id_1,id_2,x [m],y [m],z [m],mode,normal_force [N],shear_force [N],"
-      "bond_level [%],wall\n";
+      "bond_level [%],wall,bending_moment [N m],twist_moment [N m]\n";
   for (const CrackRecord& c : sim.cracks()) {
     // A grain-wall bond names its wall (id_1 = id_2 = the grain); the column is empty otherwise.
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", num(c.time), c.step, c.id_1, c.id_2,
-                       num(c.position.x()), num(c.position.y()), num(c.position.z()),
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", num(c.time), c.step, c.id_1,
+                       c.id_2, num(c.position.x()), num(c.position.y()), num(c.position.z()),
                        mode_name(c.mode), num(c.normal_force), num(c.shear_force), num(c.level),
-                       c.wall >= 0 ? sim.walls()[static_cast<std::size_t>(c.wall)].name : "");
+                       c.wall >= 0 ? sim.walls()[static_cast<std::size_t>(c.wall)].name : "",
+                       num(c.bending_moment), num(c.twist_moment));
   }
   return out;
 }

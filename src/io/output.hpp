@@ -8,10 +8,11 @@
 
 namespace micpdem {
 
-// history.csv: one row per record, the unit of every column in its header.
+// history.csv: one row per record, the unit of every column in its header. Walls give their force
+// and torque (about their origin); `tracked` particles (ids) the force and torque on them.
 class HistoryWriter {
  public:
-  explicit HistoryWriter(const Simulation& sim);
+  explicit HistoryWriter(const Simulation& sim, std::vector<ParticleId> tracked = {});
   void record(const Simulation& sim);
   // Rewrites the whole file atomically (histories are small; readers never see half a file).
   void write(const std::filesystem::path& file) const;
@@ -20,6 +21,7 @@ class HistoryWriter {
  private:
   std::string text_;
   std::size_t rows_ = 0;
+  std::vector<ParticleId> tracked_;
 };
 
 // Extra per-particle data for particles_NNNNNN.vtu (id order, `components` values per particle),

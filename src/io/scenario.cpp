@@ -247,6 +247,56 @@ Material read_material(TableReader& r) {
   return m;
 }
 
+// A prescribed motion: `motion_time = [t0, t1, ...]` (s, strictly increasing) and, for each
+// `value_key` given, an array of as many [x, y, z] vectors; piecewise linear in time, held at the
+// end values outside the times. Returns empty paths when `motion_time` is absent (and refuses
+// value arrays without it).
+std::vector<VectorPath> read_motion(TableReader& r, const std::vector<std::string>& value_keys,
+                                    const std::string& unit_of_values) {
+  std::vector<VectorPath> paths(value_keys.size());
+  const std::string time_valid =
+      "must be an array of at least one time (s), each >= 0 and larger than the one before";
+  const toml::node* time_node = r.get("motion_time");
+  if (time_node == nullptr) {
+    for (const std::string& key : value_keys) {
+      if (r.has(key)) r.fail(key, describe(*r.get(key)), "needs 'motion_time' (s) beside it");
+    }
+    return paths;
+  }
+  const toml::array* time_array = time_node->as_array();
+  if (time_array == nullptr || time_array->empty()) {
+    r.fail("motion_time", describe(*time_node), time_valid);
+  }
+  std::vector<double> times;
+  for (const toml::node& e : *time_array) {
+    const double t =
+        r.number_of("motion_time", e, [](double v) { return v >= 0.0; }, time_valid);
+    if (!times.empty() && t <= times.back()) r.fail("motion_time", describe(*time_node), time_valid);
+    times.push_back(t);
+  }
+  bool any = false;
+  for (std::size_t k = 0; k < value_keys.size(); ++k) {
+    const std::string& key = value_keys[k];
+    const toml::node* node = r.get(key);
+    if (node == nullptr) continue;
+    any = true;
+    const std::string valid = fmt::format(
+        "must be an array of {} vectors [x, y, z] ({}), one per 'motion_time'", times.size(),
+        unit_of_values);
+    const toml::array* array = node->as_array();
+    if (array == nullptr || array->size() != times.size()) r.fail(key, describe(*node), valid);
+    std::vector<Vec3> values;
+    for (const toml::node& e : *array) values.push_back(r.vec3_of(key, e, unit_of_values));
+    paths[k] = VectorPath(times, std::move(values));
+  }
+  if (!any) {
+    std::string names;
+    for (const std::string& key : value_keys) names += (names.empty() ? "'" : " or '") + key + "'";
+    r.fail("motion_time", describe(*time_node), "needs " + names + " beside it");
+  }
+  return paths;
+}
+
 ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path& folder) {
   ParticleSourceConfig s;
   const std::string type = r.string("type", "file", "must be \"file\", \"sphere\" or \"lattice\"");
@@ -266,6 +316,21 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
     s.center = r.required_vec3("center", "m");
     s.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
     s.fixed = r.boolean("fixed", false);
+    const std::vector<VectorPath> motion =
+        read_motion(r, {"motion_velocity", "motion_angular_velocity"}, "m/s and rad/s");
+    s.velocity_path = motion[0];
+    s.angular_velocity_path = motion[1];
+    if (!s.velocity_path.empty() || !s.angular_velocity_path.empty()) {
+      if (!s.fixed) r.fail("motion_time", "(given)", "needs 'fixed = true': only a kinematically "
+                                                     "driven sphere follows a prescribed motion");
+      if (!s.velocity_path.empty() && r.has("velocity")) {
+        r.fail("velocity", describe(*r.get("velocity")), "give either 'velocity' or 'motion_velocity'");
+      }
+      if (!s.angular_velocity_path.empty() && r.has("angular_velocity")) {
+        r.fail("angular_velocity", describe(*r.get("angular_velocity")),
+               "give either 'angular_velocity' or 'motion_angular_velocity'");
+      }
+    }
   } else if (type == "lattice") {
     s.kind = ParticleSourceConfig::Kind::kLattice;
     s.lower = r.required_vec3("lower", "m");
@@ -328,6 +393,13 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
     r.fail("type", "\"" + type + "\"", "must be \"plane\", \"plate\" or \"cylinder\"");
   }
   w.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
+  w.velocity_path = read_motion(r, {"motion_velocity"}, "m/s")[0];
+  if (!w.velocity_path.empty()) {
+    if (r.has("velocity")) {
+      r.fail("velocity", describe(*r.get("velocity")), "give either 'velocity' or 'motion_velocity'");
+    }
+    w.velocity = w.velocity_path.at(0.0);
+  }
   w.motion_start_time =
       r.number("motion_start_time", 0.0, non_negative, "must be a number >= 0 (s)");
   w.activation_time = r.number("activation_time", 0.0, non_negative, "must be a number >= 0 (s)");
@@ -677,6 +749,17 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.output.particles_vtk = r.boolean("particles_vtk", true);
     s.output.contacts_vtk = r.boolean("contacts_vtk", true);
     s.output.plots = r.boolean("plots", true);
+    if (const toml::node* node = r.get("track_particles")) {
+      const std::string valid = "must be an array of particle ids (integers >= 0, in the order "
+                                "the particles are made)";
+      const toml::array* array = node->as_array();
+      if (array == nullptr) r.fail("track_particles", describe(*node), valid);
+      for (const toml::node& e : *array) {
+        const auto id = e.as_integer();
+        if (!id || id->get() < 0) r.fail("track_particles", describe(*node), valid);
+        s.output.track_particles.push_back(static_cast<std::uint64_t>(id->get()));
+      }
+    }
     r.finish();
   }
   const auto materials = table_array(root, "material", file);
@@ -749,6 +832,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
     b.twist_stiffness_coefficient =
         r.number("twist_stiffness_coefficient", 0.0, non_negative,
                  "must be a number >= 0 (k_tw = coeff * k_s * R1 * R2 on bonds)");
+    b.twist_friction_given = r.has("twist_friction_coefficient");
+    b.twist_friction_coefficient = r.number(
+        "twist_friction_coefficient", std::numeric_limits<double>::infinity(), non_negative,
+        "must be a number >= 0 (plastic twisting moment eta_tw min(R) |F_n|; omit: elastic)");
     const std::string parameters =
         r.string("parameters", "table", "must be \"table\" or \"explicit\"");
     if (parameters == "table") {

@@ -37,6 +37,8 @@ struct ParticleSourceConfig {
   double jitter = 0;                                // kLattice: uniform +- jitter per axis, m
   Vec3 velocity = Vec3::Zero();
   Vec3 angular_velocity = Vec3::Zero();
+  // kSphere with fixed = true: prescribed velocity / angular velocity against time (empty: none).
+  VectorPath velocity_path, angular_velocity_path;
 };
 
 struct WallConfig {
@@ -59,6 +61,9 @@ struct OutputConfig {
   bool particles_vtk = true;
   bool contacts_vtk = true;
   bool plots = true;  // PNG/SVG plots with gnuplot at the end of the run (docs/plots.md)
+  // Particle ids whose contact + bond force and torque go into history.csv (fixed spheres of
+  // [[particles]] type = "sphere" are always there).
+  std::vector<std::uint64_t> track_particles;
 };
 
 // [bonds]: when and which pairs are bonded, and where their parameters come from.
@@ -84,6 +89,10 @@ struct BondConfig {
   double stiffness_ratio = 0;
   double friction_angle = 0;  // rad
   double rolling_friction_coefficient = std::numeric_limits<double>::infinity();
+  // Plastic twist limit |M_tw| <= coeff min(R) |F_n| for every bond (both modes); +inf: elastic
+  // (YADE etaTwist = -1). In table mode it overrides the table's twist_resistance_coeff column.
+  double twist_friction_coefficient = std::numeric_limits<double>::infinity();
+  bool twist_friction_given = false;
 };
 
 // [cementation]: how levels are spread over the grains.

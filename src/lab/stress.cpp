@@ -24,7 +24,7 @@ Eigen::Matrix3d love_weber_stress(const Simulation& sim, double volume) {
   }
   const BondSlots& bonds = sim.bonds();
   for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (!bonds.intact[b]) continue;
+    if (!bonds.intact[b] && !bonds.sliding[b]) continue;
     const BondState& st = bonds.state[b];
     const Vec3 branch =
         p.position[p.index_of(bonds.id_2[b])] - p.position[p.index_of(bonds.id_1[b])];
@@ -32,7 +32,7 @@ Eigen::Matrix3d love_weber_stress(const Simulation& sim, double volume) {
   }
   const WallBondSlots& wall_bonds = sim.wall_bonds();
   for (std::size_t b = 0; b < wall_bonds.size(); ++b) {
-    if (!wall_bonds.intact[b]) continue;
+    if (!wall_bonds.intact[b] && !wall_bonds.sliding[b]) continue;
     const BondState& st = wall_bonds.state[b];
     const std::uint32_t i = p.index_of(wall_bonds.id[b]);
     const Vec3 branch = (p.radius[i] - st.reference_penetration) * st.normal;

@@ -231,6 +231,7 @@ void Simulation::compute_forces() {
   const bool bonded = bonds_.size() > 0;
   for (Wall& w : walls_) {
     w.force.setZero();
+    w.torque.setZero();
     w.radial_force = 0;
   }
 
@@ -271,6 +272,7 @@ void Simulation::compute_forces() {
         p.torque[i] += t;
         Wall& w = walls_[nl.wall_index[e]];
         w.force += -f;
+        w.torque += -((p.position[i] - w.origin).cross(f) + t);
         w.radial_force += fn;
       }
     }
@@ -386,11 +388,15 @@ void Simulation::compute_forces() {
       }
     }
   }
-  for (std::size_t e = 0; e < nl.wall_entry_count(); ++e) {
-    if (!wall_contacts_.active[e]) continue;
-    Wall& w = walls_[nl.wall_index[e]];
-    w.force += -wall_results_[e].force;
-    w.radial_force += wall_results_[e].normal_force;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+      if (!wall_contacts_.active[e]) continue;
+      Wall& w = walls_[nl.wall_index[e]];
+      const WallResult& r = wall_results_[e];
+      w.force += -r.force;
+      w.torque += -((p.position[i] - w.origin).cross(r.force) + r.torque);
+      w.radial_force += r.normal_force;
+    }
   }
   if (bonded) finish_broken_bonds();
   if (wall_bonds_.size() > 0) apply_wall_bonds();
@@ -403,7 +409,25 @@ void Simulation::apply_external_forces() {
   }
 }
 
+void Simulation::set_prescribed_motion(ParticleId id, VectorPath velocity,
+                                       VectorPath angular_velocity) {
+  if (id >= particles_.size() || !particles_.fixed[particles_.index_of(id)]) {
+    throw std::invalid_argument(
+        fmt::format("a prescribed motion needs a fixed sphere: particle {} is not one", id));
+  }
+  const std::uint32_t i = particles_.index_of(id);
+  if (!velocity.empty()) particles_.velocity[i] = velocity.at(time_);
+  if (!angular_velocity.empty()) particles_.angular_velocity[i] = angular_velocity.at(time_);
+  prescribed_motions_.push_back({id, std::move(velocity), std::move(angular_velocity)});
+}
+
 void Simulation::integrate() {
+  const double middle = time_ + 0.5 * settings_.time_step;
+  for (const PrescribedMotion& m : prescribed_motions_) {
+    const std::uint32_t i = particles_.index_of(m.id);
+    if (!m.velocity.empty()) particles_.velocity[i] = m.velocity.at(middle);
+    if (!m.angular_velocity.empty()) particles_.angular_velocity[i] = m.angular_velocity.at(middle);
+  }
   integrate_leapfrog(particles_, settings_.time_step, settings_.gravity, settings_.local_damping);
   if (clumps_.size() > 0) {
     integrate_clumps(clumps_, particles_, settings_.time_step, settings_.gravity,
@@ -505,6 +529,7 @@ void Simulation::advance_walls() {
   const double dt = settings_.time_step;
   for (Wall& w : walls_) {
     if (!w.active || time_ < w.motion_start_time) continue;
+    if (!w.velocity_path.empty()) w.velocity = w.velocity_path.at(time_ + 0.5 * dt);
     const Vec3 step = dt * w.velocity;
     w.origin += step;
     w.displacement += step;
@@ -603,6 +628,7 @@ std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory
     bonds_.parameters.push_back(*params);
     bonds_.state.push_back(state);
     bonds_.intact.push_back(1);
+    bonds_.sliding.push_back(0);
     ++created;
   }
   link_bonds();
@@ -648,6 +674,7 @@ std::size_t Simulation::create_wall_bonds(const BondCreation& rule, const BondFa
     wall_bonds_.parameters.push_back(*params);
     wall_bonds_.state.push_back(state);
     wall_bonds_.intact.push_back(1);
+    wall_bonds_.sliding.push_back(0);
     ++created;
   }
   return created;
@@ -668,7 +695,7 @@ void Simulation::link_wall_bonds() {
   for (std::size_t b = 0; b < nb; ++b) {
     const std::uint32_t i = particles_.index_of(wall_bonds_.id[b]);
     wall_bond_index_[b] = i;
-    if (!wall_bonds_.intact[b]) continue;
+    if (!wall_bonds_.intact[b] && !wall_bonds_.sliding[b]) continue;
     for (std::uint32_t e = neighbors_.wall_start[i]; e < neighbors_.wall_start[i + 1]; ++e) {
       if (neighbors_.wall_index[e] != wall_bonds_.wall[b]) continue;
       wall_bond_entry_[b] = e;
@@ -681,7 +708,8 @@ void Simulation::link_wall_bonds() {
 void Simulation::apply_wall_bonds() {
   ParticleStore& p = particles_;
   for (std::size_t b = 0; b < wall_bonds_.size(); ++b) {
-    if (!wall_bonds_.intact[b]) continue;
+    const bool sliding = !wall_bonds_.intact[b] && wall_bonds_.sliding[b];
+    if (!wall_bonds_.intact[b] && !sliding) continue;
     Wall& wall = walls_[wall_bonds_.wall[b]];
     if (!wall.active) continue;  // a removed wall holds nothing; the bond stays in the record
     const std::uint32_t i = wall_bond_index_[b];
@@ -706,13 +734,27 @@ void Simulation::apply_wall_bonds() {
     k.normal_velocity = dv.dot(normal);
     k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
     const BondParameters& bp = wall_bonds_.parameters[b];
-    const BondForce f = evaluate_bond(bp, k, state, settings_.time_step);
-    if (f.broken != BondBreak::kTension) {
-      p.force[i] += f.force.force;
-      p.torque[i] += -(r - 0.5 * k.penetration) * normal.cross(f.force.force) + f.force.moment;
-      wall.force += -f.force.force;
+    auto apply = [&](const ContactForce& cf) {
+      const Vec3 torque = -(r - 0.5 * k.penetration) * normal.cross(cf.force) + cf.moment;
+      p.force[i] += cf.force;
+      p.torque[i] += torque;
+      wall.force += -cf.force;
+      wall.torque += -((p.position[i] - wall.origin).cross(cf.force) + torque);
       wall.radial_force += state.normal_force;
+    };
+    if (sliding) {
+      ContactForce cf;
+      const ContactParameters& cp = wall_sliding_parameters_[b];
+      if (evaluate_sliding_bond(cp, &cp, k, state, settings_.time_step, cf)) {
+        apply(cf);
+        continue;
+      }
+      wall_bonds_.sliding[b] = 0;  // separated: a later contact starts afresh
+      if (wall_bond_entry_[b] != kNoEntry) wall_entry_bonded_[wall_bond_entry_[b]] = 0;
+      continue;
     }
+    const BondForce f = evaluate_bond(bp, k, state, settings_.time_step);
+    if (f.broken != BondBreak::kTension) apply(f.force);
     if (f.broken == BondBreak::kNone) continue;
     wall_bonds_.intact[b] = 0;
     CrackRecord crack;
@@ -724,8 +766,21 @@ void Simulation::apply_wall_bonds() {
     crack.mode = f.broken;
     crack.normal_force = f.trial_normal_force;
     crack.shear_force = f.trial_shear_force;
+    crack.bending_moment = f.trial_bending_moment;
+    crack.twist_moment = f.trial_twist_moment;
     crack.level = bp.level;
     cracks_.push_back(crack);
+    if (f.broken != BondBreak::kTension && state.reference_penetration != 0.0) {
+      // The wall entry stays skipped while the bond slides (see finish_broken_bonds).
+      if (wall_sliding_parameters_.empty()) wall_sliding_parameters_.resize(wall_bonds_.size());
+      wall_sliding_parameters_[b] = sliding_contact_parameters(
+          bp, make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
+                                      p.fixed[i] ? 0.0 : p.mass[i]));
+      state.rolling_moment.setZero();
+      state.twist_moment.setZero();
+      wall_bonds_.sliding[b] = 1;
+      continue;
+    }
     const std::uint32_t e = wall_bond_entry_[b];
     if (e == kNoEntry) continue;
     wall_entry_bonded_[e] = 0;
@@ -764,8 +819,8 @@ void Simulation::link_bonds() {
     bond_index_2_[b] = j;
     ++bond_start_[i + 1];
     ++bond_start_[j + 1];
-    if (!bonds_.intact[b]) continue;
-    // The pair entry (rows are sorted by partner id): an intact bond acts instead of it.
+    if (!bonds_.intact[b] && !bonds_.sliding[b]) continue;
+    // The pair entry (rows are sorted by partner id): an intact or sliding bond acts instead.
     const auto first = neighbors_.pair_partner_id.begin() + neighbors_.pair_start[i];
     const auto last = neighbors_.pair_partner_id.begin() + neighbors_.pair_start[i + 1];
     const auto it = std::lower_bound(first, last, bonds_.id_2[b]);
@@ -789,7 +844,9 @@ bool Simulation::evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Ve
   BondResult& result = bond_results_[b];
   result.broken = BondBreak::kNone;
   result.applied = false;
-  if (!bonds_.intact[b]) return false;
+  result.ended = false;
+  const bool sliding = !bonds_.intact[b] && bonds_.sliding[b];
+  if (!bonds_.intact[b] && !sliding) return false;
   const std::uint32_t i = bond_index_1_[b], j = bond_index_2_[b];
   const ParticleStore& p = particles_;
   const Vec3 d = p.position[j] - p.position[i];
@@ -797,15 +854,27 @@ bool Simulation::evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Ve
   const double distance = std::max(d.norm(), 1e-12 * sum);
   const ContactKinematics k = pair_kinematics(i, j, d, distance);
   BondState& state = bonds_.state[b];
-  const BondForce f = evaluate_bond(bonds_.parameters[b], k, state, settings_.time_step);
-  result.broken = f.broken;
-  result.normal_force = f.trial_normal_force;
-  result.shear_force = f.trial_shear_force;
-  if (f.broken == BondBreak::kTension) return false;
-  const Vec3 n_cross_f = k.normal.cross(f.force.force);
-  force = f.force.force;
-  torque_1 = -(p.radius[i] - 0.5 * k.penetration) * n_cross_f - f.force.moment;
-  torque_2 = -(p.radius[j] - 0.5 * k.penetration) * n_cross_f + f.force.moment;
+  ContactForce applied;
+  if (sliding) {
+    const ContactParameters& cp = sliding_parameters_[b];
+    if (!evaluate_sliding_bond(cp, &cp, k, state, settings_.time_step, applied)) {
+      result.ended = true;
+      return false;
+    }
+  } else {
+    const BondForce f = evaluate_bond(bonds_.parameters[b], k, state, settings_.time_step);
+    result.broken = f.broken;
+    result.normal_force = f.trial_normal_force;
+    result.shear_force = f.trial_shear_force;
+    result.bending_moment = f.trial_bending_moment;
+    result.twist_moment = f.trial_twist_moment;
+    if (f.broken == BondBreak::kTension) return false;
+    applied = f.force;
+  }
+  const Vec3 n_cross_f = k.normal.cross(applied.force);
+  force = applied.force;
+  torque_1 = -(p.radius[i] - 0.5 * k.penetration) * n_cross_f - applied.moment;
+  torque_2 = -(p.radius[j] - 0.5 * k.penetration) * n_cross_f + applied.moment;
   result.applied = true;
   return true;
 }
@@ -814,6 +883,13 @@ void Simulation::finish_broken_bonds() {
   ParticleStore& p = particles_;
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     const BondResult& result = bond_results_[b];
+    if (result.ended) {
+      // A sliding bond separated (u_n < u_ref): YADE erases the interaction; a later contact of
+      // the pair starts afresh on its pair entry.
+      bonds_.sliding[b] = 0;
+      if (bond_entry_[b] != kNoEntry) pair_bonded_[bond_entry_[b]] = 0;
+      continue;
+    }
     if (!bonds_.intact[b] || result.broken == BondBreak::kNone) continue;
     bonds_.intact[b] = 0;
     const std::uint32_t i = bond_index_1_[b], j = bond_index_2_[b];
@@ -830,8 +906,23 @@ void Simulation::finish_broken_bonds() {
     crack.mode = result.broken;
     crack.normal_force = result.normal_force;
     crack.shear_force = result.shear_force;
+    crack.bending_moment = result.bending_moment;
+    crack.twist_moment = result.twist_moment;
     crack.level = bonds_.parameters[b].level;
     cracks_.push_back(crack);
+    BondState& state = bonds_.state[b];
+    if (result.broken != BondBreak::kTension && state.reference_penetration != 0.0) {
+      // The frictional contact keeps the bond's normal reference (YADE keeps unp): the bond slot
+      // goes on as that contact, and its pair entry stays skipped, until u_n < u_ref. With a zero
+      // reference this is exactly the pair entry's law, so the hand-over below is kept.
+      if (sliding_parameters_.empty()) sliding_parameters_.resize(bonds_.size());
+      sliding_parameters_[b] =
+          sliding_contact_parameters(bonds_.parameters[b], material_contact_parameters(i, j));
+      state.rolling_moment.setZero();
+      state.twist_moment.setZero();
+      bonds_.sliding[b] = 1;
+      continue;
+    }
     const std::uint32_t e = bond_entry_[b];
     if (e == kNoEntry) continue;  // beyond the Verlet reach: the grains are apart
     pair_bonded_[e] = 0;
@@ -851,6 +942,15 @@ void Simulation::finish_broken_bonds() {
     h.normal_force = bonds_.state[b].normal_force;
     h.penetration = penetration;
   }
+}
+
+ContactParameters Simulation::sliding_contact_parameters(const BondParameters& bond,
+                                                         ContactParameters material) const {
+  material.normal_stiffness = bond.normal_stiffness;
+  material.shear_stiffness = bond.shear_stiffness;
+  material.friction_coefficient = bond.friction_coefficient;
+  material.normal_damping = 0.0;  // YADE's cohesive-frictional law has no dashpot
+  return material;
 }
 
 double Simulation::kinetic_energy() const {

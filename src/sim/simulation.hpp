@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bonds/bond_law.hpp"
+#include "core/vector_path.hpp"
 #include "clumps/clump_store.hpp"
 #include "contact/contact_law.hpp"
 #include "core/types.hpp"
@@ -50,6 +51,9 @@ struct BondSlots {
   std::vector<BondParameters> parameters;
   std::vector<BondState> state;
   std::vector<std::uint8_t> intact;
+  // Broken in shear or bending with a non-zero normal reference: still acting as the frictional
+  // contact of the same interaction (bond_law.hpp evaluate_sliding_bond) until u_n < u_ref.
+  std::vector<std::uint8_t> sliding;
   std::size_t size() const { return id_1.size(); }
 };
 
@@ -62,6 +66,7 @@ struct WallBondSlots {
   std::vector<BondParameters> parameters;
   std::vector<BondState> state;
   std::vector<std::uint8_t> intact;
+  std::vector<std::uint8_t> sliding;  // as BondSlots::sliding
   std::size_t size() const { return id.size(); }
 };
 
@@ -73,6 +78,8 @@ struct CrackRecord {
   int wall = -1;                  // index of the wall of a grain-wall bond, -1 for two grains
   Vec3 position = Vec3::Zero();   // contact point, m
   BondBreak mode = BondBreak::kNone;
+  double bending_moment = 0;  // N m, |M_b| at the break
+  double twist_moment = 0;    // N m, |M_tw| at the break
   double normal_force = 0;  // N, signed (tension negative), at the break
   double shear_force = 0;   // N, magnitude of the trial shear force at the break
   double level = 0;         // %, the bond's cementation level
@@ -180,6 +187,12 @@ class Simulation {
   }
   const std::vector<ExternalForce>& external_forces() const { return external_forces_; }
 
+  // Prescribes the velocity and/or the angular velocity of a fixed sphere (by id) as functions of
+  // time; an empty path leaves that quantity as it is. Sampled at the middle of each step (the
+  // leapfrog's velocity), so a piecewise-linear path moves the sphere by its exact integral.
+  // Throws std::invalid_argument for an unknown or free sphere.
+  void set_prescribed_motion(ParticleId id, VectorPath velocity, VectorPath angular_velocity);
+
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
   const std::vector<double>& grain_levels() const { return grain_level_; }
@@ -242,13 +255,24 @@ class Simulation {
   std::vector<std::uint32_t> bond_start_, bond_list_;  // bonds of each particle, ascending
   struct BondResult {
     Vec3 force, torque_1, torque_2;
-    double normal_force, shear_force;
+    double normal_force, shear_force, bending_moment, twist_moment;
     BondBreak broken;
     bool applied;
+    bool ended;  // a sliding bond separated (u_n < u_ref) this step
   };
+  // Contact parameters of sliding bonds (the bond's k_n, k_s and friction, the pair's moment
+  // law), set at the break; indexed like bonds_ / wall_bonds_, empty until a bond slides.
+  std::vector<ContactParameters> sliding_parameters_, wall_sliding_parameters_;
+  ContactParameters sliding_contact_parameters(const BondParameters& bond,
+                                               ContactParameters material) const;
   std::vector<BondResult> bond_results_;
   WallBondSlots wall_bonds_;
   std::vector<ExternalForce> external_forces_;
+  struct PrescribedMotion {
+    ParticleId id;
+    VectorPath velocity, angular_velocity;
+  };
+  std::vector<PrescribedMotion> prescribed_motions_;
   void apply_external_forces();
   std::vector<std::uint32_t> wall_bond_index_;   // storage index of each wall bond's grain
   std::vector<std::uint32_t> wall_bond_entry_;   // its wall entry, or kNoEntry

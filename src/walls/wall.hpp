@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "core/vector_path.hpp"
 #include "materials/material.hpp"
 
 namespace micpdem {
@@ -31,6 +32,9 @@ struct Wall {
 
   Vec3 velocity = Vec3::Zero();  // m/s, prescribed translation (Newton moves it by v*dt)
   double motion_start_time = 0;  // s: the wall stays put before this time
+  // Prescribed velocity as a function of time (empty: `velocity` stays as set). Sampled at the
+  // middle of each step, so a piecewise-linear path moves the wall by its exact integral.
+  VectorPath velocity_path;
   double activation_time = 0;    // s: the wall acts from this time on
   double removal_time = std::numeric_limits<double>::infinity();  // s: and up to this time
   bool active = true;
@@ -38,6 +42,7 @@ struct Wall {
   // Diagnostics, refreshed every step: the force the grains exert on the wall (N) and, for a
   // cylinder, the sum of the outward radial contact forces (N).
   Vec3 force = Vec3::Zero();
+  Vec3 torque = Vec3::Zero();  // N m, of the grains' forces and moments about `origin`
   double radial_force = 0;
   Vec3 displacement = Vec3::Zero();  // since the start, m
 

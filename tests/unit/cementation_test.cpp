@@ -9,6 +9,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "io/build.hpp"
 
 using namespace micpdem;
 
@@ -121,4 +122,32 @@ TEST(LevelRule, MinMeanMax) {
   EXPECT_EQ(bond_level(20, 80, LevelRule::kMin), 20);
   EXPECT_EQ(bond_level(20, 80, LevelRule::kMean), 50);
   EXPECT_EQ(bond_level(20, 80, LevelRule::kMax), 80);
+}
+
+// Twisting has its own limit: the optional table column, [bonds] twist_friction_coefficient over
+// it, and elastic (+inf) when neither is given; the bending limit is the rolling column alone.
+TEST(BondTable, TwistLimitIsSeparateFromTheRollingColumn) {
+  const std::string header = kHeader.substr(0, kHeader.size() - 1) + ",twist_resistance_coeff\n";
+  const auto path = write_temp("twist.csv", header +
+                                                "20,12,1.3e3,0.9e2,0.39,36,1.6e7,6e4,2.4e4,0.011,0.1\n"
+                                                "40,21,1.9e3,2.1e2,0.43,38,2.5e7,2e5,8e4,0.013,0.3\n");
+  const BondTable t = BondTable::read_csv(path);
+  std::filesystem::remove(path);
+  EXPECT_NEAR(t.at(30, LevelInterpolation::kLinear).twist_resistance, 0.2, 1e-12);
+  const BondTable published = BondTable::read_csv(kData / "cementation_bond_params.csv");
+  const BondTableRow row = published.at(55, LevelInterpolation::kLinear);
+  EXPECT_TRUE(std::isinf(row.twist_resistance));
+
+  BondConfig config;
+  const double r1 = 1e-3, r2 = 2e-3;
+  BondParameters p = bond_parameters_from_row(row, r1, r2, config);
+  EXPECT_DOUBLE_EQ(p.rolling_limit_length, 0.018 * r1);
+  EXPECT_TRUE(std::isinf(p.twist_limit_length));
+  config.twist_friction_given = true;
+  config.twist_friction_coefficient = 0.05;
+  p = bond_parameters_from_row(row, r1, r2, config);
+  EXPECT_DOUBLE_EQ(p.twist_limit_length, 0.05 * r1);
+  EXPECT_DOUBLE_EQ(p.rolling_limit_length, 0.018 * r1);
+  expect_table_error(header + "20,12,1.3e3,0.9e2,0.39,36,1.6e7,6e4,2.4e4,0.011,-1\n",
+                     {"twist_resistance_coeff", ">= 0"});
 }

@@ -312,3 +312,47 @@ material = "sand"
 )";
   expect_error(sample, {"[[wall]] #1", "\"bottom\"", "[sample] container wall", "must be unique"});
 }
+
+// Prescribed motions and tracked particles: what loads, and one-line errors for what does not.
+TEST_F(ScenarioFiles, PrescribedMotionAndTrackedParticles) {
+  const std::string driven = R"(
+[[particles]]
+type = "sphere"
+center = [0.01, 0, 0.002]
+radius = 0.001
+material = "sand"
+fixed = true
+motion_time = [0, 1e-3]
+motion_angular_velocity = [[0, 0, 0], [0, 0, 5]]
+)";
+  const std::string output = "\n[output]\ntrack_particles = [0]\n";
+  const Scenario s = load_scenario(write("ok.toml", kValid + driven + output));
+  ASSERT_EQ(s.particles.size(), 2u);
+  EXPECT_TRUE(s.particles[1].velocity_path.empty());
+  EXPECT_EQ(s.particles[1].angular_velocity_path.at(0.5e-3), Vec3(0, 0, 2.5));
+  const BuiltScenario b = build_simulation(s);
+  EXPECT_EQ(b.tracked_particles, (std::vector<ParticleId>{0, 1}));  // tracked + the fixed one
+
+  std::string free = driven;
+  free.replace(free.find("fixed = true"), 12, "fixed = false");
+  expect_error(kValid + free, {"[[particles]] #2", "motion_time", "fixed = true"});
+  std::string wrong_count = driven;
+  wrong_count.replace(wrong_count.find("[[0, 0, 0], [0, 0, 5]]"), 22, "[[0, 0, 5]]");
+  expect_error(kValid + wrong_count,
+               {"motion_angular_velocity", "must be an array of 2 vectors", "motion_time"});
+  std::string not_increasing = driven;
+  not_increasing.replace(not_increasing.find("[0, 1e-3]"), 9, "[1e-3, 0]");
+  expect_error(kValid + not_increasing, {"motion_time", "larger than the one before"});
+  std::string orphan = driven;
+  orphan.replace(orphan.find("motion_time = [0, 1e-3]\n"), 24, "");
+  expect_error(kValid + orphan, {"motion_angular_velocity", "needs 'motion_time'"});
+  expect_error(kValid + driven + "\n[output]\ntrack_particles = [7]\n",
+               {"[output] key 'track_particles' = 7", "0-1"});
+  expect_error(kValid + "\n[output]\ntrack_particles = [-1]\n",
+               {"track_particles", "integers >= 0"});
+  std::string wall = kValid;
+  wall.replace(wall.find("normal = [0, 0, 2]"), 18,
+               "normal = [0, 0, 2]\nmotion_time = [0, 1]\nmotion_velocity = [[0, 0, 0], [0, 0, 1]]");
+  EXPECT_EQ(load_scenario(write("wall.toml", wall)).walls[0].wall.velocity_path.at(0.25),
+            Vec3(0, 0, 0.25));
+}
