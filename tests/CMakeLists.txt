@@ -18,6 +18,8 @@ micpdem_test(verification_tests verification ${VERIFICATION_TESTS})
 
 add_test(NAME cli_bad_scenario COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenario_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_bad_scenario PROPERTIES LABELS unit)
+add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:micpdem>)
+set_tests_properties(cli_reliability PROPERTIES LABELS unit)
 
 # The shipped examples run end to end (the default pour shortened; the bonded column in full).
 add_test(NAME example_pour

@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
 
 #include "app/mohr_coulomb_command.hpp"
 #include "app/plot_command.hpp"
@@ -21,7 +23,7 @@ int main(int argc, char** argv) {
       "time step, the verification results and the benchmark.");
 
   micpdem::RunOptions run;
-  std::uint64_t max_steps = 0;
+  std::int64_t max_steps = 0;
   CLI::App* run_cmd = app.add_subcommand(
       "run",
       "Run a scenario. Writes to --out: summary.json (parameters, timings, state hash), "
@@ -35,8 +37,10 @@ int main(int argc, char** argv) {
       ->add_option("--threads,-j", run.threads,
                    "OpenMP threads (results are bit-identical for any count)")
       ->default_val(1);
-  run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps");
+  run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps (an integer >= 1)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line");
+  run_cmd->add_flag("--oversubscribe", run.oversubscribe,
+                    "Allow more --threads than this machine has hardware threads");
   run_cmd->footer(
       "Scenario tables: [simulation] (time step, gravity, damping, skin, seed), [stop] (max_steps, "
       "max_time, kinetic_energy_below, unbalanced_force_below), [output] (intervals, ParaView "
@@ -63,7 +67,7 @@ int main(int argc, char** argv) {
   plot_cmd->add_flag("--no-svg", plot_no_svg, "PNG only");
 
   micpdem::SweepOptions sweep;
-  std::uint64_t sweep_max_steps = 0;
+  std::int64_t sweep_max_steps = 0;
   CLI::App* sweep_cmd = app.add_subcommand(
       "sweep",
       "Run every combination of the values in a scenario's [sweep] table (\"table.key\" = "
@@ -103,19 +107,42 @@ int main(int argc, char** argv) {
       ->default_val(1);
   unitcell_cmd->add_flag("--quiet,-q", unitcell.quiet, "No progress lines");
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Every usage error: one line, exit code 2 (CLI11's own codes and layout are not ours).
+    std::string message = e.what();
+    for (char& c : message) {
+      if (c == '\n') c = ' ';
+    }
+    fmt::print(stderr, "error: {} (micpdem --help lists the commands and options)\n", message);
+    return 2;
+  }
+  auto steps_option = [](std::int64_t value, const char* command) -> std::optional<std::uint64_t> {
+    if (value >= 1) return static_cast<std::uint64_t>(value);
+    fmt::print(stderr, "error: micpdem {}: --max-steps {}: must be an integer >= 1\n", command,
+               value);
+    return std::nullopt;
+  };
   if (plot_cmd->parsed()) {
     plot.svg = !plot_no_svg;
     return micpdem::plot_command(plot);
   }
   if (mohr_cmd->parsed()) return micpdem::mohr_coulomb_command(mohr);
   if (sweep_cmd->parsed()) {
-    if (sweep_cmd->count("--max-steps")) sweep.max_steps = sweep_max_steps;
+    if (sweep_cmd->count("--max-steps")) {
+      sweep.max_steps = steps_option(sweep_max_steps, "sweep");
+      if (!sweep.max_steps) return 2;
+    }
     return micpdem::sweep_command(sweep);
   }
   if (unitcell_cmd->parsed()) return micpdem::unitcell_command(unitcell);
   if (run_cmd->parsed()) {
-    if (run_cmd->count("--max-steps")) run.max_steps = max_steps;
+    if (run_cmd->count("--max-steps")) {
+      run.max_steps = steps_option(max_steps, "run");
+      if (!run.max_steps) return 2;
+    }
     return micpdem::run_command(run);
   }
   return 0;

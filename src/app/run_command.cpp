@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "app/plot_command.hpp"
@@ -15,6 +17,7 @@
 #include "damage/damage_tracker.hpp"
 #include "io/build.hpp"
 #include "io/output.hpp"
+#include "sim/health.hpp"
 #include "lab/compression_test.hpp"
 #include "lab/triaxial_test.hpp"
 #include "lab/heap_test.hpp"
@@ -23,6 +26,34 @@
 namespace micpdem {
 
 namespace {
+
+// SIGINT / SIGTERM during a run: the loop stops at the end of the current step and writes its
+// results with status "interrupted" (docs/reliability.md).
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void request_stop(int signal_number) { g_stop_signal = signal_number; }
+
+// Installs request_stop for SIGINT and SIGTERM while it lives, then restores what was there.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
 
 using json = nlohmann::json;
 
@@ -113,8 +144,12 @@ int run_command(const RunOptions& options) {
   try {
     scenario = load_scenario(options.scenario);
     if (options.max_steps) scenario.stop.max_steps = *options.max_steps;
-    if (options.threads < 1) {
-      fmt::print(stderr, "error: --threads {}: must be an integer >= 1\n", options.threads);
+    const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (options.threads < 1 || (options.threads > hardware && !options.oversubscribe)) {
+      fmt::print(stderr,
+                 "error: --threads {}: must be an integer from 1 to {} (this machine's hardware "
+                 "threads; --oversubscribe allows more)\n",
+                 options.threads, hardware);
       return 2;
     }
     // Before the build: a [sample] packing is generated there, with these threads.
@@ -223,6 +258,7 @@ int run_command(const RunOptions& options) {
   }
   std::string stop_reason;
   std::string error;
+  std::string health_failure;  // the health check that stopped the run, if one did
   double output_seconds = 0;
   const auto clock = std::chrono::steady_clock::now;
   auto timed = [&](auto&& work) {
@@ -269,6 +305,22 @@ int run_command(const RunOptions& options) {
       }
     }
   };
+  const StopSignals stop_signals;
+  std::vector<std::string> health_warned;  // checks that have warned once already
+  auto check_health_now = [&] {
+    const std::optional<HealthProblem> problem =
+        check_health(sim, HealthLimits{}, health_warned);
+    if (!problem) return;
+    const auto& warn_only = scenario.health_warn_only;
+    if (std::find(warn_only.begin(), warn_only.end(), problem->check) != warn_only.end()) {
+      fmt::print(stderr, "warning: health check '{}': {} (warned once; [simulation] "
+                 "health_warn_only)\n", problem->check, problem->message);
+      health_warned.push_back(problem->check);
+      return;
+    }
+    health_failure = problem->check;
+    throw std::runtime_error("health check '" + problem->check + "': " + problem->message);
+  };
   try {
     create_bonds_when_due();
     timed([&] {
@@ -297,7 +349,12 @@ int run_command(const RunOptions& options) {
       if (damage) observe_loading(*damage, sim, compression.get(), triaxial.get());
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
+      if (g_stop_signal != 0) {
+        stop_reason = g_stop_signal == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM";
+        break;
+      }
       if (step % stop.check_interval == 0) {
+        check_health_now();
         progress.update(step, sim.time());
         if (stop_reason.empty() && step >= stop.min_steps) {
           if (stop.kinetic_energy_below > 0 && sim.kinetic_energy() < stop.kinetic_energy_below) {
@@ -311,6 +368,7 @@ int run_command(const RunOptions& options) {
         }
       }
     }
+    check_health_now();  // the last steps since the last check interval
   } catch (const std::exception& e) {
     error = e.what();
     stop_reason = "error";
@@ -358,8 +416,10 @@ int run_command(const RunOptions& options) {
     summary["git_revision"] = kGitRevision;
     summary["scenario"] = options.scenario.string();
     summary["name"] = scenario.name;
-    summary["status"] = error.empty() ? "completed" : "failed";
+    summary["status"] =
+        !error.empty() ? "failed" : (g_stop_signal != 0 ? "interrupted" : "completed");
     if (!error.empty()) summary["error"] = error;
+    if (!health_failure.empty()) summary["failed_health_check"] = health_failure;
     summary["stop_reason"] = stop_reason;
     summary["seed"] = scenario.seed;
     summary["threads"] = options.threads;
@@ -518,6 +578,11 @@ int run_command(const RunOptions& options) {
   if (!error.empty()) {
     fmt::print(stderr, "error: the run stopped at step {}: {}\n", sim.step_count(), error);
     return 1;
+  }
+  if (g_stop_signal != 0) {
+    fmt::print(stderr, "{} at step {}: results written to {} (status \"interrupted\")\n",
+               stop_reason, sim.step_count(), options.out.string());
+    return 128 + g_stop_signal;
   }
   fmt::print("  stopped by {} after {} steps, t = {:.6g} s; {:.3g} particle-steps/s\n", stop_reason,
              steps, sim.time(),

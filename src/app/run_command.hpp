@@ -11,6 +11,7 @@ struct RunOptions {
   int threads = 1;
   std::optional<std::uint64_t> max_steps;  // overrides [stop] max_steps
   bool quiet = false;
+  bool oversubscribe = false;  // allow more threads than hardware threads
 };
 
 // `micpdem run`: returns the process exit code (0 ok, 1 failed during the run, 2 bad input).

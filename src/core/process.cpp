@@ -23,7 +23,8 @@ int exit_code_of(int status) {
 
 ChildProcess start_process(const std::vector<std::string>& argv,
                            const std::filesystem::path& working_directory,
-                           const std::optional<std::filesystem::path>& log_file) {
+                           const std::optional<std::filesystem::path>& log_file,
+                           const std::vector<std::string>& environment) {
   if (argv.empty()) throw std::runtime_error("start_process: no program given");
   // Everything the child needs is prepared before fork(): after it only async-signal-safe calls.
   std::vector<char*> args;
@@ -31,6 +32,16 @@ ChildProcess start_process(const std::vector<std::string>& argv,
   args.push_back(nullptr);
   const std::string folder = working_directory.string();
   const std::string log = log_file ? log_file->string() : std::string();
+  std::vector<char*> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    const std::string name = entry.substr(0, entry.find('='));
+    bool replaced = false;
+    for (const std::string& extra : environment) replaced |= extra.substr(0, extra.find('=')) == name;
+    if (!replaced) env.push_back(*e);
+  }
+  for (const std::string& extra : environment) env.push_back(const_cast<char*>(extra.c_str()));
+  env.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
     throw std::runtime_error(std::string("cannot start ") + argv[0] + ": " + std::strerror(errno));
@@ -45,7 +56,7 @@ ChildProcess start_process(const std::vector<std::string>& argv,
       ::dup2(out, STDERR_FILENO);
     }
     if (!folder.empty() && ::chdir(folder.c_str()) != 0) ::_exit(127);
-    ::execvp(args[0], args.data());
+    ::execvpe(args[0], args.data(), env.data());
     ::_exit(127);
   }
   return ChildProcess{pid};

@@ -16,11 +16,14 @@ struct ChildProcess {
 // Starts `argv[0]` (a path, or a name looked up in PATH) with the arguments argv[1..] in the
 // folder `working_directory` (empty: the current one). Standard input is /dev/null so that a
 // child never waits for a terminal; standard output and error go to `log_file` (created or
-// truncated) when it is given, else they are inherited. Throws std::runtime_error when the process
-// cannot be created; a program that cannot be executed shows as exit code 127.
+// truncated) when it is given, else they are inherited. `environment` ("NAME=value" entries) is
+// added to the inherited environment, replacing variables of the same name. Throws
+// std::runtime_error when the process cannot be created; a program that cannot be executed shows
+// as exit code 127.
 ChildProcess start_process(const std::vector<std::string>& argv,
                            const std::filesystem::path& working_directory = {},
-                           const std::optional<std::filesystem::path>& log_file = std::nullopt);
+                           const std::optional<std::filesystem::path>& log_file = std::nullopt,
+                           const std::vector<std::string>& environment = {});
 
 // Waits for `child` and returns its exit code; a child killed by a signal gives 128 + the signal.
 int wait_for(ChildProcess child);

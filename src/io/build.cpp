@@ -344,6 +344,12 @@ BuiltScenario build_simulation(const Scenario& s) {
   }
 
   built.critical = estimate_critical_time_step(particles, materials, walls, s.local_damping);
+  if (built.critical.overflow) {
+    throw InputError(fmt::format(
+        "{}: a contact stiffness overflows (not a finite number): check the [[material]] "
+        "contact_modulus and stiffness coefficients (Pa; sand is about 1e7-1e9)",
+        file));
+  }
   // [bonds] time_step must suit the grain contacts too (the bonds are checked when made).
   if (s.bonds.time_step > built.critical.value && !s.allow_time_step_above_critical) {
     throw InputError(fmt::format(

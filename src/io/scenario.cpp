@@ -491,7 +491,13 @@ static void read_sample(const toml::table& t, const std::string& file,
     r.fail_missing("grains", "scaling = \"sample_size\" needs the number of grains (integer >= 1)");
   }
   c.container_walls = r.boolean("container_walls", true);
-  c.save = r.string("save", "packing.txt", "must be a file name (written in the output folder)");
+  const std::string save_valid =
+      "must be a plain file name (letters, digits, '.', '_', '-'; written in the output folder)";
+  c.save = r.string("save", "packing.txt", save_valid);
+  const bool plain = c.save != "." && c.save != ".." &&
+                     c.save.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789._-") == std::string::npos;
+  if (!plain) r.fail("save", "\"" + c.save + "\"", save_valid);
   const std::string dist_where = "[sample.distribution]";
   const toml::node* dist_node = r.has("distribution") ? t.get("distribution") : nullptr;
   if (dist_node == nullptr || !dist_node->is_table()) {
@@ -703,6 +709,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
         "time_step_safety", 0.3, [](double v) { return v > 0.0 && v <= 1.0; },
         "must be a number in (0, 1] (fraction of the critical time step)");
     s.allow_time_step_above_critical = r.boolean("allow_time_step_above_critical", false);
+    const std::string health_valid =
+        "must be an array of health checks that only warn: \"non_finite\", \"speed\", \"overlap\"";
+    s.health_warn_only = r.string_list("health_warn_only", health_valid);
+    for (const std::string& check : s.health_warn_only) {
+      if (check != "non_finite" && check != "speed" && check != "overlap") {
+        r.fail("health_warn_only", "\"" + check + "\"", health_valid);
+      }
+    }
     s.gravity = r.vec3("gravity", Vec3(0, 0, -9.81), "m/s^2");
     s.local_damping = r.number(
         "local_damping", 0.0, [](double v) { return v >= 0.0 && v < 1.0; },

@@ -141,6 +141,8 @@ struct Scenario {
   std::optional<double> time_step;  // s; absent: time_step_safety * critical
   double time_step_safety = 0.3;
   bool allow_time_step_above_critical = false;
+  // Health checks (sim/health.hpp) that print a warning instead of stopping the run.
+  std::vector<std::string> health_warn_only;
   Vec3 gravity = Vec3(0, 0, -9.81);
   double local_damping = 0.0;
   double verlet_skin = 0.0;  // m; 0: 0.3 * mean radius

@@ -32,14 +32,19 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const Mater
       // Against an infinite mass: the stiffest case for this particle's own motion.
       const ContactParameters c =
           make_contact_parameters(materials.pair(p.material[i], other), r, other_radius, m);
+      const double omega_t_sq = c.shear_stiffness * (1.0 / m + r * r / inertia) +
+                                (c.rolling_stiffness + c.twist_stiffness) / inertia;
+      if (!std::isfinite(c.normal_stiffness) || !std::isfinite(omega_t_sq) ||
+          !std::isfinite(c.normal_damping)) {
+        out.overflow = true;
+        return;
+      }
       if (c.normal_stiffness > 0) {
         const double zeta = c.normal_damping / (2.0 * std::sqrt(c.normal_stiffness * m));
         const double dt = std::sqrt(m / c.normal_stiffness) *
                           (std::sqrt(1.0 + zeta * zeta) - zeta) * cundall_factor;
         out.normal = std::min(out.normal, dt);
       }
-      const double omega_t_sq = c.shear_stiffness * (1.0 / m + r * r / inertia) +
-                                (c.rolling_stiffness + c.twist_stiffness) / inertia;
       if (omega_t_sq > 0) {
         out.tangential = std::min(out.tangential, cundall_factor / std::sqrt(omega_t_sq));
       }
@@ -47,7 +52,7 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const Mater
     for (MaterialIndex mat : sphere_materials) consider(mat, r_max);
     for (MaterialIndex mat : wall_materials) consider(mat, r);
   }
-  out.value = std::min(out.normal, out.tangential);
+  out.value = out.overflow ? 0.0 : std::min(out.normal, out.tangential);
   return out;
 }
 

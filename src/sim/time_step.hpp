@@ -11,6 +11,9 @@ struct CriticalTimeStep {
   double value = 0;       // s, the smaller of the two below
   double normal = 0;      // s, min over particles of 1/omega_n, with the damping factors
   double tangential = 0;  // s, min over particles of 1/omega_t (shear spring + rolling/twist)
+  // A contact stiffness or frequency overflowed (e.g. an absurd contact_modulus): no step is safe,
+  // value = 0.
+  bool overflow = false;
 };
 
 // Critical time step of the explicit scheme, estimated per particle from its mass, inertia and

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/process.hpp"
+
 namespace micpdem::unitcell {
 
 void write_calculix_deck(const CalculixProblem& p, const std::filesystem::path& folder) {
@@ -58,10 +60,9 @@ void write_calculix_deck(const CalculixProblem& p, const std::filesystem::path& 
 }
 
 std::optional<std::vector<Vec3>> run_calculix(const std::filesystem::path& folder) {
-  const std::string cmd =
-      fmt::format("cd '{}' && OMP_NUM_THREADS=1 CCX_NPROC_EQUATION_SOLVER=1 ccx job > ccx.log 2>&1",
-                  folder.string());
-  if (std::system(cmd.c_str()) != 0) return std::nullopt;
+  const int code = wait_for(start_process({"ccx", "job"}, folder, folder / "ccx.log",
+                                          {"OMP_NUM_THREADS=1", "CCX_NPROC_EQUATION_SOLVER=1"}));
+  if (code != 0) return std::nullopt;
   std::ifstream in(folder / "job.dat");
   if (!in) return std::nullopt;
   std::vector<Vec3> totals;

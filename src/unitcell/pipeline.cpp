@@ -14,6 +14,7 @@
 #include "bonds/cementation.hpp"
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
+#include "core/process.hpp"
 #include "micpdem/version.hpp"
 #include "unitcell/linear_solver.hpp"
 
@@ -314,10 +315,8 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   }
   write_file_atomically(out / "plot.gp", gp);
   bool plotted = false;
-  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
-    const std::string cmd =
-        fmt::format("cd '{}' && gnuplot plot.gp > /dev/null 2>&1", out.string());
-    plotted = std::system(cmd.c_str()) == 0;
+  if (find_executable("gnuplot")) {
+    plotted = wait_for(start_process({"gnuplot", "plot.gp"}, out, "/dev/null")) == 0;
     if (!plotted && warn) warn("gnuplot failed on plot.gp: no PNG plots written");
   } else if (warn) {
     warn("gnuplot not found: plot.gp written, no PNG plots (apt-get install gnuplot-nox)");

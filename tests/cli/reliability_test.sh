@@ -1,0 +1,111 @@
+#!/usr/bin/env bash
+# Nothing silent (issue "Nothing lost, nothing silent"): usage errors are one line with exit code 2
+# and write nothing; outputs stay inside --out; a state that no physics makes (non-finite, grains
+# shot through the floor) fails the run with exit 1 and a named health check; an overflowing
+# stiffness is refused; SIGTERM stops the run with its results and status "interrupted".
+# Usage: reliability_test.sh MICPDEM
+set -u
+micpdem="$1"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+cat >"$work/ok.toml" <<'TOML'
+[simulation]
+gravity = [0, 0, -9.81]
+[stop]
+max_time = 0.05
+[output]
+history_interval = 50
+particles_vtk = false
+contacts_vtk = false
+plots = false
+[[material]]
+name = "sand"
+density = 2650.0
+contact_modulus = 1e7
+[[particles]]
+type = "lattice"
+material = "sand"
+lower = [0, 0, 0.002]
+upper = [0.008, 0.008, 0.006]
+spacing = 0.0025
+radius = 0.001
+[[wall]]
+name = "floor"
+type = "plane"
+point = [0, 0, 0]
+material = "sand"
+TOML
+
+# One line, exit 2, no --out folder.
+usage_error() {  # $1: description, then the command's arguments
+  local what="$1"; shift
+  "$micpdem" "$@" >"$work/stdout" 2>"$work/stderr"
+  local code=$?
+  [ "$code" -eq 2 ] || fail "$what: exit code $code, expected 2 ($(cat "$work/stderr"))"
+  [ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "$what: expected one line, got: $(cat "$work/stderr")"
+  [ ! -e "$work/out" ] || fail "$what: the output folder was created"
+}
+usage_error "negative --max-steps" run "$work/ok.toml" --out "$work/out" --max-steps -1
+grep -q "max-steps" "$work/stderr" || fail "max-steps not named: $(cat "$work/stderr")"
+usage_error "zero --max-steps" run "$work/ok.toml" --out "$work/out" --max-steps 0
+usage_error "too many threads" run "$work/ok.toml" --out "$work/out" --threads 10000
+grep -q "oversubscribe" "$work/stderr" || fail "no hint at --oversubscribe: $(cat "$work/stderr")"
+usage_error "unknown option" run "$work/ok.toml" --out "$work/out" --bogus
+usage_error "missing --out" run "$work/ok.toml"
+usage_error "no subcommand"
+
+# [sample] save must stay in the output folder.
+for save in '../../escaped.txt' '/tmp/escaped.txt' 'sub/packing.txt' '..'; do
+  sed "s|^\[simulation\]|[sample]\nmaterial = \"sand\"\nshape = \"cylinder\"\ndiameter = 0.006\nheight = 0.006\nporosity = 0.45\nsave = \"$save\"\n[sample.distribution]\ntype = \"mono\"\ndiameter = 0.001\n[simulation]|" \
+    "$work/ok.toml" >"$work/save.toml"
+  usage_error "save = $save" run "$work/save.toml" --out "$work/out"
+  grep -q "key 'save'" "$work/stderr" || fail "save = $save: key not named: $(cat "$work/stderr")"
+done
+
+# An overflowing contact stiffness is refused before anything runs.
+sed 's/contact_modulus = 1e7/contact_modulus = 1e160/' "$work/ok.toml" >"$work/stiff.toml"
+usage_error "contact_modulus 1e160" run "$work/stiff.toml" --out "$work/out"
+grep -q "overflow" "$work/stderr" || fail "overflow not named: $(cat "$work/stderr")"
+
+# Grains at 1e4 m/s tunnel through the floor: the speed check fails the run.
+sed 's/^radius = 0.001/radius = 0.001\nvelocity = [0, 0, -1e4]/' "$work/ok.toml" >"$work/fast.toml"
+"$micpdem" run "$work/fast.toml" --out "$work/fast" --quiet >/dev/null 2>"$work/stderr"
+code=$?
+[ "$code" -eq 1 ] || fail "shot grains: exit code $code, expected 1"
+python3 - "$work/fast/summary.json" speed <<'PY' || fail "shot grains: summary"
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert s["status"] == "failed", s["status"]
+assert s["failed_health_check"] == sys.argv[2], s.get("failed_health_check")
+assert "particle" in s["error"], s["error"]
+PY
+
+# A density of 1e300 gives a step that blows the state up: it must not end "completed".
+sed 's/density = 2650.0/density = 1e300/' "$work/ok.toml" >"$work/heavy.toml"
+"$micpdem" run "$work/heavy.toml" --out "$work/heavy" --quiet >/dev/null 2>"$work/stderr"
+code=$?
+[ "$code" -eq 1 ] || fail "density 1e300: exit code $code, expected 1 ($(cat "$work/stderr"))"
+python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['status']=='failed', s['status']" \
+  "$work/heavy/summary.json" || fail "density 1e300: status"
+
+# SIGTERM: the run stops at the end of a step and writes its results.
+sed 's/max_time = 0.05/max_time = 1000/' "$work/ok.toml" >"$work/long.toml"
+"$micpdem" run "$work/long.toml" --out "$work/long" --quiet >/dev/null 2>"$work/stderr" &
+pid=$!
+for _ in $(seq 1 100); do [ -e "$work/long/particles.pvd" ] || [ -e "$work/long" ] && break; sleep 0.1; done
+sleep 1
+kill -TERM "$pid"
+wait "$pid"
+code=$?
+[ "$code" -eq 143 ] || fail "SIGTERM: exit code $code, expected 143 ($(cat "$work/stderr"))"
+python3 - "$work/long" <<'PY' || fail "SIGTERM: results"
+import json, os, sys
+s = json.load(open(os.path.join(sys.argv[1], "summary.json")))
+assert s["status"] == "interrupted", s["status"]
+assert s["stop_reason"] == "interrupted by SIGTERM", s["stop_reason"]
+rows = open(os.path.join(sys.argv[1], "history.csv")).read().splitlines()
+assert len(rows) > 2, len(rows)
+PY
+echo "reliability_test: ok"
