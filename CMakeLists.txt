@@ -58,9 +58,27 @@ target_link_libraries(micpdem_unitcell PUBLIC micpdem_core ${GMSH_LIBRARY} ${SUI
                                               ${CMAKE_DL_LIBS})
 target_compile_options(micpdem_unitcell PRIVATE -Wall -Wextra -Wpedantic)
 
+# Calibration (src/calibration/): NLopt's derivative-free methods. Debian's libnlopt-cxx-dev
+# ships a CMake config under a name that clashes with the C library's, hence find_path/find_library.
+find_path(NLOPT_INCLUDE_DIR nlopt.hpp REQUIRED)
+find_library(NLOPT_CXX_LIBRARY nlopt_cxx REQUIRED)
+file(GLOB MICPDEM_CALIBRATION_SOURCES CONFIGURE_DEPENDS src/calibration/*.cpp)
+add_library(micpdem_calibration STATIC ${MICPDEM_CALIBRATION_SOURCES})
+target_include_directories(micpdem_calibration PUBLIC src ${NLOPT_INCLUDE_DIR})
+target_link_libraries(micpdem_calibration PUBLIC micpdem_core ${NLOPT_CXX_LIBRARY})
+target_compile_options(micpdem_calibration PRIVATE -Wall -Wextra -Wpedantic)
+
+# The HTML report (src/report/): inline SVG, no dependency beyond the core.
+file(GLOB MICPDEM_REPORT_SOURCES CONFIGURE_DEPENDS src/report/*.cpp)
+add_library(micpdem_report STATIC ${MICPDEM_REPORT_SOURCES})
+target_include_directories(micpdem_report PUBLIC src)
+target_link_libraries(micpdem_report PUBLIC micpdem_core)
+target_compile_options(micpdem_report PRIVATE -Wall -Wextra -Wpedantic)
+
 file(GLOB MICPDEM_APP_SOURCES CONFIGURE_DEPENDS src/app/*.cpp)
 add_executable(micpdem ${MICPDEM_APP_SOURCES})
-target_link_libraries(micpdem PRIVATE micpdem_core micpdem_unitcell CLI11::CLI11)
+target_link_libraries(micpdem PRIVATE micpdem_core micpdem_unitcell micpdem_calibration micpdem_report
+                              CLI11::CLI11)
 target_compile_options(micpdem PRIVATE -Wall -Wextra -Wpedantic)
 # The program sits at build/micpdem, where the README and the scripts expect it.
 set_target_properties(micpdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

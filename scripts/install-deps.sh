@@ -8,6 +8,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # unit cell (src/unitcell): mesher, sparse direct solvers with a fast BLAS, reference solver, plots
   libgmsh-dev libsuitesparse-dev libopenblas0-pthread calculix-ccx gnuplot-nox
+  # calibration (src/calibration): derivative-free optimisers; the report's test renders in Chromium
+  libnlopt-cxx-dev chromium
 )
 missing=()
 for p in "${packages[@]}"; do

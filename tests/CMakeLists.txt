@@ -3,7 +3,8 @@ include(GoogleTest)
 
 function(micpdem_test name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE micpdem_core micpdem_unitcell GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE micpdem_core micpdem_unitcell micpdem_calibration micpdem_report
+                        GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE MICPDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # One OpenMP thread unless a test asks for more (ctest -j2 runs two tests at once); passive
   # waiting so that a multi-threaded test does not spin against its neighbour.
@@ -96,3 +97,14 @@ add_test(NAME example_unitcell_table
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_table_example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/unitcell/ucs_unitcell_table.toml)
 set_tests_properties(example_unitcell_table PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1")
+# Calibration (docs/calibration.md): bad calibration files, and the synthetic recovery with a
+# killed and resumed run (~30 s on 2 cores).
+add_test(NAME cli_calibrate_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_bad_input_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_calibrate_bad_input PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME calibrate_synthetic_recovery
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(calibrate_synthetic_recovery PROPERTIES LABELS calibration
+                     ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

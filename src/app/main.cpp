@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/calibrate_command.hpp"
 #include "app/mohr_coulomb_command.hpp"
 #include "app/plot_command.hpp"
 #include "app/run_command.hpp"
@@ -79,6 +80,26 @@ int main(int argc, char** argv) {
       ->default_val(1);
   sweep_cmd->add_option("--max-steps", sweep_max_steps, "Override [stop] max_steps in every case");
 
+  micpdem::CalibrateOptions calibrate;
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "Fit free scenario parameters to measured features and curves (docs/calibration.md): a "
+      "Latin hypercube then NLopt BOBYQA or Sbplx, every evaluation a set of child micpdem runs "
+      "(experiments x seeds). Writes to --out: evaluations.csv (one row per point, appended as it "
+      "ends; running the same command again continues from it), evaluations/, best/ (the "
+      "scenarios at the best values, run), calibration.json (best values with standard errors, "
+      "misfits, sensitivities), convergence and fit plots. A bad calibration file gives a "
+      "one-line error and exit code 2 before anything is written.");
+  calibrate_cmd->add_option("calibration", calibrate.calibration, "Calibration file (.toml)")
+      ->required();
+  calibrate_cmd->add_option("--out,-o", calibrate.out, "Folder for the evaluations and results")
+      ->required();
+  calibrate_cmd->add_option("--jobs,-J", calibrate.jobs, "Runs at once")->default_val(1);
+  calibrate_cmd->add_option("--threads-per-job", calibrate.threads_per_job,
+                            "OpenMP threads per run")
+      ->default_val(1);
+  calibrate_cmd->add_flag("--quiet,-q", calibrate.quiet, "No progress lines");
+
   micpdem::MohrCoulombOptions mohr;
   CLI::App* mohr_cmd = app.add_subcommand(
       "mohr-coulomb",
@@ -109,6 +130,7 @@ int main(int argc, char** argv) {
     return micpdem::plot_command(plot);
   }
   if (mohr_cmd->parsed()) return micpdem::mohr_coulomb_command(mohr);
+  if (calibrate_cmd->parsed()) return micpdem::calibrate_command(calibrate);
   if (sweep_cmd->parsed()) {
     if (sweep_cmd->count("--max-steps")) sweep.max_steps = sweep_max_steps;
     return micpdem::sweep_command(sweep);
