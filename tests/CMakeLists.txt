@@ -108,3 +108,9 @@ add_test(NAME calibrate_synthetic_recovery
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(calibrate_synthetic_recovery PROPERTIES LABELS calibration
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# The HTML report renders in headless Chromium (Debian chromium, scripts/install-deps.sh);
+# the screenshot is kept in build/tests/report_screenshot/.
+add_test(NAME cli_report_chromium
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot)
+set_tests_properties(cli_report_chromium PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -5,6 +5,7 @@
 #include "app/calibrate_command.hpp"
 #include "app/mohr_coulomb_command.hpp"
 #include "app/plot_command.hpp"
+#include "app/report_command.hpp"
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
 #include "app/unitcell_command.hpp"
@@ -100,6 +101,21 @@ int main(int argc, char** argv) {
       ->default_val(1);
   calibrate_cmd->add_flag("--quiet,-q", calibrate.quiet, "No progress lines");
 
+  micpdem::ReportOptions report;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report",
+      "One self-contained HTML page (inline SVG plots, no network) for result, sweep and "
+      "calibration folders: curves and profiles with the laboratory data on top, model vs "
+      "experiment with relative errors, the parameters used, the run manifest "
+      "(docs/calibration.md).");
+  report_cmd->add_option("folders", report.folders, "Result, sweep or calibration folders")
+      ->required();
+  report_cmd->add_option("--experiment,-e", report.experiments,
+                         "Laboratory data (repeatable): a curve CSV (x, y in the result's "
+                         "units), a table with peak_stress_kpa and strain_at_peak_percent, or "
+                         "one with exp_theta_deg and exp_eta");
+  report_cmd->add_option("--out,-o", report.out, "HTML file")->default_val("report.html");
+
   micpdem::MohrCoulombOptions mohr;
   CLI::App* mohr_cmd = app.add_subcommand(
       "mohr-coulomb",
@@ -131,6 +147,7 @@ int main(int argc, char** argv) {
   }
   if (mohr_cmd->parsed()) return micpdem::mohr_coulomb_command(mohr);
   if (calibrate_cmd->parsed()) return micpdem::calibrate_command(calibrate);
+  if (report_cmd->parsed()) return micpdem::report_command(report);
   if (sweep_cmd->parsed()) {
     if (sweep_cmd->count("--max-steps")) sweep.max_steps = sweep_max_steps;
     return micpdem::sweep_command(sweep);
