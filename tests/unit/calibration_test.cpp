@@ -164,3 +164,50 @@ TEST(Report, SvgPlotEscapesTextAndSkipsNonFinitePoints) {
   EXPECT_EQ(svg_plot(SvgPlot{}), "");
   EXPECT_EQ(nice_ticks(0, 1, 5), (std::vector<double>{0, 0.2, 0.4, 0.6000000000000001, 0.8, 1.0}));
 }
+
+TEST(Calibration, EvaluationScenarioSetsTiesScalesTablesAndSeeds) {
+  CalibrationPlan plan;
+  Experiment e;
+  e.name = "ucs";
+  e.base = toml::parse(R"(
+[simulation]
+seed = 3
+[[material]]
+name = "sand"
+friction_angle_deg = 30.0
+[bonds]
+parameters = "table"
+table = "TABLE"
+)");
+  const std::string table = std::string(MICPDEM_SOURCE_DIR) + "/data/cementation_bond_params.csv";
+  e.base["bonds"].as_table()->insert_or_assign("table", table);
+  plan.experiments = {e};
+  FreeParameter friction;
+  friction.name = "friction";
+  friction.keys = {"material.sand.friction_angle_deg", "bonds.friction_angle_deg"};
+  FreeParameter cohesion;
+  cohesion.name = "cohesion";
+  cohesion.table = TableMultiplier{"bonds.table", {"normal_cohesion_pa", "shear_cohesion_pa"}};
+  plan.parameters = {friction, cohesion};
+  const auto folder = std::filesystem::temp_directory_path() / "micpdem_calibration_scenario_test";
+  std::filesystem::remove_all(folder);
+  const toml::table t =
+      evaluation_scenario(plan, 0, {25.0, 2.0}, std::int64_t{7}, folder, RunOutputs::kLean);
+  EXPECT_EQ(t.at_path("material[0].friction_angle_deg").value<double>(), 25.0);
+  EXPECT_EQ(t.at_path("bonds.friction_angle_deg").value<double>(), 25.0);  // the tie
+  EXPECT_EQ(t.at_path("simulation.seed").value<std::int64_t>(), 7);
+  EXPECT_EQ(t.at_path("output.particles_vtk").value<bool>(), false);
+  const std::string scaled = *t.at_path("bonds.table").value<std::string>();
+  EXPECT_EQ(std::filesystem::path(scaled).parent_path(), std::filesystem::absolute(folder));
+  // Row 0 of the table: normal cohesion 0.4e2 Pa, shear 0.2e1 Pa, friction angle 35 deg.
+  std::ifstream in(scaled);
+  std::string line, first_row;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#' && line.rfind("cementation_percent", 0) != 0) {
+      first_row = line;
+      break;
+    }
+  }
+  EXPECT_EQ(first_row.substr(0, 14), "0,0,80,4,0.32,");
+  std::filesystem::remove_all(folder);
+}
