@@ -114,3 +114,7 @@ add_test(NAME cli_report_chromium
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/report_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_screenshot)
 set_tests_properties(cli_report_chromium PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME cli_sweep_seeds
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_seeds_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_sweep_seeds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -6,6 +6,8 @@
 #include <deque>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <map>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -148,6 +150,66 @@ PlotScript sweep_plot(const SweepPlan& plan, const std::vector<std::string>& hea
     p.body += "\n";
   }
   return p;
+}
+
+// With the seed among the swept keys, the cases that differ only in their seed are one ensemble:
+// the mean and standard deviation of each headline over its completed cases (sweep_seeds.csv).
+std::string seed_statistics_csv(const SweepPlan& plan, const std::vector<CaseResult>& results,
+                                const std::vector<std::string>& columns, std::size_t seed_key,
+                                json& statistics) {
+  std::map<std::vector<std::size_t>, std::vector<std::size_t>> groups;  // other indices -> cases
+  std::vector<std::vector<std::size_t>> order;
+  for (std::size_t c = 0; c < plan.cases.size(); ++c) {
+    std::vector<std::size_t> key = plan.cases[c];
+    key.erase(key.begin() + static_cast<std::ptrdiff_t>(seed_key));
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(c);
+  }
+  std::string csv;
+  for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
+    if (k != seed_key) csv += plan.parameters[k].path + ",";
+  }
+  csv += "seeds_completed";
+  for (const std::string& name : columns) csv += "," + name + "_mean," + name + "_sd";
+  csv += "\n";
+  statistics = json::array();
+  for (const auto& key : order) {
+    json values = json::object();
+    std::size_t j = 0;
+    for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
+      if (k == seed_key) continue;
+      const toml::node& v = *plan.parameters[k].values.get(key[j++]);
+      csv += csv_value_text(v) + ",";
+      values[plan.parameters[k].path] = to_json(v);
+    }
+    std::size_t completed = 0;
+    for (std::size_t c : groups[key]) completed += results[c].completed();
+    csv += std::to_string(completed);
+    json mean = json::object(), sd = json::object();
+    for (const std::string& name : columns) {
+      std::vector<double> x;
+      for (std::size_t c : groups[key]) {
+        if (!results[c].completed()) continue;
+        for (const auto& [n, v] : headlines(results[c].summary)) {
+          if (n == name && v.is_number()) x.push_back(v.get<double>());
+        }
+      }
+      double m = 0, ss = 0;
+      for (double v : x) m += v / static_cast<double>(x.size());
+      for (double v : x) ss += (v - m) * (v - m);
+      const bool has_sd = x.size() > 1;
+      const double deviation = has_sd ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : 0.0;
+      csv += x.empty() ? ",," : fmt::format(",{},{}", m, has_sd ? fmt::format("{}", deviation) : "");
+      if (!x.empty()) {
+        mean[name] = m;
+        sd[name] = has_sd ? json(deviation) : json();
+      }
+    }
+    csv += "\n";
+    statistics.push_back({{"values", values}, {"seeds_completed", completed}, {"mean", mean},
+                          {"standard_deviation", sd}});
+  }
+  return csv;
 }
 
 }  // namespace
@@ -322,7 +384,7 @@ int sweep_command(const SweepOptions& options) {
     for (const toml::node& v : p.values) values.push_back(to_json(v));
     parameters.push_back({{"key", p.path}, {"values", values}});
   }
-  const json summary = {{"program", "micpdem sweep"},
+  json summary = {{"program", "micpdem sweep"},
                         {"scenario", options.scenario.string()},
                         {"parameters", parameters},
                         {"case_order",
@@ -334,8 +396,20 @@ int sweep_command(const SweepOptions& options) {
                         {"jobs", options.jobs},
                         {"threads_per_job", options.threads_per_job},
                         {"seconds", sweep_seconds}};
+  std::string seeds_csv;
+  const auto seed_it =
+      std::find_if(plan.parameters.begin(), plan.parameters.end(),
+                   [](const SweepParameter& p) { return p.path == "simulation.seed"; });
+  if (seed_it != plan.parameters.end() && !columns.empty()) {
+    json statistics;
+    seeds_csv = seed_statistics_csv(
+        plan, results, columns, static_cast<std::size_t>(seed_it - plan.parameters.begin()),
+        statistics);
+    summary["seed_statistics"] = statistics;
+  }
   try {
     write_file_atomically(options.out / "sweep.csv", csv);
+    if (!seeds_csv.empty()) write_file_atomically(options.out / "sweep_seeds.csv", seeds_csv);
     write_file_atomically(options.out / "sweep.json", summary.dump(2) + "\n");
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: writing the sweep results in {}: {}\n", options.out.string(),
@@ -358,8 +432,9 @@ int sweep_command(const SweepOptions& options) {
     for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
     if (!report.images.empty()) plotted = ", sweep.png";
   }
-  fmt::print("results: {} (sweep.csv, sweep.json{}); {} of {} cases completed in {:.1f} s\n",
-             options.out.string(), plotted, n - failed, n, sweep_seconds);
+  fmt::print("results: {} (sweep.csv, sweep.json{}{}); {} of {} cases completed in {:.1f} s\n",
+             options.out.string(), seeds_csv.empty() ? "" : ", sweep_seeds.csv", plotted,
+             n - failed, n, sweep_seconds);
   if (failed) {
     fmt::print(stderr, "error: {} of {} cases failed (status 'failed' in sweep.csv)\n", failed, n);
     return 1;
