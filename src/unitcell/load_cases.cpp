@@ -217,7 +217,7 @@ LoadCaseResult run_load_case(const UnitCell& cell, const std::vector<MaterialPar
       // one that breaks down starts again with it (FeModel::solve_dissipation_controlled). A
       // second try with the consistent tangent after every failure, the rule before, cost more
       // than it saved: the whole 20-100 % run took 823 s with it and 653 s without, the peaks
-      // within 2 % but at 100 % bending (docs/unitcell.md, "Results", the crack band's part).
+      // within 2 % but at 100 % bending (docs/decisions/0002-unitcell-tension-regularisation.md).
       const bool solved =
           model.solve_dissipation_controlled(body, driven, dissipation_step, predictor);
       if (!solved) {

@@ -210,7 +210,7 @@ Mesh mesh_unit_cell_gmsh(const CellGeometry& geometry, const MeshSizes& sizes) {
   // throughout its cylinder (r <= a, |z| <= z_rim), the size growing away from it: with the rim
   // size alone a bridge of 0.2 R had two elements across its rim and its bending stiffness was
   // 15 % above the finest mesh's. A wide bridge keeps the field above: refining it there too
-  // changed no stiffness at 60-100 % by more than 0.7 % (docs/unitcell.md, Mesh convergence).
+  // changed no stiffness at 60-100 % by more than 0.7 % (docs/decisions/0004-unitcell-mesh-convergence.md).
   const double bridge_size = sizes.bridge_size_ratio * a;
   const std::string bridge_cap =
       bridge_size > 0.0 && bridge_size < sizes.rim_size

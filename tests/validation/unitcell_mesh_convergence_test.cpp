@@ -97,7 +97,7 @@ TEST(UnitCellValidation, ThinBridgeStiffnessesOnTheBridgeRelativeMesh) {
 }
 
 // Why the crack band's softening peaks in shear, bending and twist do not converge on refinement
-// (docs/unitcell.md, Mesh convergence, "Cause"): the 20 % bridge of the crack-band cell cracks
+// (docs/decisions/0002-unitcell-tension-regularisation.md): the 20 % bridge of the crack-band cell cracks
 // throughout before its shear peak, while the crack band assumes one localised band. Asserted:
 // almost every cement Gauss point yields in the peak increment, and up to 80 % of the peak's
 // displacement the curve with softening stays within 2 % of the cut-off curve (no softening, the
