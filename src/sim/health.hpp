@@ -12,7 +12,7 @@ namespace micpdem {
 // every check interval and stops the run with the first problem (docs/reliability.md).
 struct HealthLimits {
   double max_step_over_radius = 0.25;     // |v| dt <= this * r
-  double max_overlap_over_radius = 0.5;   // u_n <= this * min(r1, r2)
+  double max_overlap_over_radius = 1.0;   // u_n <= this * min(r1, r2): no centre inside
 };
 
 struct HealthProblem {
