@@ -549,6 +549,8 @@ static void read_heap(TableReader& r, HeapConfig& h, bool slump) {
     h.mould = r.string("mould", h.mould, "must name the [[wall]] (or [sample] wall) to lift");
   }
   h.floor = r.string("floor", h.floor, "must name the wall the heap rests on");
+  h.floor_material = r.string("floor_material", "",
+                              "must name a [[material]] for the floor (omit it: the floor keeps its own)");
   if (r.has("remove_at_start")) {
     h.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
   }
@@ -572,6 +574,9 @@ static void read_heap(TableReader& r, HeapConfig& h, bool slump) {
                                 "must be a number > 0 (s between profile fits)");
   h.max_time_after_removal = r.number("max_time_after_removal", h.max_time_after_removal, positive,
                                       "must be a number > 0 (s)");
+  h.profile_time_after_removal =
+      r.number("profile_time_after_removal", 0.0, non_negative,
+               "must be a number >= 0 (s after the mould goes; 0: read the profile at rest)");
   h.theta_tolerance = kDegree * r.number("theta_tolerance_deg", h.theta_tolerance / kDegree,
                                          positive, "must be a number > 0 (degrees)");
   h.eta_tolerance = r.number("eta_tolerance", h.eta_tolerance, positive, "must be a number > 0");
@@ -698,6 +703,12 @@ Scenario load_scenario(const std::filesystem::path& path) {
       for (const auto& n : material_names) valid += (valid.empty() ? "" : ", ") + n;
       r.fail("material", "\"" + name + "\"", "must name a [[material]]: one of " + valid);
     }
+  };
+  const auto check_floor_material = [&](TableReader& r, const HeapConfig& h) {
+    if (h.floor_material.empty() || material_names.count(h.floor_material)) return;
+    std::string valid;
+    for (const auto& n : material_names) valid += (valid.empty() ? "" : ", ") + n;
+    r.fail("floor_material", "\"" + h.floor_material + "\"", "must name a [[material]]: one of " + valid);
   };
   const auto particle_tables = table_array(root, "particles", file);
   if (particle_tables.empty() && !root.contains("sample")) {
@@ -1022,6 +1033,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
   if (const toml::table* t = subtable(root, "heap", file)) {
     TableReader r(*t, file, "[heap]");
     read_heap(r, s.heap, /*slump=*/false);
+    check_floor_material(r, s.heap);
     r.finish();
   }
   if (const toml::table* t = subtable(root, "slump", file)) {
@@ -1030,6 +1042,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
     TableReader r(*t, file, "[slump]");
     read_heap(r, s.slump, /*slump=*/true);
+    check_floor_material(r, s.slump);
     r.finish();
   }
   if (const toml::table* t = subtable(root, "sample", file)) {

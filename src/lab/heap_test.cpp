@@ -14,6 +14,7 @@ HeapTest::HeapTest(const HeapConfig& config, Simulation& sim) : config_(config) 
   mould_ = find_wall(sim, config.mould, config.strip_profile ? "slump" : "heap",
                      config.strip_profile ? "walls" : "mould");
   floor_ = find_wall(sim, config.floor, config.strip_profile ? "slump" : "heap", "floor");
+  if (!config.floor_material.empty()) set_floor_material(sim);
   for (const std::string& name : config.remove_at_start) {
     for (Wall& w : sim.walls()) {
       if (w.name == name) w.removal_time = sim.time();
@@ -32,6 +33,37 @@ HeapTest::HeapTest(const HeapConfig& config, Simulation& sim) : config_(config) 
   bin_width_ = config.bin_width > 0 ? config.bin_width : measure_sample(sim.particles()).d50;
   start_step_ = sim.step_count();
   settle_start_ = sim.time();
+}
+
+void HeapTest::set_floor_material(Simulation& sim) {
+  const std::string table = config_.strip_profile ? "slump" : "heap";
+  const std::vector<Material>& materials = sim.materials().materials();
+  std::string names;
+  for (std::size_t m = 0; m < materials.size(); ++m) {
+    if (materials[m].name != config_.floor_material) {
+      names += (names.empty() ? "" : ", ") + materials[m].name;
+      continue;
+    }
+    // The time step was chosen for the stiffness of the grains' own contacts; a stiffer floor
+    // would need a smaller one.
+    double grain_modulus = 0;
+    for (MaterialIndex g : sim.particles().material) {
+      grain_modulus = std::max(grain_modulus, materials[g].contact_modulus);
+    }
+    if (materials[m].contact_modulus > grain_modulus) {
+      throw InputError(fmt::format(
+          "[{}] key 'floor_material' = \"{}\": its contact_modulus {:g} Pa exceeds the grains' "
+          "({:g} Pa), for which the time step was set: give the floor material a contact_modulus "
+          "<= {:g} Pa",
+          table, config_.floor_material, materials[m].contact_modulus, grain_modulus,
+          grain_modulus));
+    }
+    sim.walls()[floor_].material = static_cast<MaterialIndex>(m);
+    return;
+  }
+  throw InputError(fmt::format("[{}] key 'floor_material' = \"{}\": no [[material]] has that name "
+                               "(materials: {})",
+                               table, config_.floor_material, names));
 }
 
 std::string HeapTest::phase() const {
@@ -87,30 +119,43 @@ bool HeapTest::update(Simulation& sim) {
     }
     return false;
   }
-  if (phase_ == Phase::kRest && sim.time() >= next_measure_) {
-    next_measure_ += config_.measure_interval;
+  if (phase_ == Phase::kRest) {
+    const bool fixed_time = config_.profile_time_after_removal > 0;
+    const bool at_profile_time =
+        fixed_time && sim.time() - lift_time_ >= config_.profile_time_after_removal;
+    if (!at_profile_time && sim.time() < next_measure_) return false;
+    if (!at_profile_time) next_measure_ += config_.measure_interval;
     const double ratio = sim.unbalanced_force_ratio();
     measure(sim, ratio);
     const std::size_t n = measurements_.size();
+    bool agree = false;
     if (n >= 2 && ratio == ratio && ratio < config_.rest_unbalanced_force) {
       const HeapFit& a = measurements_[n - 2].fit;
       const HeapFit& b = measurements_[n - 1].fit;
-      if (std::abs(a.theta - b.theta) <= config_.theta_tolerance &&
-          std::abs(a.eta - b.eta) <= config_.eta_tolerance) {
-        converged_ = true;
-        end_reason_ = "profile converged";
-        phase_ = Phase::kDone;
-        return true;
-      }
+      agree = std::abs(a.theta - b.theta) <= config_.theta_tolerance &&
+              std::abs(a.eta - b.eta) <= config_.eta_tolerance;
     }
-    if (sim.time() - lift_time_ > config_.max_time_after_removal) {
+    if (at_profile_time) {
+      // Read at the given time; "converged" says whether the shape had also come to rest.
+      converged_ = agree;
+      end_reason_ = "profile_time_after_removal reached";
+      phase_ = Phase::kDone;
+      return true;
+    }
+    if (agree && !fixed_time) {
+      converged_ = true;
+      end_reason_ = "profile converged";
+      phase_ = Phase::kDone;
+      return true;
+    }
+    if (!fixed_time && sim.time() - lift_time_ > config_.max_time_after_removal) {
       end_reason_ = "max_time_after_removal reached before the profile converged";
       phase_ = Phase::kDone;
       return true;
     }
     return false;
   }
-  if (phase_ == Phase::kRest || steps % config_.check_interval != 0) return false;
+  if (steps % config_.check_interval != 0) return false;
   const double ratio = sim.unbalanced_force_ratio();
   if (phase_ == Phase::kSettle) {
     const double settled_for = sim.time() - settle_start_;

@@ -24,7 +24,10 @@ struct HeapMeasurement {
 // and fitted, and the test ends when the unbalanced-force ratio is below rest_unbalanced_force and
 // two successive fits agree within the tolerances (the study lowered a rest threshold until the
 // shape converged; converging on the shape itself is the same criterion, stated directly), or
-// after max_time_after_removal or max_steps (not converged). Call update() after every step.
+// after max_time_after_removal or max_steps (not converged); with profile_time_after_removal the
+// profile is read at that time instead. floor_material, if given, replaces the floor wall's
+// material (throws InputError if no material has that name or it is stiffer than the grains).
+// Call update() after every step.
 class HeapTest {
  public:
   HeapTest(const HeapConfig& config, Simulation& sim);  // throws InputError on unknown walls
@@ -42,6 +45,7 @@ class HeapTest {
  private:
   enum class Phase { kSettle, kLift, kRest, kDone };
   void measure(Simulation& sim, double threshold);
+  void set_floor_material(Simulation& sim);  // config_.floor_material onto the floor wall
   HeapConfig config_;
   Phase phase_ = Phase::kSettle;
   std::size_t mould_ = 0, floor_ = 0;
