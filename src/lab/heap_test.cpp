@@ -115,6 +115,9 @@ bool HeapTest::update(Simulation& sim) {
     for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z() + p.radius[i]);
     if (mould.origin.z() > top) {
       mould.removal_time = sim.time();
+      // Fits start one interval after the mould is clear: counting from the start of the lift
+      // made them catch up one per step, and two fits a step apart always "agree".
+      next_measure_ = sim.time() + config_.measure_interval;
       phase_ = Phase::kRest;
     }
     return false;

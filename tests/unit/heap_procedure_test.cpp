@@ -138,6 +138,29 @@ TEST(HeapProcedure, ProfileIsReadAtTheGivenTimeAfterRemoval) {
   EXPECT_LT(fixed_time, 0.07 + 1e-4);  // within a step (dt ~ 1e-5 s)
 }
 
+// A mould lifted slowly (0.1 s to clear the spheres, five measure intervals): the fits then come
+// one interval apart, not one per step until they have caught up with the start of the lift
+// (two fits a step apart always agree, so a resting heap "converged" the step after it was clear).
+TEST(HeapProcedure, LiftedMouldFitsComeOneIntervalApart) {
+  Simulation sim = resting_spheres(MaterialTable({named("sand", 30)}), 3, Vec3::Zero());
+  HeapConfig config;
+  config.settle_min_time = 0.01;
+  config.settle_max_time = 0.02;
+  config.check_interval = 10;
+  config.measure_interval = 0.02;
+  config.bin_width = kRadius;
+  config.lift_speed = 0.02;  // m/s: the lower end passes the 2 mm spheres after 0.1 s
+  HeapTest heap(config, sim);
+  while (!heap.update(sim)) sim.step();
+  EXPECT_EQ(heap.end_reason(), "profile converged");
+  const auto& m = heap.measurements();
+  ASSERT_GE(m.size(), 2u);
+  EXPECT_GT(m.front().time - heap.lift_time(), 0.1);
+  for (std::size_t i = 1; i < m.size(); ++i) {
+    EXPECT_GT(m[i].time - m[i - 1].time, 0.019) << "fit " << i;
+  }
+}
+
 TEST(HeapProcedure, ScenarioKeysAreReadAndChecked) {
   const auto folder = std::filesystem::temp_directory_path() /
                       ("micpdem_heap_procedure_" +
