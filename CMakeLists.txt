@@ -41,6 +41,10 @@ target_include_directories(micpdem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated
 target_link_libraries(micpdem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus
                                           nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_options(micpdem_core PRIVATE -Wall -Wextra -Wpedantic)
+# Position-independent, for the Python module (python/, a shared object) that links the same
+# library as the program; no semantic interposition, so the compiler inlines as it does without.
+set_target_properties(micpdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(micpdem_core PRIVATE -fno-semantic-interposition)
 
 # The unit cell (src/unitcell/): finite elements of two grains and their calcite bridge. Debian's
 # libgmsh-dev and libsuitesparse-dev ship no CMake configs, hence find_path/find_library.
@@ -68,4 +72,10 @@ set_target_properties(micpdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+
+# The Python module micpdem (pybind11; docs/python.md) and its pytest suite.
+option(MICPDEM_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ON)
+if(MICPDEM_PYTHON)
+  add_subdirectory(python)
 endif()

@@ -8,6 +8,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # unit cell (src/unitcell): mesher, sparse direct solvers with a fast BLAS, reference solver, plots
   libgmsh-dev libsuitesparse-dev libopenblas0-pthread calculix-ccx gnuplot-nox
+  # the Python module (python/, docs/python.md), its tests and examples
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -654,19 +654,9 @@ static void read_heap(TableReader& r, HeapConfig& h, bool slump) {
       r.number("bin_width", 0.0, non_negative, "must be a number >= 0 (m; 0: the grains' d50)");
 }
 
-Scenario load_scenario(const std::filesystem::path& path) {
+// The scenario in `root`, parsed from `path` (or given as text under that name).
+static Scenario scenario_from_table(const toml::table& root, const std::filesystem::path& path) {
   const std::string file = path.string();
-  if (!std::filesystem::is_regular_file(path)) {
-    throw InputError(
-        fmt::format("{}: scenario file not found (give the path to a .toml file)", file));
-  }
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
-                                 e.source().begin.column, std::string(e.description())));
-  }
   if (root.contains("sweep")) {
     throw InputError(fmt::format(
         "{}: has a [sweep] table: run its cases with 'micpdem sweep {} --out DIR' (micpdem run "
@@ -1158,6 +1148,34 @@ Scenario load_scenario(const std::filesystem::path& path) {
     }
   }
   return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(
+        fmt::format("{}: scenario file not found (give the path to a .toml file)", file));
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
+                                 e.source().begin.column, std::string(e.description())));
+  }
+  return scenario_from_table(root, path);
+}
+
+Scenario load_scenario_text(const std::string& text, const std::filesystem::path& path) {
+  const std::string file = path.string();
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
+                                 e.source().begin.column, std::string(e.description())));
+  }
+  return scenario_from_table(root, path);
 }
 
 }  // namespace micpdem

@@ -163,5 +163,8 @@ struct Scenario {
 // Reads and validates a scenario. Throws InputError with a one-line message naming the file, the
 // key, the value and what would be valid.
 Scenario load_scenario(const std::filesystem::path& file);
+// The same for TOML text that was not read from a file (e.g. built in Python): `file` names it in
+// the messages and its folder is the one that relative paths in the scenario resolve against.
+Scenario load_scenario_text(const std::string& text, const std::filesystem::path& file);
 
 }  // namespace micpdem

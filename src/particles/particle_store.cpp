@@ -1,5 +1,6 @@
 #include "particles/particle_store.hpp"
 
+#include <algorithm>
 #include <numbers>
 
 namespace micpdem {
@@ -31,7 +32,9 @@ template <typename T>
 void apply_order(std::vector<T>& data, const std::vector<std::uint32_t>& order) {
   std::vector<T> sorted(data.size());
   for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = data[order[i]];
-  data.swap(sorted);
+  // Copied back rather than swapped: the arrays keep their addresses for the life of the store,
+  // so that views of them (the Python module's numpy arrays) stay valid across re-sorts.
+  std::copy(sorted.begin(), sorted.end(), data.begin());
 }
 }  // namespace
 

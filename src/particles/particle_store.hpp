@@ -38,7 +38,8 @@ class ParticleStore {
   // Storage index of a stable id.
   std::uint32_t index_of(ParticleId pid) const { return index_of_id_[pid]; }
   const std::vector<std::uint32_t>& index_of_id() const { return index_of_id_; }
-  // Reorders storage: new index i holds what was at old index order[i].
+  // Reorders storage: new index i holds what was at old index order[i]. In place: the arrays'
+  // addresses do not change (only add() may move them).
   void permute(const std::vector<std::uint32_t>& order);
 
  private:
