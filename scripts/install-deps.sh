@@ -10,6 +10,8 @@ packages=(
   libgmsh-dev libsuitesparse-dev libopenblas0-pthread calculix-ccx gnuplot-nox
   # calibration (src/calibration): derivative-free optimisers; the report's test renders in Chromium
   libnlopt-cxx-dev chromium
+  # the Python module (python/, docs/python.md), its tests and examples
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do
