@@ -123,10 +123,15 @@ std::string svg_plot(const SvgPlot& plot) {
                          s.colour, s.dashed ? " stroke-dasharray=\"6,4\"" : "");
     }
     svg += marks;
+    // The legend in the top right corner, on a white ground so that it stays readable.
     const double ly = top + 14 + 16 * legend++;
-    svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" height=\"4\" fill=\"{}\"/>"
-                       "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\">{}</text>",
-                       left + 10, ly - 4, s.colour, left + 30, ly, html_escape(s.label));
+    svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"16\" fill=\"#fff\" "
+                       "fill-opacity=\"0.8\"/><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" "
+                       "height=\"4\" fill=\"{}\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" "
+                       "text-anchor=\"end\">{}</text>",
+                       left + w - 30 - 6.2 * static_cast<double>(s.label.size()), ly - 12,
+                       28 + 6.2 * static_cast<double>(s.label.size()), left + w - 22, ly - 4,
+                       s.colour, left + w - 28, ly, html_escape(s.label));
   }
   return svg + "</svg>";
 }
