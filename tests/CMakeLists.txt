@@ -98,7 +98,7 @@ add_test(NAME example_unitcell_table
                  ${CMAKE_SOURCE_DIR}/examples/unitcell/ucs_unitcell_table.toml)
 set_tests_properties(example_unitcell_table PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1")
 # Calibration (docs/calibration.md): bad calibration files, and the synthetic recovery with a
-# killed and resumed run (~30 s on 2 cores).
+# killed and resumed run (30-90 s on 2 cores).
 add_test(NAME cli_calibrate_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_bad_input_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR})
