@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/temporary_folder.hpp"
 #include "io/scenario.hpp"
 #include "io/sweep.hpp"
 
@@ -202,28 +203,6 @@ void read_curve_data(Target& t, const std::string& written, const std::string& f
   }
 }
 
-class TemporaryFolder {
- public:
-  TemporaryFolder() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "micpdem-calibration-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("cannot create a temporary folder in " +
-                               std::filesystem::temp_directory_path().string());
-    }
-    path_ = pattern;
-  }
-  ~TemporaryFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // Loads the scenario of one experiment at `values`; the error without the temporary file name.
 std::string scenario_error(const CalibrationPlan& plan, std::size_t e,
@@ -577,7 +556,7 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
   }
 
   // Every experiment's scenario must load with the parameters at both bounds (and at the start).
-  TemporaryFolder temporary;
+  TemporaryFolder temporary("micpdem-calibration");
   std::vector<std::vector<double>> corners(2);
   for (const FreeParameter& p : plan.parameters) {
     corners[0].push_back(p.lower);

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/temporary_folder.hpp"
 #include "io/scenario.hpp"
 
 namespace micpdem {
@@ -80,28 +81,6 @@ void assign_copy(Container& container, const Key& key, const toml::node& value) 
 
 // Values and combinations are checked by loading the case scenario like `micpdem run` would;
 // load_scenario reads files, so each check writes one into a private temporary folder.
-class TemporaryFolder {
- public:
-  TemporaryFolder() {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / "micpdem-sweep-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("cannot create a temporary folder in " +
-                               std::filesystem::temp_directory_path().string());
-    }
-    path_ = pattern;
-  }
-  ~TemporaryFolder() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TemporaryFolder(const TemporaryFolder&) = delete;
-  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 std::string toml_text(const toml::table& table) {
   std::ostringstream out;
@@ -368,7 +347,7 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
   for (const SweepParameter& p : plan.parameters) sizes.push_back(p.values.size());
   plan.cases = sweep_combinations(sizes);
 
-  TemporaryFolder temporary;
+  TemporaryFolder temporary("micpdem-sweep");
   // Each value alone first, so that a bad key or value is named by itself.
   for (const SweepParameter& p : plan.parameters) {
     for (const toml::node& v : p.values) {
