@@ -220,16 +220,7 @@ std::string scenario_error(const CalibrationPlan& plan, std::size_t e,
   }
   const std::filesystem::path file = case_folder / "scenario.toml";
   write_file_atomically(file, evaluation_scenario_text(t, ""));
-  try {
-    load_scenario(file);
-  } catch (const InputError& ex) {
-    std::string message = ex.what();
-    const std::string prefix = file.string() + ":";
-    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
-    if (!message.empty() && message.front() == ' ') message.erase(0, 1);
-    return message;
-  }
-  return "";
+  return scenario_load_error(file);
 }
 
 }  // namespace

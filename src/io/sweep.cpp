@@ -92,16 +92,7 @@ std::string toml_text(const toml::table& table) {
 std::string scenario_error(const toml::table& table, const TemporaryFolder& folder) {
   const std::filesystem::path file = folder.path() / "case.toml";
   write_file_atomically(file, toml_text(table) + "\n");
-  try {
-    load_scenario(file);
-  } catch (const InputError& e) {
-    std::string message = e.what();
-    const std::string prefix = file.string() + ":";
-    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
-    if (!message.empty() && message.front() == ' ') message.erase(0, 1);
-    return message;
-  }
-  return "";
+  return scenario_load_error(file);
 }
 
 struct Leaf {
@@ -393,6 +384,19 @@ std::string case_scenario_text(const SweepPlan& plan, std::size_t index) {
       "# Written by micpdem sweep: the sweep scenario with these values set and [sweep] removed;\n"
       "# file names made absolute. Run it alone with: micpdem run scenario.toml --out DIR\n\n";
   return header + toml_text(case_table(plan, plan.cases[index])) + "\n";
+}
+
+std::string scenario_load_error(const std::filesystem::path& file) {
+  try {
+    load_scenario(file);
+  } catch (const InputError& e) {
+    std::string message = e.what();
+    const std::string prefix = file.string() + ":";
+    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+    if (!message.empty() && message.front() == ' ') message.erase(0, 1);
+    return message;
+  }
+  return "";
 }
 
 }  // namespace micpdem

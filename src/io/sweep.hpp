@@ -62,6 +62,10 @@ inline const std::vector<std::string>& scenario_path_keys() {
   return keys;
 }
 
+// Loads `file` as `micpdem run` would: "" when it is valid, else the one-line error without the
+// file's name (for checks of scenarios written to a temporary folder).
+std::string scenario_load_error(const std::filesystem::path& file);
+
 // Rewrites the relative paths of scenario_path_keys() in `root` as absolute paths in `folder`.
 void make_scenario_paths_absolute(toml::table& root, const std::filesystem::path& folder);
 
