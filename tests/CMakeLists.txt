@@ -21,6 +21,8 @@ add_test(NAME cli_bad_scenario COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_
 set_tests_properties(cli_bad_scenario PROPERTIES LABELS unit)
 add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
+add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
 
 # The shipped examples run end to end (the default pour shortened; the bonded column in full).
 add_test(NAME example_pour

@@ -12,6 +12,7 @@
 
 #include "app/plot_command.hpp"
 #include "app/progress.hpp"
+#include "bonds/bond_weight_check.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "damage/damage_tracker.hpp"
@@ -270,6 +271,7 @@ int run_command(const RunOptions& options) {
   const auto loop_start = clock();
   bool bonded = !built.bonds;
   std::size_t bonds_created = 0;
+  BondWeightCheck bond_weight;
   auto create_bonds_when_due = [&] {
     if (!bonded && sim.time() >= built.bond_time * (1 - 1e-12)) {
       bonds_created = sim.create_bonds(built.bond_creation, built.bond_factory);
@@ -289,6 +291,20 @@ int run_command(const RunOptions& options) {
                                                     : "");
         if (!scenario.allow_time_step_above_critical) throw InputError(message);
         fmt::print(stderr, "warning: {}\n", message);
+      }
+      bond_weight = check_bonds_against_weight(sim.particles(), sim.bonds().id_1,
+                                               sim.bonds().id_2, sim.bonds().parameters,
+                                               sim.settings().gravity);
+      if (bond_weight.weak > 0) {
+        fmt::print(stderr,
+                   "warning: {} of {} bonds ({:.1f} %) are weaker than {:g} x the weight they "
+                   "carry (weakest {:.3g} x): they may break under the sample's own weight; a "
+                   "grain scaled up by s carries s x more weight per unit of bond strength "
+                   "(docs/bonds.md \"Bonds and gravity\")\n",
+                   bond_weight.weak, bond_weight.bonds,
+                   100.0 * static_cast<double>(bond_weight.weak) /
+                       static_cast<double>(bond_weight.bonds),
+                   bond_weight.threshold, bond_weight.min_ratio);
       }
       double max_level = 0, min_level = 100;
       for (const BondParameters& b : sim.bonds().parameters) {
@@ -466,6 +482,15 @@ int run_command(const RunOptions& options) {
                                ? json(scenario.bonds.twist_friction_coefficient)
                                : json(nullptr)},
                           {"cementation", scenario.cementation.source}};
+      if (bond_weight.bonds > 0) {
+        summary["bonds"]["weight_check"] = {
+            {"threshold", bond_weight.threshold},
+            {"bonds_checked", bond_weight.bonds},
+            {"weaker_than_threshold", bond_weight.weak},
+            {"min_strength_to_carried_weight", bond_weight.min_ratio},
+            {"median_strength_to_carried_weight", bond_weight.median_ratio},
+            {"min_strength_to_grain_weight", bond_weight.surface_min_ratio}};
+      }
     }
     if (sample.generated) {
       summary["sample"] = {

@@ -90,6 +90,16 @@ BondTable BondTable::read_csv(const std::filesystem::path& file) {
   const auto twist_it = std::find(csv.header.begin(), csv.header.end(), "twist_resistance_coeff");
   const bool has_twist = twist_it != csv.header.end();
   const auto c_twist = static_cast<std::size_t>(twist_it - csv.header.begin());
+  // Optional columns (the unit cell's table): absent -> npos, the row keeps NaN.
+  auto optional_column = [&](const char* name) {
+    const auto it = std::find(csv.header.begin(), csv.header.end(), name);
+    return it == csv.header.end() ? std::string::npos
+                                  : static_cast<std::size_t>(it - csv.header.begin());
+  };
+  const std::size_t c_kr = optional_column("rolling_stiffness_coeff");
+  const std::size_t c_ktw = optional_column("twist_stiffness_coeff");
+  const std::size_t c_cr = optional_column("rolling_cohesion_pa");
+  const std::size_t c_ctw = optional_column("twist_cohesion_pa");
   BondTable table;
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     const auto& v = csv.rows[r];
@@ -110,6 +120,9 @@ BondTable BondTable::read_csv(const std::filesystem::path& file) {
     check(c_ks, v[c_ks] >= 0, "must be >= 0 (N/m)");
     check(c_roll, v[c_roll] >= 0, "must be >= 0");
     if (has_twist) check(c_twist, v[c_twist] >= 0, "must be >= 0");
+    for (const std::size_t c : {c_kr, c_ktw, c_cr, c_ctw}) {
+      if (c != std::string::npos) check(c, v[c] >= 0, "must be >= 0");
+    }
     if (!table.rows_.empty() && v[c_level] <= table.rows_.back().level) {
       check(c_level, false, "levels must increase strictly from row to row");
     }
@@ -123,6 +136,10 @@ BondTable BondTable::read_csv(const std::filesystem::path& file) {
     row.stiffness_ratio = v[c_ks] / v[c_kn];
     row.rolling_resistance = v[c_roll];
     if (has_twist) row.twist_resistance = v[c_twist];
+    if (c_kr != std::string::npos) row.rolling_stiffness_coeff = v[c_kr];
+    if (c_ktw != std::string::npos) row.twist_stiffness_coeff = v[c_ktw];
+    if (c_cr != std::string::npos) row.rolling_cohesion = v[c_cr];
+    if (c_ctw != std::string::npos) row.twist_cohesion = v[c_ctw];
     table.rows_.push_back(row);
   }
   return table;
@@ -158,6 +175,13 @@ BondTableRow BondTable::at(double level, LevelInterpolation interpolation) const
   out.twist_resistance = std::isfinite(a.twist_resistance) && std::isfinite(b.twist_resistance)
                              ? a.twist_resistance + t * (b.twist_resistance - a.twist_resistance)
                              : std::numeric_limits<double>::infinity();
+  // Optional columns are present in every row or in none (one table); NaN stays NaN.
+  out.rolling_stiffness_coeff =
+      a.rolling_stiffness_coeff + t * (b.rolling_stiffness_coeff - a.rolling_stiffness_coeff);
+  out.twist_stiffness_coeff =
+      a.twist_stiffness_coeff + t * (b.twist_stiffness_coeff - a.twist_stiffness_coeff);
+  out.rolling_cohesion = lerp(a.rolling_cohesion, b.rolling_cohesion);
+  out.twist_cohesion = lerp(a.twist_cohesion, b.twist_cohesion);
   return out;
 }
 

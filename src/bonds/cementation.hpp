@@ -20,6 +20,14 @@ struct BondTableRow {
   // eta_tw: plastic twisting moment |M_tw| <= eta_tw R |F_n| (optional column
   // twist_resistance_coeff; +inf, elastic, when the table has none: YADE's etaTwist = -1).
   double twist_resistance = std::numeric_limits<double>::infinity();
+  // Optional columns of the unit cell's table (NaN when the table has none): bending and twisting
+  // stiffness k_r = coeff k_s R1 R2, k_tw = coeff k_s R1 R2 (columns rolling_stiffness_coeff,
+  // twist_stiffness_coeff), and the moment strengths per min(R1,R2)^3 (rolling_cohesion_pa,
+  // twist_cohesion_pa) that replace 0.25 C_n r^3 and 0.5 C_s r^3 under moment breakage.
+  double rolling_stiffness_coeff = std::numeric_limits<double>::quiet_NaN();
+  double twist_stiffness_coeff = std::numeric_limits<double>::quiet_NaN();
+  double rolling_cohesion = std::numeric_limits<double>::quiet_NaN();  // Pa (N m / m^3)
+  double twist_cohesion = std::numeric_limits<double>::quiet_NaN();    // Pa
 };
 
 enum class LevelInterpolation { kLinear, kLogarithmic };

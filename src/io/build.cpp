@@ -88,8 +88,17 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
   const double r_min = std::min(r1, r2);
   p.normal_stiffness = 2.0 * row.elastic_modulus * r1 * r2 / (r1 + r2);
   p.shear_stiffness = row.stiffness_ratio * p.normal_stiffness;
-  p.rolling_stiffness = config.rolling_stiffness_coefficient * p.shear_stiffness * r1 * r2;
-  p.twist_stiffness = config.twist_stiffness_coefficient * p.shear_stiffness * r1 * r2;
+  // The table's own stiffness columns (unit cell) act unless [bonds] gives the coefficient.
+  const double rolling_coeff =
+      !config.rolling_stiffness_given && std::isfinite(row.rolling_stiffness_coeff)
+          ? row.rolling_stiffness_coeff
+          : config.rolling_stiffness_coefficient;
+  const double twist_coeff =
+      !config.twist_stiffness_given && std::isfinite(row.twist_stiffness_coeff)
+          ? row.twist_stiffness_coeff
+          : config.twist_stiffness_coefficient;
+  p.rolling_stiffness = rolling_coeff * p.shear_stiffness * r1 * r2;
+  p.twist_stiffness = twist_coeff * p.shear_stiffness * r1 * r2;
   p.normal_adhesion = row.normal_cohesion * r_min * r_min;
   p.shear_adhesion = row.shear_cohesion * r_min * r_min;
   p.friction_coefficient = config.friction_from_angle
@@ -101,9 +110,13 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
       (config.twist_friction_given ? config.twist_friction_coefficient : row.twist_resistance) *
       r_min;
   p.moment_breakage = config.moment_breakage;
-  // Later YADE's cohesive moment strengths: 0.25 C_n r^3 (bending) and 0.5 C_s r^3 (twist).
-  p.rolling_adhesion = 0.25 * row.normal_cohesion * r_min * r_min * r_min;
-  p.twist_adhesion = 0.5 * row.shear_cohesion * r_min * r_min * r_min;
+  // Later YADE's cohesive moment strengths, 0.25 C_n r^3 (bending) and 0.5 C_s r^3 (twist),
+  // unless the table (unit cell) gives its own per r^3.
+  const double r3 = r_min * r_min * r_min;
+  p.rolling_adhesion = std::isfinite(row.rolling_cohesion) ? row.rolling_cohesion * r3
+                                                           : 0.25 * row.normal_cohesion * r3;
+  p.twist_adhesion = std::isfinite(row.twist_cohesion) ? row.twist_cohesion * r3
+                                                       : 0.5 * row.shear_cohesion * r3;
   p.level = row.level;
   return p;
 }
@@ -430,6 +443,17 @@ BuiltScenario build_simulation(const Scenario& s) {
       }
     }
     const BondConfig config = s.bonds;
+    // [bonds] cohesion_scaling = "bond_number": every strength per r^2 (and per r^3) times the
+    // grain scale factor s, so that strength / weight is that of the real-size grains.
+    const double cohesion_factor =
+        config.cohesion_scaling_bond_number ? built.sample.grain_scale_factor : 1.0;
+    auto scale_cohesions = [cohesion_factor](BondTableRow row) {
+      row.normal_cohesion *= cohesion_factor;
+      row.shear_cohesion *= cohesion_factor;
+      row.rolling_cohesion *= cohesion_factor;  // NaN (absent) stays NaN
+      row.twist_cohesion *= cohesion_factor;
+      return row;
+    };
     const Simulation* sim = built.simulation.get();
     auto radius_of = [sim](ParticleId id) {
       return sim->particles().radius[sim->particles().index_of(id)];
@@ -443,6 +467,7 @@ BuiltScenario build_simulation(const Scenario& s) {
       row.stiffness_ratio = config.stiffness_ratio;
       row.sliding_friction_coeff = std::tan(config.friction_angle);
       row.rolling_resistance = config.rolling_friction_coefficient;
+      row = scale_cohesions(row);
       BondConfig c = config;
       c.friction_from_angle = false;
       built.bond_factory = [row, c, radius_of](ParticleId a, ParticleId b) {
@@ -463,12 +488,14 @@ BuiltScenario build_simulation(const Scenario& s) {
       }
       built.simulation->set_grain_levels(levels);
       const auto shared_levels = std::make_shared<std::vector<double>>(std::move(levels));
-      built.bond_factory = [table, shared_levels, config, radius_of](ParticleId a, ParticleId b) {
+      built.bond_factory = [table, shared_levels, config, radius_of, scale_cohesions](
+                               ParticleId a, ParticleId b) {
         const double level =
             bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
         if (level <= 0.0 && !config.bond_zero_level) return std::optional<BondParameters>();
-        BondParameters p = bond_parameters_from_row(table->at(level, config.interpolation),
-                                                    radius_of(a), radius_of(b), config);
+        BondParameters p =
+            bond_parameters_from_row(scale_cohesions(table->at(level, config.interpolation)),
+                                     radius_of(a), radius_of(b), config);
         p.level = level;  // the bond's own level, also where the table clamps
         return std::optional<BondParameters>(p);
       };

@@ -828,6 +828,14 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
       r.fail("reference", "\"" + b.reference + "\"", valid_reference);
     }
     b.moment_breakage = r.boolean("moment_breakage", false);
+    const std::string valid_scaling =
+        "must be \"stress\" (cohesions kept when grains are scaled) or \"bond_number\" "
+        "(cohesions times the grain scale factor)";
+    const std::string scaling = r.string("cohesion_scaling", "stress", valid_scaling);
+    if (scaling != "stress" && scaling != "bond_number") {
+      r.fail("cohesion_scaling", "\"" + scaling + "\"", valid_scaling);
+    }
+    b.cohesion_scaling_bond_number = scaling == "bond_number";
     b.walls = r.string_list("walls",
                             "must be an array of wall names (grains touching them are bonded to "
                             "them); [] or absent: no wall bonds");
@@ -841,6 +849,8 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     } else {
       r.fail("level_rule", "\"" + rule + "\"", "must be \"min\", \"mean\" or \"max\"");
     }
+    b.rolling_stiffness_given = r.has("rolling_stiffness_coefficient");
+    b.twist_stiffness_given = r.has("twist_stiffness_coefficient");
     b.rolling_stiffness_coefficient =
         r.number("rolling_stiffness_coefficient", 0.0, non_negative,
                  "must be a number >= 0 (k_r = coeff * k_s * R1 * R2 on bonds)");
@@ -1158,6 +1168,13 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
           "{}: [[wall]] #{} key 'name' = \"{}\": {} has the same name; wall names must be unique",
           file, j + 1, wall_names[i], other));
     }
+  }
+  if (s.bonds.cohesion_scaling_bond_number &&
+      !(s.sample.enabled && s.sample.scaling == SampleConfig::Scaling::kGrainSize)) {
+    throw InputError(fmt::format(
+        "{}: [bonds] key 'cohesion_scaling' = \"bond_number\": needs [sample] scaling = "
+        "\"grain_size\" (the grain scale factor); use \"stress\" otherwise",
+        file));
   }
   for (const std::string& name : s.bonds.walls) {
     bool found = false;

@@ -83,6 +83,13 @@ struct BondConfig {
   bool bond_zero_level = false;      // bond pairs whose level is 0 (with the table's 0 % row)
   double rolling_stiffness_coefficient = 0;  // k_r = coeff k_s R1 R2 on bonds
   double twist_stiffness_coefficient = 0;
+  // Given in [bonds]: then they override a table's rolling/twist_stiffness_coeff columns.
+  bool rolling_stiffness_given = false, twist_stiffness_given = false;
+  // How cohesions follow [sample] scaling = "grain_size" by s (docs/bonds.md "Bonds and gravity"):
+  // "stress" keeps C (Pa): bond stresses, and so the confined and compressive response, are
+  // unchanged; "bond_number" multiplies every cohesion by s, so that a bond holds the same number
+  // of its grains' weights as at the real size (heaps, slumps, spalling under gravity).
+  bool cohesion_scaling_bond_number = false;
   // parameters = "explicit" (one set for every bond):
   double normal_cohesion = 0, shear_cohesion = 0;  // Pa
   double contact_modulus = 0;                      // Pa

@@ -151,3 +151,37 @@ TEST(BondTable, TwistLimitIsSeparateFromTheRollingColumn) {
   expect_table_error(header + "20,12,1.3e3,0.9e2,0.39,36,1.6e7,6e4,2.4e4,0.011,-1\n",
                      {"twist_resistance_coeff", ">= 0"});
 }
+
+// The unit cell's table carries bending/twisting stiffness coefficients and moment strengths per
+// r^3: they act in the bond law (k_r = coeff k_s R1 R2, M_p = C_r r^3) unless [bonds] gives the
+// stiffness coefficient; the study's table has none and keeps 0.25 C_n r^3, 0.5 C_s r^3.
+TEST(BondTable, UnitCellColumnsActInTheBondLaw) {
+  const BondTable cell = BondTable::read_csv(kData / "unitcell_bond_params.csv");
+  const BondTableRow row = cell.at(20, LevelInterpolation::kLinear);
+  EXPECT_DOUBLE_EQ(row.rolling_stiffness_coeff, 0.0836003);
+  EXPECT_DOUBLE_EQ(row.twist_cohesion, 63249.6);
+  const BondTableRow mid = cell.at(30, LevelInterpolation::kLinear);
+  EXPECT_NEAR(mid.rolling_stiffness_coeff, 0.5 * (0.0836003 + 0.401869), 1e-12);
+  EXPECT_NEAR(mid.rolling_cohesion, 0.5 * (33043.9 + 255346), 1e-6);
+
+  BondConfig config;
+  const double r1 = 1e-3, r2 = 2e-3, r3 = r1 * r1 * r1;
+  BondParameters p = bond_parameters_from_row(row, r1, r2, config);
+  EXPECT_DOUBLE_EQ(p.rolling_stiffness, 0.0836003 * p.shear_stiffness * r1 * r2);
+  EXPECT_DOUBLE_EQ(p.twist_stiffness, 0.0815858 * p.shear_stiffness * r1 * r2);
+  EXPECT_DOUBLE_EQ(p.rolling_adhesion, 33043.9 * r3);
+  EXPECT_DOUBLE_EQ(p.twist_adhesion, 63249.6 * r3);
+  config.rolling_stiffness_given = true;
+  config.rolling_stiffness_coefficient = 0.5;
+  p = bond_parameters_from_row(row, r1, r2, config);
+  EXPECT_DOUBLE_EQ(p.rolling_stiffness, 0.5 * p.shear_stiffness * r1 * r2);
+  EXPECT_DOUBLE_EQ(p.twist_stiffness, 0.0815858 * p.shear_stiffness * r1 * r2);
+
+  const BondTable published = BondTable::read_csv(kData / "cementation_bond_params.csv");
+  const BondTableRow study = published.at(55, LevelInterpolation::kLinear);
+  EXPECT_TRUE(std::isnan(study.rolling_stiffness_coeff));
+  p = bond_parameters_from_row(study, r1, r2, BondConfig{});
+  EXPECT_EQ(p.rolling_stiffness, 0.0);
+  EXPECT_DOUBLE_EQ(p.rolling_adhesion, 0.25 * 9e4 * r3);
+  EXPECT_DOUBLE_EQ(p.twist_adhesion, 0.5 * 6.8e3 * r3);
+}
