@@ -282,6 +282,15 @@ int run_command(const RunOptions& options) {
         fmt::print("  time step from now on {:.4g} s ([bonds] time_step)\n", sim.time_step());
       }
       const double bond_dt = estimate_bond_critical_time_step(sim);
+      if (built.bond_time_step_auto) {
+        const double step =
+            built.bond_time_step_safety * std::min(built.critical.value, bond_dt);
+        if (std::isfinite(step) && step > 0) sim.set_time_step(step);
+        fmt::print("  time step from now on {:.4g} s ([bonds] time_step = \"auto\": {:g} x the "
+                   "bonds' critical {:.4g} s and the grains' {:.4g} s)\n",
+                   sim.time_step(), built.bond_time_step_safety, bond_dt,
+                   built.critical.value);
+      }
       if (sim.time_step() > bond_dt) {
         const std::string message = fmt::format(
             "{}: time step {:g} s is above the critical time step {:.4g} s of the bonds (stiffer "

@@ -428,6 +428,8 @@ BuiltScenario build_simulation(const Scenario& s) {
     built.bonds = true;
     built.bond_time = s.bonds.create_at_time;
     built.bond_time_step = s.bonds.time_step;
+    built.bond_time_step_auto = s.bonds.time_step_auto;
+    built.bond_time_step_safety = s.time_step_safety;
     built.bond_creation.distance_factor = s.bonds.distance_factor;
     built.bond_creation.reference =
         s.bonds.reference == "stress_free"

@@ -42,6 +42,10 @@ struct BuiltScenario {
   bool bonds = false;
   double bond_time = 0;
   double bond_time_step = 0;  // s: [bonds] time_step, set when the bonds are created; 0: keep
+  // [bonds] time_step = "auto": the step from bond creation on is bond_time_step_safety x the
+  // smaller of the grains' critical step and the bonds' (estimated once the bonds exist).
+  bool bond_time_step_auto = false;
+  double bond_time_step_safety = 0.3;
   BondCreation bond_creation;
   BondFactory bond_factory;
   std::pair<double, double> bond_table_range{0, 100};  // levels outside use the nearest row

@@ -815,9 +815,17 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     b.create_at_time = r.number("create_at_time", 0.0, non_negative, "must be a number >= 0 (s)");
     // Stiff bonds (e.g. from the unit cell) need a step far below what the loose grains need
     // while they are poured; this lets the pour run at the grains' step.
-    b.time_step = r.number(
-        "time_step", 0.0, [](double v) { return v > 0.0; },
-        "must be a number > 0 (s): the time step from the creation of the bonds on");
+    const std::string valid_step =
+        "must be a number > 0 (s): the time step from the creation of the bonds on, or \"auto\" "
+        "([simulation] time_step_safety x the smaller of the grains' and the bonds' critical step)";
+    const toml::node* step = r.get("time_step");
+    if (step != nullptr && step->is_string()) {
+      const std::string text = step->value_or(std::string());
+      if (text != "auto") r.fail("time_step", "\"" + text + "\"", valid_step);
+      b.time_step_auto = true;
+    } else {
+      b.time_step = r.number("time_step", 0.0, [](double v) { return v > 0.0; }, valid_step);
+    }
     b.distance_factor = r.number(
         "interaction_distance_factor", 1.0, [](double v) { return v >= 1.0 && v <= 3.0; },
         "must be a number in [1, 3] (pairs closer than factor * (R1 + R2) are bonded)");

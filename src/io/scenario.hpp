@@ -71,6 +71,7 @@ struct BondConfig {
   bool enabled = false;
   double create_at_time = 0.0;  // s
   double time_step = 0.0;       // s: the time step from bond creation on; 0 keeps [simulation]'s
+  bool time_step_auto = false;  // "auto": time_step_safety x min(grains', bonds' critical step)
   double distance_factor = 1.0;
   std::string reference = "keep_compression";  // or "stress_free" or "yade" (BondCreation)
   bool moment_breakage = false;

@@ -69,6 +69,15 @@ done
 python3 -c "import json,sys; w=json.load(open('$work/stress/summary.json'))['bonds']['weight_check']; sys.exit(0 if w['weaker_than_threshold']==w['bonds_checked']>0 else 1)" \
   || fail "expected every 20 % bond weak under the stress rule"
 
+# [bonds] time_step = "auto": from bond creation on, time_step_safety x the smaller critical step.
+sed 's/^\[bonds\]$/[bonds]\ntime_step = "auto"/' "$work/stress.toml" >"$work/auto.toml"
+"$micpdem" run "$work/auto.toml" --out "$work/auto" --max-steps 2 -j 1 >"$work/auto.out" 2>/dev/null \
+  || fail "time_step = auto run failed"
+grep -q 'time_step = "auto"' "$work/auto.out" || fail "no auto time step line: $(cat "$work/auto.out")"
+sed 's/^\[bonds\]$/[bonds]\ntime_step = "often"/' "$work/stress.toml" >"$work/auto_bad.toml"
+"$micpdem" run "$work/auto_bad.toml" --out "$work/auto_bad" 2>"$work/auto_bad.err"
+[ $? = 2 ] && grep -q "time_step" "$work/auto_bad.err" || fail "time_step = often not refused"
+
 write_scenario "$work/bad.toml" bond_number ""
 "$micpdem" run "$work/bad.toml" --out "$work/bad" --max-steps 2 2>"$work/bad.err"
 rc=$?
