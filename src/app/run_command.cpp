@@ -544,6 +544,10 @@ int run_command(const RunOptions& options) {
           {"initial_height", c.initial_height},
           {"area", c.area},
           {"stress_definition", "top platen force / initial area"},
+          {"peak_detection", c.peak_quasi_static ? "quasi_static" : "max"},
+          {"quasi_static_rows", c.quasi_static_rows},
+          {"rows", c.rows},
+          {"inertial_number_at_peak", c.inertial_number_at_peak},
           {"end", compression->end_reason()}};
     }
     if (triaxial) {

@@ -1025,6 +1025,19 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
                                  "must be a number >= 0 (m; 0: from the grains)");
     c.record_interval = r.count("record_interval", c.record_interval, "must be an integer >= 1");
     if (c.record_interval == 0) r.fail("record_interval", "0", "must be an integer >= 1 (steps)");
+    const std::string valid_peak =
+        "must be \"max\" (the largest platen stress) or \"quasi_static\" (the largest where the "
+        "Love-Weber stress agrees with the platen's and the inertial number is low)";
+    const std::string peak = r.string("peak", "max", valid_peak);
+    if (peak != "max" && peak != "quasi_static") r.fail("peak", "\"" + peak + "\"", valid_peak);
+    c.peak_quasi_static = peak == "quasi_static";
+    c.quasi_static_tolerance = r.number(
+        "quasi_static_tolerance", c.quasi_static_tolerance, [](double v) { return v > 0 && v < 1; },
+        "must be a number in (0, 1): |Love-Weber - platen| / platen of a quasi-static row");
+    c.quasi_static_inertial_number = r.number("quasi_static_inertial_number",
+                                              c.quasi_static_inertial_number, positive,
+                                              "must be a number > 0 (largest inertial number of "
+                                              "a quasi-static row)");
     r.finish();
   }
   if (const toml::table* t = subtable(root, "triaxial", file)) {

@@ -21,6 +21,13 @@ struct CompressionConfig {
   double stop_after_drop = 0;
   double sample_diameter = 0;           // m, for the area; 0: from the grains at the start
   std::uint64_t record_interval = 200;  // steps between rows of compression.csv
+  // "max": the peak is the largest platen stress. "quasi_static": the largest over the rows where
+  // the sample carries what the platen applies (|Love-Weber zz - platen| <= quasi_static_tolerance
+  // x platen) at an inertial number <= quasi_static_inertial_number: platen seating on the top
+  // grains and dynamic bursts, where the two disagree, are left out.
+  bool peak_quasi_static = false;
+  double quasi_static_tolerance = 0.2;
+  double quasi_static_inertial_number = 1e-3;
 };
 
 }  // namespace micpdem

@@ -101,19 +101,38 @@ bool CompressionTest::update(Simulation& sim) {
   return done_;
 }
 
+bool is_quasi_static_row(const CompressionRecord& r, double tolerance,
+                         double max_inertial_number) {
+  return r.axial_stress > 0 && r.inertial_number <= max_inertial_number &&
+         std::abs(r.love_weber_zz - r.axial_stress) <= tolerance * r.axial_stress;
+}
+
 CompressionSummary CompressionTest::summary() const {
   CompressionSummary s;
   s.initial_height = h0_;
   s.area = area_;
   if (records_.empty()) return s;
   std::vector<double> strain, stress;
-  for (const CompressionRecord& r : records_) {
+  std::vector<std::size_t> row_of;  // index into records_ of each point of the curve
+  s.rows = records_.size();
+  s.peak_quasi_static = config_.peak_quasi_static;
+  for (std::size_t k = 0; k < records_.size(); ++k) {
+    const CompressionRecord& r = records_[k];
+    s.max_inertial_number = std::max(s.max_inertial_number, r.inertial_number);
+    if (config_.peak_quasi_static &&
+        !is_quasi_static_row(r, config_.quasi_static_tolerance,
+                             config_.quasi_static_inertial_number)) {
+      continue;
+    }
     strain.push_back(r.axial_strain);
     stress.push_back(r.axial_stress);
-    s.max_inertial_number = std::max(s.max_inertial_number, r.inertial_number);
+    row_of.push_back(k);
   }
+  s.quasi_static_rows = strain.size();
+  if (strain.empty()) return s;  // no quasi-static row: no peak (summary says 0 rows)
   const CurveFeatures f = curve_features(strain, stress);
-  const std::size_t peak = f.peak_index;
+  const std::size_t peak = row_of[f.peak_index];
+  s.inertial_number_at_peak = records_[peak].inertial_number;
   s.peak_stress = f.peak_stress;
   s.strain_at_peak = f.strain_at_peak;
   s.peak_found = f.peak_found;

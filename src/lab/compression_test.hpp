@@ -27,7 +27,16 @@ struct CompressionSummary {
   double love_weber_max_difference = 0;  // max |LW - platen| / platen, 20-90 % of the peak, rising
   double broken_fraction = 0;
   double initial_height = 0, area = 0;
+  bool peak_quasi_static = false;     // the peak was taken over the quasi-static rows only
+  std::size_t quasi_static_rows = 0;  // rows that passed (all rows with "max")
+  std::size_t rows = 0;
+  double inertial_number_at_peak = 0;
 };
+
+// Whether a row counts for the peak under [compression] peak = "quasi_static": it carries load,
+// its Love-Weber axial stress is within `tolerance` x the platen stress, and its inertial number
+// is at most `max_inertial_number`.
+bool is_quasi_static_row(const CompressionRecord& r, double tolerance, double max_inertial_number);
 
 // Drives unconfined compression: at start_time the lateral walls are switched off, the top
 // platen is placed on the sample's top and moved towards the bottom at strain_rate * H0; rows are

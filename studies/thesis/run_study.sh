@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The study's experiments end to end (docs/reproduction.md): every stage's scenarios at their
+# current parameter sets, three seeds each, then one HTML report with the laboratory data and one
+# table. Calls micpdem commands only.
+#   studies/thesis/run_study.sh --out DIR [--jobs N] [--micpdem PATH] [--calibrate] [--stages "heap slump triaxial"]
+# --calibrate also reruns the stages' calibrations (hours; resumable: the same command goes on
+# where a cut-short one stopped).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+micpdem="$root/build/micpdem"
+out=""
+jobs=2
+calibrate=0
+stages="heap slump triaxial"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift 2 ;;
+    --jobs) jobs="$2"; shift 2 ;;
+    --micpdem) micpdem="$2"; shift 2 ;;
+    --calibrate) calibrate=1; shift ;;
+    --stages) stages="$2"; shift 2 ;;
+    *) echo "error: unknown argument '$1' (valid: --out DIR, --jobs N, --micpdem PATH, --calibrate, --stages LIST)" >&2; exit 2 ;;
+  esac
+done
+[ -n "$out" ] || { echo "error: --out DIR is required" >&2; exit 2; }
+[ -x "$micpdem" ] || { echo "error: --micpdem '$micpdem': not an executable (build first: scripts/build.sh)" >&2; exit 2; }
+mkdir -p "$out"
+folders=()
+experiments=()
+stage_on() { [[ " $stages " == *" $1 "* ]]; }
+
+if stage_on heap; then
+  "$micpdem" sweep "$here/heap/heap_untreated.toml" --out "$out/heap_untreated" --jobs "$jobs"
+  "$micpdem" sweep "$here/heap/heap_4day.toml" --out "$out/heap_4day" --jobs "$jobs"
+  folders+=("$out/heap_untreated" "$out/heap_4day")
+  experiments+=(--experiment "$root/data/experiments/heap_experiments.csv")
+fi
+if stage_on slump; then
+  "$micpdem" sweep "$here/slump/slump_glass_beads.toml" --out "$out/slump" --jobs "$jobs"
+  folders+=("$out/slump")
+fi
+if stage_on triaxial; then
+  if [ "$calibrate" = 1 ]; then
+    "$micpdem" calibrate "$here/triaxial/triaxial_loose_calibration.toml" \
+      --out "$out/triaxial_loose_calibration" --jobs "$jobs"
+    folders+=("$out/triaxial_loose_calibration")
+  fi
+  "$micpdem" sweep "$here/triaxial/triaxial_loose_full.toml" --out "$out/triaxial_loose_full" --jobs "$jobs"
+  folders+=("$out/triaxial_loose_full")
+  experiments+=(--experiment "$root/data/experiments/triaxial_experiments.csv")
+fi
+"$micpdem" report "${folders[@]}" "${experiments[@]}" --out "$out/report.html"
+# One table: every sweep's seed means and standard deviations, stage by stage.
+{
+  for f in "${folders[@]}"; do
+    if [ -f "$f/sweep_seeds.csv" ]; then
+      echo "# $(basename "$f")"
+      cat "$f/sweep_seeds.csv"
+    fi
+  done
+} > "$out/study_table.csv"
+echo "study: $out/report.html, $out/study_table.csv"
