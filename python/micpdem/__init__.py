@@ -23,6 +23,11 @@ from typing import Any, Mapping, Optional, Union
 
 import numpy as np
 
+# libgomp reads its wait policy when it is loaded (with _core): a short spin, as the micpdem
+# program sets for itself, so that a waiting thread does not take a busy machine's cores.
+if "OMP_WAIT_POLICY" not in os.environ and "GOMP_SPINCOUNT" not in os.environ:
+    os.environ["GOMP_SPINCOUNT"] = "1000"
+
 from . import _core
 from ._core import Scenario, ScenarioError
 from ._toml import ConversionError, to_toml

@@ -11,9 +11,11 @@
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
 #include "app/unitcell_command.hpp"
+#include "core/process.hpp"
 #include "micpdem/version.hpp"
 
 int main(int argc, char** argv) {
+  micpdem::use_short_openmp_spin(argv);  // before anything else: it may re-execute the program
   CLI::App app{
       "micpdem: discrete element simulation of sand cemented by microbially induced calcite "
       "precipitation.\nScenario files are TOML (see docs/scenario-format.md); all quantities SI."};
@@ -39,6 +41,9 @@ int main(int argc, char** argv) {
       ->add_option("--threads,-j", run.threads,
                    "OpenMP threads (results are bit-identical for any count)")
       ->default_val(1);
+  run_cmd->add_flag("--fixed-threads", run.fixed_threads,
+                    "Run every step on --threads (by default a multi-threaded run falls back to "
+                    "one thread while that is faster, on a busy machine)");
   run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps (an integer >= 1)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line");
   run_cmd->add_flag("--oversubscribe", run.oversubscribe,

@@ -18,6 +18,7 @@
 #include "io/build.hpp"
 #include "io/output.hpp"
 #include "sim/health.hpp"
+#include "sim/thread_governor.hpp"
 #include "lab/compression_test.hpp"
 #include "lab/triaxial_test.hpp"
 #include "lab/heap_test.hpp"
@@ -266,6 +267,10 @@ int run_command(const RunOptions& options) {
     work();
     output_seconds += std::chrono::duration<double>(clock() - t0).count();
   };
+  // With more than one thread, fall back to one while that is faster (a busy machine).
+  std::optional<ThreadGovernor> governor;
+  if (options.threads > 1 && !options.fixed_threads) governor.emplace(options.threads);
+  int governed_threads = options.threads;
   const std::uint64_t first_step = sim.step_count();
   const auto loop_start = clock();
   bool bonded = !built.bonds;
@@ -329,7 +334,15 @@ int run_command(const RunOptions& options) {
     });
     while (stop_reason.empty()) {
       create_bonds_when_due();
+      if (governor && governor->threads() != governed_threads) {
+        governed_threads = governor->threads();
+        omp_set_num_threads(governed_threads);
+      }
+      const auto step_start = clock();
       sim.step();
+      if (governor) {
+        governor->record_step(std::chrono::duration<double>(clock() - step_start).count());
+      }
       const std::uint64_t step = sim.step_count();
       if (step % out.history_interval == 0) timed([&] { history.record(sim); });
       if (out.snapshot_interval > 0 && step % out.snapshot_interval == 0) {
@@ -423,6 +436,7 @@ int run_command(const RunOptions& options) {
     summary["stop_reason"] = stop_reason;
     summary["seed"] = scenario.seed;
     summary["threads"] = options.threads;
+    summary["steps_on_one_thread"] = governor ? governor->steps_on_one_thread() : 0;
     summary["steps"] = steps;
     summary["simulated_time"] = sim.time();
     summary["particles"] = sim.particles().size();

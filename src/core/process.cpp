@@ -1,9 +1,11 @@
 #include "core/process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +14,8 @@
 namespace micpdem {
 
 namespace {
+
+constexpr const char* kOpenMpSpinCount = "1000";
 
 int exit_code_of(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -120,6 +124,25 @@ std::filesystem::path own_executable() {
   if (ec)
     throw std::runtime_error("cannot find the running program (/proc/self/exe): " + ec.message());
   return self;
+}
+
+int available_hardware_threads() {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof(mask), &mask) == 0) return std::max(1, CPU_COUNT(&mask));
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  return online > 0 ? static_cast<int>(online) : 1;
+}
+
+void use_short_openmp_spin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  // kOpenMpSpinCount spins of a pause instruction: some tens of microseconds, then the waiting
+  // thread sleeps (libgomp's default spins 300 times longer). docs/performance.md, "Busy machines".
+  if (setenv("GOMP_SPINCOUNT", kOpenMpSpinCount, 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Could not re-execute (no /proc): go on as started, without the variable in the environment
+  // of the children either, so that they try the same.
+  unsetenv("GOMP_SPINCOUNT");
 }
 
 }  // namespace micpdem
