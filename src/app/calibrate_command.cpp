@@ -335,7 +335,8 @@ PlotScript fit_plot(const std::string& name) {
 
 }  // namespace
 
-int calibrate_command(const CalibrateOptions& options) {
+int calibrate_command(const CalibrateOptions& requested) {
+  CalibrateOptions options = requested;  // with threads_per_job resolved
   CalibrationPlan plan;
   std::vector<PointEvaluation> logged;
   const std::filesystem::path log_file = options.out / "evaluations.csv";
@@ -343,10 +344,7 @@ int calibrate_command(const CalibrateOptions& options) {
     if (options.jobs < 1) {
       throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
     }
-    if (options.threads_per_job < 1) {
-      throw InputError(
-          fmt::format("--threads-per-job {}: must be an integer >= 1", options.threads_per_job));
-    }
+    options.threads_per_job = choose_threads_per_job(options.jobs, options.threads_per_job);
     plan = load_calibration(options.calibration);
     logged = read_evaluation_log(plan, log_file);
   } catch (const InputError& e) {

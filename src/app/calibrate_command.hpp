@@ -7,7 +7,7 @@ struct CalibrateOptions {
   std::filesystem::path calibration;  // the calibration file (docs/calibration.md)
   std::filesystem::path out;          // evaluations.csv, evaluations/, best/, calibration.json
   int jobs = 1;                       // runs at once (child processes)
-  int threads_per_job = 1;            // OpenMP threads of each run
+  int threads_per_job = 0;            // OpenMP threads of each run; 0: hardware / jobs
   bool quiet = false;                 // no progress lines
 };
 

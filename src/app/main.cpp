@@ -86,8 +86,8 @@ int main(int argc, char** argv) {
       ->required();
   sweep_cmd->add_option("--out,-o", sweep.out, "Folder for the cases and the tables")->required();
   sweep_cmd->add_option("--jobs,-J", sweep.jobs, "Cases run at once")->default_val(1);
-  sweep_cmd->add_option("--threads-per-job", sweep.threads_per_job, "OpenMP threads per case")
-      ->default_val(1);
+  sweep_cmd->add_option("--threads-per-job", sweep.threads_per_job,
+                        "OpenMP threads per case (default: hardware threads / jobs, at least 1)");
   sweep_cmd->add_option("--max-steps", sweep_max_steps, "Override [stop] max_steps in every case");
 
   micpdem::CalibrateOptions calibrate;
@@ -106,8 +106,7 @@ int main(int argc, char** argv) {
       ->required();
   calibrate_cmd->add_option("--jobs,-J", calibrate.jobs, "Runs at once")->default_val(1);
   calibrate_cmd->add_option("--threads-per-job", calibrate.threads_per_job,
-                            "OpenMP threads per run")
-      ->default_val(1);
+                            "OpenMP threads per run (default: hardware threads / jobs, at least 1)");
   calibrate_cmd->add_flag("--quiet,-q", calibrate.quiet, "No progress lines");
 
   micpdem::ReportOptions report;

@@ -214,16 +214,14 @@ std::string seed_statistics_csv(const SweepPlan& plan, const std::vector<CaseRes
 
 }  // namespace
 
-int sweep_command(const SweepOptions& options) {
+int sweep_command(const SweepOptions& requested) {
+  SweepOptions options = requested;  // with threads_per_job resolved
   SweepPlan plan;
   try {
     if (options.jobs < 1) {
       throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
     }
-    if (options.threads_per_job < 1) {
-      throw InputError(
-          fmt::format("--threads-per-job {}: must be an integer >= 1", options.threads_per_job));
-    }
+    options.threads_per_job = choose_threads_per_job(options.jobs, options.threads_per_job);
     plan = load_sweep(options.scenario);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -9,7 +9,7 @@ struct SweepOptions {
   std::filesystem::path scenario;  // a scenario with a [sweep] table
   std::filesystem::path out;       // receives case_NNN/ folders, sweep.csv, sweep.json, plot
   int jobs = 1;                    // cases run at once (child processes)
-  int threads_per_job = 1;         // OpenMP threads of each case (micpdem run --threads)
+  int threads_per_job = 0;         // OpenMP threads of each case; 0: hardware / jobs
   std::optional<std::uint64_t> max_steps;  // passed to every case (micpdem run --max-steps)
 };
 

@@ -1,5 +1,7 @@
 #include "core/process.hpp"
 
+#include <fmt/format.h>
+
 #include <fcntl.h>
 #include <sched.h>
 #include <sys/wait.h>
@@ -10,6 +12,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+
+#include "core/error.hpp"
 
 namespace micpdem {
 
@@ -132,6 +136,24 @@ int available_hardware_threads() {
   if (sched_getaffinity(0, sizeof(mask), &mask) == 0) return std::max(1, CPU_COUNT(&mask));
   const long online = sysconf(_SC_NPROCESSORS_ONLN);
   return online > 0 ? static_cast<int>(online) : 1;
+}
+
+int choose_threads_per_job(int jobs, int threads_per_job, const char* option) {
+  const int hardware = available_hardware_threads();
+  if (threads_per_job < 0) {
+    throw InputError(fmt::format("{} {}: must be an integer >= 1 (or 0: {} hardware threads / "
+                                 "jobs)",
+                                 option, threads_per_job, hardware));
+  }
+  if (threads_per_job == 0) return std::max(1, hardware / std::max(1, jobs));
+  if (threads_per_job > 1 && static_cast<long>(jobs) * threads_per_job > hardware) {
+    throw InputError(fmt::format(
+        "{} {} with --jobs {}: {} threads on {} hardware threads; multi-threaded runs that share "
+        "cores slow each other down (use {} {} or leave it out)",
+        option, threads_per_job, jobs, static_cast<long>(jobs) * threads_per_job, hardware, option,
+        std::max(1, hardware / std::max(1, jobs))));
+  }
+  return threads_per_job;
 }
 
 void use_short_openmp_spin(char** argv) {

@@ -43,6 +43,13 @@ std::filesystem::path own_executable();
 // count), at least 1.
 int available_hardware_threads();
 
+// The OpenMP threads of each of `jobs` child runs: `threads_per_job`, or when it is 0, as many as
+// fit (available hardware threads / jobs, at least 1). Throws InputError when it is negative, or
+// above 1 with jobs x threads above the hardware threads: multi-threaded runs that share cores
+// wait for each other's descheduled threads at every step. (Single-threaded jobs beyond the cores
+// merely take turns.) `option` names the option in the message.
+int choose_threads_per_job(int jobs, int threads_per_job, const char* option = "--threads-per-job");
+
 // libgomp reads its wait policy from the environment once, when it is loaded, before main().
 // Its default lets a thread that reaches a barrier spin for a long time; when another process
 // holds the other core, the spinning thread takes the time the thread it waits for needs, and a
