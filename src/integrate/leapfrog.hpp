@@ -14,9 +14,12 @@ void integrate_leapfrog(ParticleStore& particles, double dt, const Vec3& gravity
 // Cundall's non-viscous local damping on one component (YADE's "2nd order" form): the
 // acceleration is reduced or amplified by lambda depending on whether it works with or against
 // the mid-step velocity estimate v(t-dt/2) + dt/2 a. sign(0) = 0.
+// Branch-free (the sign of s is unpredictable, so branches mispredict about half the time); the
+// bits equal the branching form's: 1 - lambda * (+-1 or 0) is exactly 1 -+ lambda or 1.
 inline double cundall_damped(double a, double v, double dt, double lambda) {
   const double s = a * (v + 0.5 * dt * a);
-  return s > 0.0 ? a * (1.0 - lambda) : (s < 0.0 ? a * (1.0 + lambda) : a);
+  const double sign = static_cast<double>((s > 0.0) - (s < 0.0));
+  return a * (1.0 - lambda * sign);
 }
 
 }  // namespace micpdem
