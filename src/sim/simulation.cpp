@@ -117,8 +117,10 @@ ContactParameters Simulation::material_contact_parameters(std::size_t i, std::si
                                  p.radius[j], effective_mass);
 }
 
-ContactKinematics Simulation::pair_kinematics(std::size_t i, std::size_t j, const Vec3& d,
-                                              double distance) const {
+[[gnu::always_inline]] inline ContactKinematics Simulation::pair_kinematics(std::size_t i,
+                                                                            std::size_t j,
+                                                                            const Vec3& d,
+                                                                            double distance) const {
   const ParticleStore& p = particles_;
   const double r1 = p.radius[i], r2 = p.radius[j];
   const double sum = r1 + r2;
@@ -150,7 +152,8 @@ void Simulation::start_contact(ContactSlots& slots, std::size_t e,
   }
 }
 
-ContactForce Simulation::evaluate(ContactSlots& slots, std::size_t e, const ContactKinematics& k) {
+[[gnu::always_inline]] inline ContactForce Simulation::evaluate(ContactSlots& slots, std::size_t e,
+                                                                const ContactKinematics& k) {
   if (slots.has_moments()) {
     return evaluate_contact(slots.parameters[e], &slots.moment_parameters[e], k, slots.history[e],
                             &slots.moment_history[e], settings_.time_step);
@@ -159,8 +162,9 @@ ContactForce Simulation::evaluate(ContactSlots& slots, std::size_t e, const Cont
                           settings_.time_step);
 }
 
-bool Simulation::evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1,
-                               Vec3& torque_2) {
+[[gnu::always_inline]] inline bool Simulation::evaluate_pair(std::size_t i, std::size_t e,
+                                                             Vec3& force, Vec3& torque_1,
+                                                             Vec3& torque_2) {
   const std::uint32_t j = neighbors_.pair_partner[e];
   const ParticleStore& p = particles_;
   const Vec3 d = p.position[j] - p.position[i];
