@@ -1,17 +1,25 @@
 #include "core/process.hpp"
 
+#include <fmt/format.h>
+
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
+#include "core/error.hpp"
+
 namespace micpdem {
 
 namespace {
+
+constexpr const char* kOpenMpSpinCount = "1000";
 
 int exit_code_of(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -120,6 +128,43 @@ std::filesystem::path own_executable() {
   if (ec)
     throw std::runtime_error("cannot find the running program (/proc/self/exe): " + ec.message());
   return self;
+}
+
+int available_hardware_threads() {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  if (sched_getaffinity(0, sizeof(mask), &mask) == 0) return std::max(1, CPU_COUNT(&mask));
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  return online > 0 ? static_cast<int>(online) : 1;
+}
+
+int choose_threads_per_job(int jobs, int threads_per_job, const char* option) {
+  const int hardware = available_hardware_threads();
+  if (threads_per_job < 0) {
+    throw InputError(fmt::format("{} {}: must be an integer >= 1 (or 0: {} hardware threads / "
+                                 "jobs)",
+                                 option, threads_per_job, hardware));
+  }
+  if (threads_per_job == 0) return std::max(1, hardware / std::max(1, jobs));
+  if (threads_per_job > 1 && static_cast<long>(jobs) * threads_per_job > hardware) {
+    throw InputError(fmt::format(
+        "{} {} with --jobs {}: {} threads on {} hardware threads; multi-threaded runs that share "
+        "cores slow each other down (use {} {} or leave it out)",
+        option, threads_per_job, jobs, static_cast<long>(jobs) * threads_per_job, hardware, option,
+        std::max(1, hardware / std::max(1, jobs))));
+  }
+  return threads_per_job;
+}
+
+void use_short_openmp_spin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  // kOpenMpSpinCount spins of a pause instruction: some tens of microseconds, then the waiting
+  // thread sleeps (libgomp's default spins 300 times longer). docs/performance.md, "Busy machines".
+  if (setenv("GOMP_SPINCOUNT", kOpenMpSpinCount, 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Could not re-execute (no /proc): go on as started, without the variable in the environment
+  // of the children either, so that they try the same.
+  unsetenv("GOMP_SPINCOUNT");
 }
 
 }  // namespace micpdem

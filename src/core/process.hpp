@@ -39,4 +39,25 @@ std::optional<std::filesystem::path> find_executable(const std::string& name);
 // The path of the running executable (/proc/self/exe), for starting more of the same program.
 std::filesystem::path own_executable();
 
+// The hardware threads this process may run on (its CPU affinity mask, so taskset and cpusets
+// count), at least 1.
+int available_hardware_threads();
+
+// The OpenMP threads of each of `jobs` child runs: `threads_per_job`, or when it is 0, as many as
+// fit (available hardware threads / jobs, at least 1). Throws InputError when it is negative, or
+// above 1 with jobs x threads above the hardware threads: multi-threaded runs that share cores
+// wait for each other's descheduled threads at every step. (Single-threaded jobs beyond the cores
+// merely take turns.) `option` names the option in the message.
+int choose_threads_per_job(int jobs, int threads_per_job, const char* option = "--threads-per-job");
+
+// libgomp reads its wait policy from the environment once, when it is loaded, before main().
+// Its default lets a thread that reaches a barrier spin for a long time; when another process
+// holds the other core, the spinning thread takes the time the thread it waits for needs, and a
+// 2-thread run becomes several times slower than a 1-thread one. Called first in main(): when the
+// user has set neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT, sets a short spin (waiting threads
+// sleep after a few microseconds) and re-executes the program with the same arguments, so the
+// policy is in place before libgomp starts. Returns only when no re-execution was needed or it
+// failed (then the run goes on with libgomp's default).
+void use_short_openmp_spin(char** argv);
+
 }  // namespace micpdem
