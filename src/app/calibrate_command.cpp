@@ -53,9 +53,17 @@ void run_tasks(const std::vector<RunTask>& tasks, const std::filesystem::path& s
   while (!waiting.empty() || !running.empty()) {
     while (!waiting.empty() && running.size() < static_cast<std::size_t>(jobs)) {
       const RunTask& t = tasks[waiting.front()];
-      const std::vector<std::string> argv = {
-          self.string(), "run",    (t.folder / "scenario.toml").string(), "--out", t.folder.string(),
-          "--quiet",     "--threads", std::to_string(threads)};
+      // prepare() made the folder afresh; --overwrite keeps a rerun of a cut-short evaluation
+      // working even if a run's files were left there.
+      const std::vector<std::string> argv = {self.string(),
+                                             "run",
+                                             (t.folder / "scenario.toml").string(),
+                                             "--out",
+                                             t.folder.string(),
+                                             "--quiet",
+                                             "--overwrite",
+                                             "--threads",
+                                             std::to_string(threads)};
       try {
         running.push_back(start_process(argv, {}, t.folder / "log.txt"));
         running_task.push_back(waiting.front());

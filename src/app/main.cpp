@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "app/calibrate_command.hpp"
+#include "app/check_command.hpp"
 #include "app/mohr_coulomb_command.hpp"
 #include "app/plot_command.hpp"
 #include "app/report_command.hpp"
@@ -33,8 +34,14 @@ int main(int argc, char** argv) {
       "(particles.pvd, contacts.pvd with .vtu snapshots). A bad scenario gives a one-line error "
       "and exit code 2 before anything is written.");
   run_cmd->add_option("scenario", run.scenario, "Scenario file (.toml)")->required();
-  run_cmd->add_option("--out,-o", run.out, "Folder for the results (created if missing)")
+  run_cmd
+      ->add_option("--out,-o", run.out,
+                   "Folder for the results (created if missing; refused if it holds another "
+                   "run's results)")
       ->required();
+  run_cmd->add_flag("--overwrite", run.overwrite,
+                    "Delete the previous run's result files in --out (those listed in its "
+                    "run_files.txt, nothing else) before running");
   run_cmd
       ->add_option("--threads,-j", run.threads,
                    "OpenMP threads (results are bit-identical for any count)")
@@ -50,6 +57,15 @@ int main(int argc, char** argv) {
       "rolling/twist coefficients, normal_restitution), [[particles]] (file / sphere / lattice), "
       "[[wall]] (plane / plate / cylinder, velocity, removal_time). Every key with units and "
       "defaults: docs/scenario-format.md. Example: examples/pour/pour.toml.");
+
+  micpdem::CheckOptions check;
+  CLI::App* check_cmd = app.add_subcommand(
+      "check",
+      "Validate a scenario as 'micpdem run' would (keys, files, particles, walls, the time step "
+      "against the critical one, the lab tests' walls; not a [sample] packing) and print the "
+      "resolved parameters, the time step and an estimate of the steps. Writes nothing; exit "
+      "code 0 when valid, 2 with a one-line error otherwise.");
+  check_cmd->add_option("scenario", check.scenario, "Scenario file (.toml)")->required();
 
   micpdem::PlotCommandOptions plot;
   CLI::App* plot_cmd = app.add_subcommand(
@@ -166,6 +182,7 @@ int main(int argc, char** argv) {
     plot.svg = !plot_no_svg;
     return micpdem::plot_command(plot);
   }
+  if (check_cmd->parsed()) return micpdem::check_command(check);
   if (mohr_cmd->parsed()) return micpdem::mohr_coulomb_command(mohr);
   if (calibrate_cmd->parsed()) return micpdem::calibrate_command(calibrate);
   if (report_cmd->parsed()) return micpdem::report_command(report);

@@ -17,6 +17,7 @@
 #include "damage/damage_tracker.hpp"
 #include "io/build.hpp"
 #include "io/output.hpp"
+#include "io/result_folder.hpp"
 #include "sim/health.hpp"
 #include "lab/compression_test.hpp"
 #include "lab/triaxial_test.hpp"
@@ -143,6 +144,7 @@ int run_command(const RunOptions& options) {
   BuiltScenario built;
   try {
     scenario = load_scenario(options.scenario);
+    check_result_folder(options.out, options.overwrite);
     if (options.max_steps) scenario.stop.max_steps = *options.max_steps;
     const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (options.threads < 1 || (options.threads > hardware && !options.oversubscribe)) {
@@ -176,12 +178,56 @@ int run_command(const RunOptions& options) {
                sim.time_step(), built.critical.value);
   }
 
+  // The lab tests resolve their walls before anything is written. The heap test, or the slump
+  // box (the same procedure in a box; they exclude each other): outputs <heap_name>_profile.csv, <heap_name>_convergence.csv and summary "<heap_name>".
+  std::unique_ptr<HeapTest> heap;
+  const bool slump = scenario.slump.enabled;
+  const std::string heap_name = slump ? "slump" : "heap";
+  if (scenario.heap.enabled || slump) {
+    const HeapConfig& config = slump ? scenario.slump : scenario.heap;
+    try {
+      heap = std::make_unique<HeapTest>(config, sim);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+      return 2;
+    }
+  }
+
+  std::unique_ptr<CompressionTest> compression;
+  if (scenario.compression.enabled) {
+    try {
+      compression = std::make_unique<CompressionTest>(scenario.compression, sim);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+      return 2;
+    }
+  }
+
+  std::unique_ptr<TriaxialTest> triaxial;
+  if (scenario.triaxial.enabled) {
+    try {
+      triaxial = std::make_unique<TriaxialTest>(scenario.triaxial, sim);
+    } catch (const InputError& e) {
+      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+      return 2;
+    }
+  }
+
+  if (options.overwrite) remove_previous_results(options.out);
   std::error_code ec;
   std::filesystem::create_directories(options.out, ec);
   if (ec) {
     fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
                ec.message());
     return 2;
+  }
+  // From here on the folder holds this run's results: run_files.txt lists them (--overwrite).
+  RunFileList run_files(options.out);
+  try {
+    run_files.write();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: --out {}: {}\n", options.out.string(), e.what());
+    return 1;
   }
 
   const SampleReport& sample = built.sample;
@@ -207,41 +253,10 @@ int run_command(const RunOptions& options) {
     }
   }
 
-  // The heap test, or the slump box (the same procedure in a box; they exclude each other):
-  // outputs <heap_name>_profile.csv, <heap_name>_convergence.csv and summary "<heap_name>".
-  std::unique_ptr<HeapTest> heap;
-  const bool slump = scenario.slump.enabled;
-  const std::string heap_name = slump ? "slump" : "heap";
-  if (scenario.heap.enabled || slump) {
+  if (heap) {
     const HeapConfig& config = slump ? scenario.slump : scenario.heap;
-    try {
-      heap = std::make_unique<HeapTest>(config, sim);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
-      return 2;
-    }
     fmt::print("  {} test: settle in '{}', then {} it; profile bins {:.3g} mm\n", heap_name,
                config.mould, config.lift_speed > 0 ? "lift" : "remove", heap->bin_width() * 1e3);
-  }
-
-  std::unique_ptr<CompressionTest> compression;
-  if (scenario.compression.enabled) {
-    try {
-      compression = std::make_unique<CompressionTest>(scenario.compression, sim);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
-      return 2;
-    }
-  }
-
-  std::unique_ptr<TriaxialTest> triaxial;
-  if (scenario.triaxial.enabled) {
-    try {
-      triaxial = std::make_unique<TriaxialTest>(scenario.triaxial, sim);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
-      return 2;
-    }
   }
 
   const StopConfig& stop = scenario.stop;
@@ -337,6 +352,7 @@ int run_command(const RunOptions& options) {
           vtk.snapshot(sim);
           history.write(options.out / "history.csv");
           if (built.bonds) write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
+          run_files.write();
         });
       }
       if (heap && heap->update(sim)) stop_reason = heap_name + " test: " + heap->end_reason();
@@ -575,6 +591,12 @@ int run_command(const RunOptions& options) {
     return 1;
   }
   if (scenario.output.plots) plot_results_after_run(options.out);  // docs/plots.md
+  try {
+    run_files.write();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: writing results to {}: {}\n", options.out.string(), e.what());
+    return 1;
+  }
   if (!error.empty()) {
     fmt::print(stderr, "error: the run stopped at step {}: {}\n", sim.step_count(), error);
     return 1;

@@ -12,6 +12,7 @@ struct RunOptions {
   std::optional<std::uint64_t> max_steps;  // overrides [stop] max_steps
   bool quiet = false;
   bool oversubscribe = false;  // allow more threads than hardware threads
+  bool overwrite = false;      // delete a previous run's results in `out` first
 };
 
 // `micpdem run`: returns the process exit code (0 ok, 1 failed during the run, 2 bad input).

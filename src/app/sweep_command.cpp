@@ -280,6 +280,8 @@ int sweep_command(const SweepOptions& options) {
                                        "--out",
                                        results[c].folder.string(),
                                        "--quiet",
+                                       // A rerun of the sweep replaces its cases' results.
+                                       "--overwrite",
                                        "--threads",
                                        std::to_string(options.threads_per_job)};
       if (options.max_steps) {

@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -29,7 +30,7 @@ std::string describe(const toml::node& node) {
   }
   std::string s = out.str();
   for (char& c : s) {
-    if (c == '\n') c = ' ';
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';  // one line, whatever the value holds
   }
   return s;
 }
@@ -137,6 +138,23 @@ class TableReader {
     return string(key, "", valid);
   }
 
+  // A name that other keys and the output refer to (wall, material): letters, digits, '_', '-'
+  // and '.' only, because it becomes part of history.csv column names and of file names.
+  std::string name(const std::string& key, const std::string& fallback, const std::string& what) {
+    const std::string valid = "must be a name of 1 to 64 letters, digits, '_', '-' or '.' (" +
+                              what + ")";
+    const toml::node* node = get(key);
+    const std::string value = node ? string(key, "", valid) : fallback;
+    if (!is_safe_name(value)) fail(key, node ? describe(*node) : "\"" + value + "\"", valid);
+    return value;
+  }
+  static bool is_safe_name(const std::string& name) {
+    if (name.empty() || name.size() > 64) return false;
+    return std::all_of(name.begin(), name.end(), [](unsigned char c) {
+      return std::isalnum(c) != 0 || c == '_' || c == '-' || c == '.';
+    });
+  }
+
   // An array of non-empty strings (empty array when absent).
   std::vector<std::string> string_list(const std::string& key, const std::string& valid) {
     std::vector<std::string> out;
@@ -218,7 +236,8 @@ constexpr double kDegree = std::numbers::pi / 180.0;
 
 Material read_material(TableReader& r) {
   Material m;
-  m.name = r.required_string("name", "must be a non-empty string naming the material");
+  if (!r.has("name")) r.fail_missing("name", "must be a string naming the material");
+  m.name = r.name("name", "", "the material's name");
   m.density = r.required_number("density", positive, "must be a number > 0 (kg/m^3)");
   m.contact_modulus =
       r.required_number("contact_modulus", positive, "must be a number > 0 (Pa; k_n = E_c R)");
@@ -359,7 +378,7 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
 WallConfig read_wall(TableReader& r, std::size_t index) {
   WallConfig c;
   Wall& w = c.wall;
-  w.name = r.string("name", fmt::format("wall{}", index), "must be a non-empty string");
+  w.name = r.name("name", fmt::format("wall{}", index), "the wall's name, used in history.csv");
   c.material = r.required_string("material", "must name a [[material]]");
   const std::string type =
       r.required_string("type", "must be \"plane\", \"plate\" or \"cylinder\"");
@@ -677,6 +696,12 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
   Scenario s;
   s.file = path;
   const std::filesystem::path folder = path.parent_path();
+  // Walls the lab tests name, checked once all walls are known (so that a wrong name is refused
+  // before any packing or output): table, key, name.
+  struct WallReference {
+    std::string table, key, name;
+  };
+  std::vector<WallReference> wall_references;
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
     static const std::set<std::string> top = {
@@ -695,7 +720,13 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
   {
     const toml::table* t = subtable(root, "simulation", file);
     TableReader r(t ? *t : empty, file, "[simulation]");
-    s.name = r.string("name", path.stem().string(), "must be a non-empty string");
+    const std::string name_valid = "must be a non-empty string without control characters";
+    s.name = r.string("name", path.stem().string(), name_valid);
+    const auto control = [](unsigned char c) { return c < 0x20 || c == 0x7f; };
+    if (std::any_of(s.name.begin(), s.name.end(), control)) {
+      if (r.has("name")) r.fail("name", describe(*r.get("name")), name_valid);
+      std::replace_if(s.name.begin(), s.name.end(), control, '_');  // from the file name
+    }
     s.seed = r.count("seed", 1, "must be an integer >= 0");
     if (r.has("time_step")) {
       s.time_step = r.number("time_step", 0.0, positive, "must be a number > 0 (s)");
@@ -989,8 +1020,13 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     c.enabled = true;
     c.top = r.string("top", c.top, "must name the moving platen wall (normal [0, 0, -1])");
     c.bottom = r.string("bottom", c.bottom, "must name the fixed platen wall");
+    wall_references.push_back({"compression", "top", c.top});
+    wall_references.push_back({"compression", "bottom", c.bottom});
     if (r.has("remove_at_start")) {
       c.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
+      for (const std::string& w : c.remove_at_start) {
+        wall_references.push_back({"compression", "remove_at_start", w});
+      }
     }
     c.start_time = r.number("start_time", 0.0, non_negative, "must be a number >= 0 (s)");
     c.release_time = r.number(
@@ -1019,8 +1055,13 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     c.enabled = true;
     c.top = r.string("top", c.top, "must name the moving platen wall (normal [0, 0, -1])");
     c.bottom = r.string("bottom", c.bottom, "must name the fixed platen wall (normal [0, 0, 1])");
+    wall_references.push_back({"triaxial", "top", c.top});
+    wall_references.push_back({"triaxial", "bottom", c.bottom});
     if (r.has("remove_at_start")) {
       c.remove_at_start = r.string_list("remove_at_start", "must be an array of wall names");
+      for (const std::string& w : c.remove_at_start) {
+        wall_references.push_back({"triaxial", "remove_at_start", w});
+      }
     }
     c.confining_pressure =
         r.required_number("confining_pressure", positive, "must be a number > 0 (Pa)");
@@ -1124,6 +1165,9 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
   if (const toml::table* t = subtable(root, "heap", file)) {
     TableReader r(*t, file, "[heap]");
     read_heap(r, s.heap, /*slump=*/false);
+    wall_references.push_back({"heap", "mould", s.heap.mould});
+    wall_references.push_back({"heap", "floor", s.heap.floor});
+    // remove_at_start of a heap names walls removed "if present" (default "top").
     check_floor_material(r, s.heap);
     r.finish();
   }
@@ -1133,6 +1177,9 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     }
     TableReader r(*t, file, "[slump]");
     read_heap(r, s.slump, /*slump=*/true);
+    wall_references.push_back({"slump", "walls", s.slump.mould});
+    for (const std::string& w : s.slump.also_removed) wall_references.push_back({"slump", "walls", w});
+    wall_references.push_back({"slump", "floor", s.slump.floor});
     check_floor_material(r, s.slump);
     r.finish();
   }
@@ -1144,9 +1191,16 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
   // The walls a bond may name: the [[wall]]s and the [sample]'s container walls. Names must be
   // unique: bonds, wall forces in the output and the lab tests find a wall by its name.
   std::vector<std::string> wall_names;
-  for (const WallConfig& w : s.walls) wall_names.push_back(w.wall.name);
+  std::vector<Vec3> wall_normals;
+  for (const WallConfig& w : s.walls) {
+    wall_names.push_back(w.wall.name);
+    wall_normals.push_back(w.wall.normal);
+  }
   if (s.sample.enabled && s.sample.container_walls) {
-    for (const Wall& w : s.sample.container.walls(0)) wall_names.push_back(w.name);
+    for (const Wall& w : s.sample.container.walls(0)) {
+      wall_names.push_back(w.name);
+      wall_normals.push_back(w.normal);
+    }
   }
   for (std::size_t i = 0; i < wall_names.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
@@ -1172,6 +1226,32 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
           fmt::format("{}: [bonds] key 'walls' = \"{}\": no wall has that name ([[wall]]s and "
                       "[sample] container walls: {})",
                       file, name, names.empty() ? "none" : names));
+    }
+  }
+  // The lab tests' walls, with the checks their constructors make again on the built walls.
+  for (const WallReference& ref : wall_references) {
+    const auto it = std::find(wall_names.begin(), wall_names.end(), ref.name);
+    if (it == wall_names.end()) {
+      std::string names;
+      for (const std::string& w : wall_names) names += (names.empty() ? "" : ", ") + w;
+      throw InputError(fmt::format(
+          "{}: [{}] key '{}' = \"{}\": no wall has that name ([[wall]]s and [sample] container "
+          "walls: {})",
+          file, ref.table, ref.key, ref.name, names.empty() ? "none" : names));
+    }
+    const Vec3& normal = wall_normals[static_cast<std::size_t>(it - wall_names.begin())];
+    const bool platen = ref.table == "compression" || ref.table == "triaxial";
+    if (platen && ref.key == "top" &&
+        (std::abs(std::abs(normal.z()) - 1.0) > 1e-12 || normal.z() > 0)) {
+      throw InputError(fmt::format(
+          "{}: [{}] key 'top' = \"{}\": the top platen must face down (normal [0, 0, -1])", file,
+          ref.table, ref.name));
+    }
+    if (ref.table == "triaxial" && ref.key == "bottom" && std::abs(normal.z() - 1.0) > 1e-12) {
+      throw InputError(fmt::format(
+          "{}: [triaxial] key 'bottom' = \"{}\": the bottom platen must face up (normal [0, 0, "
+          "1])",
+          file, ref.name));
     }
   }
   return s;

@@ -90,6 +90,65 @@ code=$?
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['status']=='failed', s['status']" \
   "$work/heavy/summary.json" || fail "density 1e300: status"
 
+# A folder that holds another run's results is refused (one line, exit 2, nothing touched);
+# --overwrite deletes that run's files, and only them.
+sed 's/particles_vtk = false/particles_vtk = true/' "$work/ok.toml" >"$work/vtk.toml"
+"$micpdem" run "$work/vtk.toml" --out "$work/again" --quiet >/dev/null 2>&1 || fail "first run"
+echo "mine" >"$work/again/notes.txt"
+ls -l --time-style=full-iso "$work/again" >"$work/before"
+"$micpdem" run "$work/ok.toml" --out "$work/again" >/dev/null 2>"$work/stderr"
+code=$?
+[ "$code" -eq 2 ] || fail "rerun into a result folder: exit code $code, expected 2"
+[ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "rerun: expected one line, got: $(cat "$work/stderr")"
+grep -q -- "--overwrite" "$work/stderr" || fail "rerun: no hint at --overwrite: $(cat "$work/stderr")"
+ls -l --time-style=full-iso "$work/again" | cmp -s - "$work/before" || fail "rerun touched the folder"
+ls "$work/again"/particles_*.vtu >/dev/null 2>&1 || fail "first run wrote no particles_*.vtu"
+"$micpdem" run "$work/ok.toml" --out "$work/again" --overwrite --quiet >/dev/null 2>"$work/stderr" ||
+  fail "--overwrite: $(cat "$work/stderr")"
+[ "$(cat "$work/again/notes.txt")" = "mine" ] || fail "--overwrite deleted a file it did not write"
+! ls "$work/again"/particles_*.vtu >/dev/null 2>&1 || fail "--overwrite left the old snapshots"
+grep -qx "summary.json" "$work/again/run_files.txt" || fail "run_files.txt lacks summary.json"
+! grep -qx "notes.txt" "$work/again/run_files.txt" || fail "run_files.txt lists a user's file"
+# A folder with only a user's files (a sweep case's scenario.toml, a log) is fine.
+mkdir "$work/fresh" && echo x >"$work/fresh/log.txt"
+"$micpdem" run "$work/ok.toml" --out "$work/fresh" --quiet >/dev/null 2>&1 || fail "folder with a log"
+
+# Names become history.csv columns: a comma (or newline) in a wall or material name is refused.
+sed 's/name = "floor"/name = "floor,x"/' "$work/ok.toml" >"$work/comma.toml"
+usage_error "wall name with a comma" run "$work/comma.toml" --out "$work/out"
+grep -q "key 'name'" "$work/stderr" || fail "comma: key not named: $(cat "$work/stderr")"
+sed 's/name = "sand"/name = "sand\\nx"/; s/material = "sand"/material = "sand\\nx"/' "$work/ok.toml" \
+  >"$work/newline.toml"
+usage_error "material name with a newline" run "$work/newline.toml" --out "$work/out"
+
+# The lab tests' walls are resolved at load: a wrong name is exit 2 with nothing written, in
+# run, check and the sweep's check of its cases.
+wall_error() {  # $1: description, $2: table text appended to ok.toml
+  { cat "$work/ok.toml"; printf '%b\n' "$2"; } >"$work/lab.toml"
+  usage_error "$1" run "$work/lab.toml" --out "$work/out"
+  grep -q "no wall has that name\|platen must face" "$work/stderr" || fail "$1: $(cat "$work/stderr")"
+  usage_error "$1 (check)" check "$work/lab.toml"
+  { cat "$work/lab.toml"; printf '[sweep]\n"simulation.local_damping" = [0.1, 0.2]\n'; } \
+    >"$work/lab_sweep.toml"
+  usage_error "$1 (sweep)" sweep "$work/lab_sweep.toml" --out "$work/out"
+}
+wall_error "compression top" '[compression]\ntop = "platen"\nbottom = "floor"'
+wall_error "compression remove_at_start" \
+  '[[wall]]\nname = "platen"\ntype = "plane"\npoint = [0, 0, 0.01]\nnormal = [0, 0, -1]\nmaterial = "sand"\n[compression]\nremove_at_start = ["mould"]'
+wall_error "triaxial bottom facing down" \
+  '[[wall]]\nname = "platen"\ntype = "plane"\npoint = [0, 0, 0.01]\nnormal = [0, 0, -1]\nmaterial = "sand"\n[triaxial]\nbottom = "platen"\nconfining_pressure = 1e4'
+wall_error "heap floor" '[[wall]]\nname = "mould"\ntype = "cylinder"\nbase_center = [0, 0, 0]\nradius = 0.01\nheight = 0.01\nmaterial = "sand"\n[heap]\nfloor = "ground"'
+
+# micpdem check: the resolved parameters, the time step and the steps; writes nothing.
+mkdir "$work/checkdir"
+(cd "$work/checkdir" && "$micpdem" check "$work/ok.toml" >"$work/check.out" 2>"$work/stderr") ||
+  fail "check of a valid scenario: $(cat "$work/stderr")"
+[ -z "$(ls -A "$work/checkdir")" ] || fail "check wrote files"
+grep -q "critical time step" "$work/check.out" || fail "check: no critical time step"
+grep -q "steps: at most about 5003" "$work/check.out" || fail "check: steps: $(cat "$work/check.out")"
+usage_error "check of a bad scenario" check "$work/stiff.toml"
+usage_error "check of a missing file" check "$work/missing.toml"
+
 # SIGTERM: the run stops at the end of a step and writes its results.
 sed 's/max_time = 0.05/max_time = 1000/' "$work/ok.toml" >"$work/long.toml"
 "$micpdem" run "$work/long.toml" --out "$work/long" --quiet >/dev/null 2>"$work/stderr" &
