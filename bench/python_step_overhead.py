@@ -51,8 +51,8 @@ def main() -> None:
     for rep in range(args.repeats):
         out = bench / f"py_overhead_cli_{rep}"
         subprocess.run([micpdem.executable(), "run", str(scenario), "--out", str(out), "--threads",
-                        str(args.threads), "--max-steps", str(args.steps), "--quiet"], check=True,
-                       capture_output=True)
+                        str(args.threads), "--max-steps", str(args.steps), "--quiet", "--overwrite"],
+                       check=True, capture_output=True)
         summary = json.loads((out / "summary.json").read_text())
         times["cli"].append(summary["stepping_seconds"])
         hashes.add(summary["state_hash"])

@@ -122,7 +122,7 @@ run_micpdem() {
     echo "[repeat $rep] micpdem, $nt thread(s) ..."
     # Never read a previous repeat's summary if this run dies early.
     rm -f "$out/summary.json"
-    if "$MICPDEM" run "$BENCH/settle.toml" --out "$out" --threads "$nt" --max-steps "$STEPS" \
+    if "$MICPDEM" run "$BENCH/settle.toml" --out "$out" --threads "$nt" --max-steps "$STEPS" --overwrite \
             > "$BENCH/micpdem_t${nt}_r${rep}.out" 2>&1; then
         pss=$(python3 -c 'import json,sys; print(float(json.load(open(sys.argv[1]))["particle_steps_per_second"]))' \
               "$out/summary.json" 2>/dev/null || true)

@@ -25,7 +25,8 @@ BASE = HERE.parent / "sweep" / "heap_friction_sweep.toml"
 def heap_angle(base: dict, friction_deg: float, out: pathlib.Path, threads: int) -> dict:
     scenario = copy.deepcopy(base)
     scenario["material"][0]["friction_angle_deg"] = friction_deg
-    result = micpdem.run(scenario, out=out, threads=threads, base_dir=out.parent)
+    result = micpdem.run(scenario, out=out, threads=threads, base_dir=out.parent,
+                         overwrite=True)  # a rerun of the example replaces its results
     heap = result.summary["heap"]
     return {"friction_angle_deg": friction_deg, "theta_deg": heap.get("theta_deg", float("nan")),
             "converged": heap["converged"], "grains": result.summary["particles"]}

@@ -64,7 +64,7 @@ def main() -> None:
     def peak(log_c: float) -> float:
         c = 10.0 ** log_c
         result = micpdem.run(column(c, args.tiny), out=out / f"eval_{len(evaluations)}",
-                             threads=args.threads, base_dir=out)
+                             threads=args.threads, base_dir=out, overwrite=True)
         p = result.summary["compression"]["peak_stress"]
         evaluations.append({"cohesion_pa": c, "peak_stress_pa": p,
                             "peak_found": result.summary["compression"]["peak_found"]})

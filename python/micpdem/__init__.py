@@ -246,14 +246,16 @@ def read_results(folder: PathLike) -> Result:
 
 def run(scenario: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[PathLike] = None,
         threads: int = 1, max_steps: Optional[int] = None, base_dir: Optional[PathLike] = None,
-        timeout: Optional[float] = None) -> Result:
+        timeout: Optional[float] = None, overwrite: bool = False) -> Result:
     """Runs the full procedure of ``micpdem run`` (bonds, lab tests, outputs, plots) in a child
     process and returns the result folder's content.
 
     scenario: a path, a dict (written to a temporary file in ``base_dir``, default the current
     folder, so that its relative paths resolve as in load_scenario) or a Scenario; out: the
     result folder (default: a new temporary folder, kept); threads: OpenMP threads; max_steps:
-    overrides [stop] max_steps. Raises ScenarioError (bad input, exit code 2) or RunError.
+    overrides [stop] max_steps; overwrite: replace the results of an earlier run in ``out``
+    (``--overwrite``: a folder holding another run's results is refused otherwise). Raises
+    ScenarioError (bad input, exit code 2) or RunError.
     """
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
         raise ScenarioError(f"threads = {threads!r}: must be an integer >= 1")
@@ -278,6 +280,8 @@ def run(scenario: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[Pa
     command = [executable(), "run", path, "--out", str(out), "--threads", str(threads), "--quiet"]
     if max_steps is not None:
         command += ["--max-steps", str(int(max_steps))]
+    if overwrite:
+        command.append("--overwrite")
     try:
         proc = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
     finally:

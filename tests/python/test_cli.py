@@ -66,3 +66,12 @@ def test_run_bad_scenario_raises_the_one_line_error(tmp_path, pour):
     assert "\n" not in str(e.value) and str(e.value).startswith("<dict>: ")
     with pytest.raises(micpdem.ScenarioError, match="threads"):
         micpdem.run(pour, threads=0)
+
+
+def test_run_into_a_result_folder_needs_overwrite(tmp_path, pour):
+    micpdem.run(pour, out=tmp_path / "res", max_steps=20, base_dir=tmp_path)
+    with pytest.raises(micpdem.ScenarioError, match="holds the results of another run"):
+        micpdem.run(pour, out=tmp_path / "res", max_steps=20, base_dir=tmp_path)
+    result = micpdem.run(pour, out=tmp_path / "res", max_steps=30, base_dir=tmp_path,
+                         overwrite=True)
+    assert result.summary["steps"] == 30

@@ -21,7 +21,7 @@ if [ -n "${CC_PACK:-}" ]; then
   grep -q "^file = \"$CC_PACK\"" "$toml" || { echo "run_cylinder.sh: could not set the packing in $toml" >&2; exit 1; }
 fi
 if [ -z "${SKIP_RUN:-}" ]; then
-  "${MICPDEM_BIN:-build/micpdem}" run "$toml" --out "$out/mic" > "$out/mic.log" 2>&1
+  "${MICPDEM_BIN:-build/micpdem}" run "$toml" --out "$out/mic" --overwrite > "$out/mic.log" 2>&1
   CC_OUT="$out/yade_history.csv" yade -n -x "$here/yade_cylinder.py" > "$out/yade.log" 2>&1
 fi
 python3 - "$out" <<'PY'

@@ -34,7 +34,7 @@ if [ -n "${EXACT:-}" ]; then
     sed "s|^file = \"cylinder_packing.txt\"|file = \"$here/cylinder_packing.txt\"|; s|^history_interval = 100|history_interval = 1|" \
       "$here/micpdem_cylinder_moment.toml" > "$d/micpdem_exact.toml"
     rm -rf "$d/mic_exact"
-    "$bin" run "$d/micpdem_exact.toml" --out "$d/mic_exact" > "$d/mic_exact.log" 2>&1
+    "$bin" run "$d/micpdem_exact.toml" --out "$d/mic_exact" --overwrite > "$d/mic_exact.log" 2>&1
     # control: micpdem against itself with the radius of grain 1000 larger by one ulp (1.1e-19 m)
     python3 - "$here/cylinder_packing.txt" "$d/pack_ulp.txt" <<'PY'
 import math, sys
@@ -47,7 +47,7 @@ PY
     sed "s|^file = \"cylinder_packing.txt\"|file = \"$d/pack_ulp.txt\"|; s|^history_interval = 100|history_interval = 1|; s|^max_time = 0.08|max_time = 0.04|" \
       "$here/micpdem_cylinder_moment.toml" > "$d/micpdem_ulp.toml"
     rm -rf "$d/mic_ulp"
-    "$bin" run "$d/micpdem_ulp.toml" --out "$d/mic_ulp" > "$d/mic_ulp.log" 2>&1
+    "$bin" run "$d/micpdem_ulp.toml" --out "$d/mic_ulp" --overwrite > "$d/mic_ulp.log" 2>&1
   fi
   python3 - "$d" <<'PY'
 import csv, math, sys
@@ -90,7 +90,7 @@ if [ -z "${SKIP_RUN:-}" ]; then
     grep -q "^file = \"$pack\"" "$d/micpdem.toml" || { echo "could not set the packing in $d/micpdem.toml" >&2; exit 1; }
     echo "run $k: $(date +%T)"
     rm -rf "$d/mic"
-    "$bin" run "$d/micpdem.toml" --out "$d/mic" > "$d/mic.log" 2>&1
+    "$bin" run "$d/micpdem.toml" --out "$d/mic" --overwrite > "$d/mic.log" 2>&1
     if [ -z "${SKIP_YADE:-}" ]; then
       (cd "$root" && CC_PACK="$pack" CC_OUT="$d/yade_history.csv" yade -n -x "$here/yade_cylinder_moment.py" > "$d/yade.log" 2>&1)
     fi

@@ -10,7 +10,7 @@ mkdir -p "$out"
 bin="$root/build/micpdem"
 if [ -z "${SKIP_RUN:-}" ]; then
 for c in tension tension_perturbed shear gap_keep_compression gap_stress_free gap_yade; do
-  "$bin" run "$here/micpdem_$c.toml" --out "$out/micpdem_$c" > "$out/micpdem_$c.log" 2>&1
+  "$bin" run "$here/micpdem_$c.toml" --out "$out/micpdem_$c" --overwrite > "$out/micpdem_$c.log" 2>&1
 done
 for t in tension tension_perturbed shear gap; do
   CC_TEST=$t yade -n -x "$here/yade_two_sphere.py" 2>&1 | grep '^RESULT ' | sed 's/^RESULT //' > "$out/yade_$t.json"

@@ -23,16 +23,16 @@ bin="${MICPDEM_BIN:-$root/build/micpdem}"
 if [ -z "${SKIP_RUN:-}" ]; then
   for t in twist bending twist_cycle; do
     rm -rf "$out/micpdem_$t"
-    "$bin" run "$here/micpdem_$t.toml" --out "$out/micpdem_$t" > "$out/micpdem_$t.log" 2>&1
+    "$bin" run "$here/micpdem_$t.toml" --out "$out/micpdem_$t" --overwrite > "$out/micpdem_$t.log" 2>&1
     (cd "$out" && CC_TEST=$t CC_OUT="$out/yade_$t.csv" yade -n -x "$here/yade_two_sphere_moment.py" \
        > "$out/yade_$t.log" 2>&1)
   done
   rm -rf "$out/micpdem_bending_break"
-  "$bin" run "$here/micpdem_bending_break.toml" --out "$out/micpdem_bending_break" > "$out/micpdem_bending_break.log" 2>&1
+  "$bin" run "$here/micpdem_bending_break.toml" --out "$out/micpdem_bending_break" --overwrite > "$out/micpdem_bending_break.log" 2>&1
   (cd "$out" && CC_TEST=bending_break CC_OUT="$out/yade_bending_break.csv" yade -n -x "$here/yade_two_sphere_moment.py" \
      > "$out/yade_bending_break.log" 2>&1)
   rm -rf "$out/micpdem_shear_stress_free"
-  "$bin" run "$here/micpdem_shear_stress_free.toml" --out "$out/micpdem_shear_stress_free" \
+  "$bin" run "$here/micpdem_shear_stress_free.toml" --out "$out/micpdem_shear_stress_free" --overwrite \
     > "$out/micpdem_shear_stress_free.log" 2>&1
   (cd "$out" && CC_OUT="$out/yade_shear_reference.csv" yade -n -x "$here/yade_two_sphere_shear_reference.py" \
      > "$out/yade_shear_reference.log" 2>&1)
