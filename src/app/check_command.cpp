@@ -142,6 +142,7 @@ int check_command(const CheckOptions& options) {
       return 2;
     }
     Simulation& sim = *built.simulation;
+    for (const std::string& w : built.warnings) fmt::print(stderr, "warning: {}\n", w);
     try {
       // The lab tests find and check their walls as in the run (load_scenario did already).
       if (scenario.heap.enabled) HeapTest heap(scenario.heap, sim);

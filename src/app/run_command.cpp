@@ -162,6 +162,7 @@ int run_command(const RunOptions& options) {
     return 2;
   }
   Simulation& sim = *built.simulation;
+  for (const std::string& w : built.warnings) fmt::print(stderr, "warning: {}\n", w);
 
   fmt::print("micpdem {} ({}): scenario '{}'\n", kVersion, kGitRevision, scenario.name);
   fmt::print("  {} particles, {} walls, {} materials, {} thread(s)\n", sim.particles().size(),

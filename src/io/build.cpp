@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -65,13 +66,60 @@ std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file) {
       throw InputError(fmt::format("{}:{}: radius r = {}: must be > 0 (m)", file.string(),
                                    line_number, values[3]));
     }
-    out.push_back({Vec3(values[0], values[1], values[2]), values[3], clump});
+    out.push_back({Vec3(values[0], values[1], values[2]), values[3], clump, line_number});
   }
   if (out.empty()) {
     throw InputError(
         fmt::format("{}: no particles found (expected 'x y z r' lines in metres)", file.string()));
   }
   return out;
+}
+
+SphereOverlap worst_overlap(const std::vector<SphereRecord>& spheres) {
+  SphereOverlap worst;
+  if (spheres.size() < 2) return worst;
+  double r_max = 0;
+  Vec3 lower = spheres.front().center;
+  for (const SphereRecord& s : spheres) {
+    r_max = std::max(r_max, s.radius);
+    lower = lower.cwiseMin(s.center);
+  }
+  // Cells of 2 r_max: every overlapping pair lies in one cell or two neighbouring ones. Sorted
+  // cell keys instead of a dense grid, so that a far-away sphere costs nothing.
+  const double cell = 2.0 * r_max;
+  using Key = std::array<std::int64_t, 3>;
+  auto key_of = [&](const Vec3& x) {
+    Key k;
+    for (int c = 0; c < 3; ++c) {
+      k[c] = static_cast<std::int64_t>(std::min(std::floor((x[c] - lower[c]) / cell), 1e15));
+    }
+    return k;
+  };
+  std::vector<std::pair<Key, std::size_t>> cells(spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i) cells[i] = {key_of(spheres[i].center), i};
+  std::sort(cells.begin(), cells.end());
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    const SphereRecord& s = spheres[i];
+    const Key k = key_of(s.center);
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const Key n = {k[0] + dx, k[1] + dy, k[2] + dz};
+          auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(n, std::size_t{0}));
+          for (; it != cells.end() && it->first == n; ++it) {
+            const std::size_t j = it->second;
+            if (j <= i) continue;  // each pair once
+            const SphereRecord& t = spheres[j];
+            if (s.clump > 0 && s.clump == t.clump) continue;  // a clump's members overlap
+            const double distance = (s.center - t.center).norm();
+            const double relative = (s.radius + t.radius - distance) / std::min(s.radius, t.radius);
+            if (relative > worst.relative) worst = {relative, i, j, distance == 0.0};
+          }
+        }
+      }
+    }
+  }
+  return worst;
 }
 
 namespace {
@@ -267,6 +315,37 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
   if (!c.save.empty()) report.packing_text = packing_file_text(report, clump_of);
 }
 
+namespace {
+
+// Overlapping spheres in a particle file: a warning above 1 % of the smaller radius, an error
+// above the source's max_overlap or for two spheres at one place (a file written twice, say).
+void check_overlaps(const std::vector<SphereRecord>& records, const ParticleSourceConfig& src,
+                    std::size_t source_number, std::vector<std::string>& warnings) {
+  const SphereOverlap worst = worst_overlap(records);
+  if (worst.relative <= 0.01) return;
+  const SphereRecord& a = records[worst.a];
+  const SphereRecord& b = records[worst.b];
+  const std::string file = src.file.string();
+  if (worst.duplicate) {
+    throw InputError(fmt::format(
+        "{}:{}: the sphere duplicates the one on line {} (same centre): remove one of them", file,
+        b.line, a.line));
+  }
+  const std::string what = fmt::format(
+      "{}:{}: the sphere overlaps the one on line {} by {:.3g} of the smaller radius (the worst "
+      "pair in the file)",
+      file, b.line, a.line, worst.relative);
+  if (worst.relative > src.max_overlap) {
+    throw InputError(fmt::format(
+        "{}: more than [[particles]] #{} key 'max_overlap' = {:g} allows (fix the file or raise "
+        "max_overlap, at most 1)",
+        what, source_number, src.max_overlap));
+  }
+  warnings.push_back(what);
+}
+
+}  // namespace
+
 BuiltScenario build_simulation(const Scenario& s) {
   const std::string file = s.file.string();
   std::map<std::string, MaterialIndex> material_index;
@@ -288,13 +367,17 @@ BuiltScenario build_simulation(const Scenario& s) {
     VectorPath velocity, angular_velocity;
   };
   std::vector<Motion> motions;
+  std::size_t source_number = 0;
   for (const ParticleSourceConfig& src : s.particles) {
+    ++source_number;
     const MaterialIndex mat = material_index.at(src.material);
     const double density = s.materials[mat].density;
     switch (src.kind) {
       case ParticleSourceConfig::Kind::kFile: {
         std::map<std::uint64_t, std::vector<ParticleId>> groups;
-        for (const SphereRecord& rec : read_sphere_file(src.file)) {
+        const std::vector<SphereRecord> records = read_sphere_file(src.file);
+        check_overlaps(records, src, source_number, built.warnings);
+        for (const SphereRecord& rec : records) {
           const ParticleId id = particles.add(rec.center, rec.radius, density, mat, src.velocity,
                                               src.angular_velocity);
           if (rec.clump > 0) groups[rec.clump].push_back(id);
@@ -321,6 +404,7 @@ BuiltScenario build_simulation(const Scenario& s) {
       }
       case ParticleSourceConfig::Kind::kLattice: {
         const Vec3 extent = src.upper - src.lower;
+        // load_scenario caps the sites at 1e8, so each count fits an int.
         const int nx = static_cast<int>(std::floor(extent.x() / src.spacing + 1e-9)) + 1;
         const int ny = static_cast<int>(std::floor(extent.y() / src.spacing + 1e-9)) + 1;
         const int nz = static_cast<int>(std::floor(extent.z() / src.spacing + 1e-9)) + 1;

@@ -49,6 +49,8 @@ struct BuiltScenario {
   // Particles whose force and torque history.csv records (ascending ids, no repeats): the fixed
   // spheres of [[particles]] type = "sphere" and [output] track_particles.
   std::vector<ParticleId> tracked_particles;
+  // One line each, for the caller to print (e.g. overlapping spheres in a particle file).
+  std::vector<std::string> warnings;
 };
 
 // Parameters of a bond of cementation level `level` between grains of radii r1, r2 from one table
@@ -73,7 +75,18 @@ struct SphereRecord {
   Vec3 center;
   double radius;
   std::uint64_t clump = 0;  // optional 5th column: spheres with the same number > 0 form a clump
+  std::size_t line = 0;     // in the file, for messages
 };
 std::vector<SphereRecord> read_sphere_file(const std::filesystem::path& file);
+
+// The most-overlapping pair of spheres that are not members of one clump: overlap
+// r_a + r_b - distance relative to the smaller radius (0 when none overlap; 2 for two equal
+// spheres at one place). A cell grid of 2 r_max, so not O(N^2) unless the sizes differ wildly.
+struct SphereOverlap {
+  double relative = 0;
+  std::size_t a = 0, b = 0;  // indices into the records, a < b
+  bool duplicate = false;    // the same centre
+};
+SphereOverlap worst_overlap(const std::vector<SphereRecord>& spheres);
 
 }  // namespace micpdem

@@ -233,6 +233,9 @@ const auto non_negative = [](double v) { return v >= 0.0; };
 const auto any_value = [](double) { return true; };
 
 constexpr double kDegree = std::numbers::pi / 180.0;
+// A lattice that large would take hours to make and more memory than a machine has; above
+// 2^32 the particle ids would wrap.
+constexpr double kMaxLatticeSites = 1e8;
 
 Material read_material(TableReader& r) {
   Material m;
@@ -330,6 +333,9 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
     if (!std::filesystem::is_regular_file(s.file)) {
       r.fail("file", "\"" + file + "\"", "file not found at " + s.file.string() + "; " + valid);
     }
+    s.max_overlap = r.number(
+        "max_overlap", 0.5, [](double v) { return v >= 0 && v <= 1; },
+        "must be a number in [0, 1] (overlap of two spheres relative to the smaller radius)");
   } else if (type == "sphere") {
     s.kind = ParticleSourceConfig::Kind::kSphere;
     s.center = r.required_vec3("center", "m");
@@ -367,6 +373,17 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
         r.fail("upper", fmt::format("[{}, {}, {}]", s.upper.x(), s.upper.y(), s.upper.z()),
                "must be >= 'lower' on every axis");
       }
+    }
+    // Sites per axis as build_simulation counts them, in double so that nothing overflows.
+    double sites = 1;
+    for (int c = 0; c < 3; ++c) {
+      sites *= std::floor((s.upper[c] - s.lower[c]) / s.spacing + 1e-9) + 1;
+    }
+    if (sites > kMaxLatticeSites) {
+      r.fail("spacing", fmt::format("{}", s.spacing),
+             fmt::format("gives {:.3g} lattice sites in the box from 'lower' to 'upper': at most "
+                         "{:.0e}; give a larger spacing or a smaller box",
+                         sites, kMaxLatticeSites));
     }
   } else {
     r.fail("type", "\"" + type + "\"", "must be \"file\", \"sphere\" or \"lattice\"");

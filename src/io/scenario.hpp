@@ -29,6 +29,9 @@ struct ParticleSourceConfig {
   // kFile: "x y z r [clump]" per line, resolved against the scenario folder; spheres with the
   // same clump number > 0 form one rigid clump.
   std::filesystem::path file;
+  // kFile: largest overlap of two spheres (not of one clump) relative to the smaller radius that
+  // is accepted (with a warning above 0.01); more is an error.
+  double max_overlap = 0.5;
   Vec3 center = Vec3::Zero();                       // kSphere
   double radius = 0;                                // kSphere, kLattice
   bool fixed = false;                               // kSphere

@@ -336,6 +336,20 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
 
   std::vector<std::size_t> sizes;
   for (const SweepParameter& p : plan.parameters) sizes.push_back(p.values.size());
+  // Every case is a folder and a child process, and is checked here first: cap their number
+  // (counted in double, which cannot overflow for any number of keys).
+  double case_count = 1;
+  std::string product;
+  for (std::size_t n : sizes) {
+    case_count *= static_cast<double>(n);
+    product += (product.empty() ? "" : " x ") + std::to_string(n);
+  }
+  if (case_count > static_cast<double>(kMaxSweepCases)) {
+    throw InputError(fmt::format(
+        "{}: [sweep] gives {:.0f} cases ({} values): at most {} cases; split it into several "
+        "sweeps or give fewer values",
+        file, case_count, product, kMaxSweepCases));
+  }
   plan.cases = sweep_combinations(sizes);
 
   TemporaryFolder temporary("micpdem-sweep");

@@ -12,6 +12,9 @@ namespace micpdem {
 // of values. Every combination of the values is one case: the scenario with those values set and
 // [sweep] removed, written as a scenario file of its own and run by `micpdem run`.
 
+// The most cases a sweep may have (a case is a folder, a scenario check and a child run).
+inline constexpr std::size_t kMaxSweepCases = 10000;
+
 // One swept key: "material.0.friction_angle_deg" = [15, 25, 35].
 struct SweepParameter {
   std::string path;  // dotted key path as written in [sweep]

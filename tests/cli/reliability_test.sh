@@ -149,6 +149,37 @@ grep -q "steps: at most about 5003" "$work/check.out" || fail "check: steps: $(c
 usage_error "check of a bad scenario" check "$work/stiff.toml"
 usage_error "check of a missing file" check "$work/missing.toml"
 
+# Particle files: overlapping spheres warn (worst pair, relative to the smaller radius), above
+# max_overlap (default 0.5) or duplicated they are an error; a clump's members may overlap.
+sed '/^\[\[particles\]\]/,$d' "$work/ok.toml" >"$work/file.toml"
+printf '[[particles]]\ntype = "file"\nfile = "spheres.txt"\nmaterial = "sand"\n' >>"$work/file.toml"
+printf '0 0 0.002 0.001\n0.0017 0 0.002 0.001\n0.01 0 0.002 0.001\n' >"$work/spheres.txt"
+"$micpdem" check "$work/file.toml" >/dev/null 2>"$work/stderr" || fail "overlap 0.3: refused"
+grep -q "warning: .*spheres.txt:2: .* line 1 by 0.3 of the smaller radius" "$work/stderr" ||
+  fail "overlap 0.3: no warning: $(cat "$work/stderr")"
+printf '0 0 0.002 0.001\n0.0013 0 0.002 0.001\n' >"$work/spheres.txt"
+usage_error "overlap 0.7" run "$work/file.toml" --out "$work/out"
+grep -q "max_overlap" "$work/stderr" || fail "overlap 0.7: $(cat "$work/stderr")"
+sed 's/^file = "spheres.txt"/file = "spheres.txt"\nmax_overlap = 0.8/' "$work/file.toml" \
+  >"$work/file_08.toml"
+"$micpdem" check "$work/file_08.toml" >/dev/null 2>&1 || fail "max_overlap = 0.8 not applied"
+printf '0 0 0.002 0.001\n0.01 0 0.002 0.001\n0 0 0.002 0.001\n' >"$work/spheres.txt"
+usage_error "duplicated sphere" run "$work/file.toml" --out "$work/out"
+grep -q "spheres.txt:3: the sphere duplicates the one on line 1" "$work/stderr" ||
+  fail "duplicate: $(cat "$work/stderr")"
+printf '0 0 0.002 0.001 1\n0.0005 0 0.002 0.001 1\n' >"$work/spheres.txt"
+"$micpdem" check "$work/file.toml" >/dev/null 2>"$work/stderr" || fail "a clump refused"
+[ ! -s "$work/stderr" ] || fail "a clump's members warned: $(cat "$work/stderr")"
+
+# Caps: lattice sites (counted without overflow) and sweep cases.
+sed 's/upper = \[0.008, 0.008, 0.006\]/upper = [1e30, 1e30, 1e30]/' "$work/ok.toml" >"$work/huge.toml"
+usage_error "1e97 lattice sites" run "$work/huge.toml" --out "$work/out"
+grep -q "lattice sites" "$work/stderr" || fail "lattice cap: $(cat "$work/stderr")"
+{ cat "$work/ok.toml"; echo '[sweep]'; for k in density contact_modulus stiffness_ratio; do
+  echo "\"material.0.$k\" = [$(seq -s, 1 30)]"; done; } >"$work/many.toml"
+usage_error "27000 sweep cases" sweep "$work/many.toml" --out "$work/out"
+grep -q "at most 10000 cases" "$work/stderr" || fail "sweep cap: $(cat "$work/stderr")"
+
 # SIGTERM: the run stops at the end of a step and writes its results.
 sed 's/max_time = 0.05/max_time = 1000/' "$work/ok.toml" >"$work/long.toml"
 "$micpdem" run "$work/long.toml" --out "$work/long" --quiet >/dev/null 2>"$work/stderr" &
