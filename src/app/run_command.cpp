@@ -262,7 +262,7 @@ int run_command(const RunOptions& options) {
 
   const StopConfig& stop = scenario.stop;
   const OutputConfig& out = scenario.output;
-  HistoryWriter history(sim, built.tracked_particles);
+  HistoryWriter history(sim, options.out / "history.csv", built.tracked_particles);
   VtkWriter vtk(options.out, out.particles_vtk, out.contacts_vtk);
   Progress progress(!options.quiet, stop.max_steps, stop.max_time);
   // [damage]: strain and pair-distance arrays in the ParaView output, maps at load levels.
@@ -351,7 +351,7 @@ int run_command(const RunOptions& options) {
       if (out.snapshot_interval > 0 && step % out.snapshot_interval == 0) {
         timed([&] {
           vtk.snapshot(sim);
-          history.write(options.out / "history.csv");
+          history.flush();
           if (built.bonds) write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
           run_files.write();
         });
@@ -400,7 +400,7 @@ int run_command(const RunOptions& options) {
       if (sim.step_count() % out.history_interval != 0) history.record(sim);
       vtk.snapshot(sim);
     }
-    history.write(options.out / "history.csv");
+    history.flush();
     if (built.bonds) {
       write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
       write_file_atomically(options.out / "cracks.vtu", cracks_vtu(sim));

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
 
 #include "core/atomic_file.hpp"
 
@@ -26,51 +30,72 @@ int moment_plastic_state(const Vec3& bending, const Vec3& twist, double bending_
 }
 }  // namespace
 
-HistoryWriter::HistoryWriter(const Simulation& sim, std::vector<ParticleId> tracked)
-    : tracked_(std::move(tracked)) {
-  text_ =
+HistoryWriter::HistoryWriter(const Simulation& sim, std::filesystem::path file,
+                             std::vector<ParticleId> tracked)
+    : file_(std::move(file)), tracked_(std::move(tracked)) {
+  pending_ =
       "step,time [s],kinetic_energy [J],unbalanced_force_ratio [-],contact_count [-],"
       "wall_contact_count [-],mean_contact_force [N],intact_bonds [-],broken_bonds [-]";
   for (const Wall& w : sim.walls()) {
-    text_ += fmt::format(",{0}_force_x [N],{0}_force_y [N],{0}_force_z [N]", w.name);
-    if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}_radial_force [N]", w.name);
-    text_ += fmt::format(",{0}_torque_x [N m],{0}_torque_y [N m],{0}_torque_z [N m]", w.name);
+    pending_ += fmt::format(",{0}_force_x [N],{0}_force_y [N],{0}_force_z [N]", w.name);
+    if (w.shape == WallShape::kCylinder) pending_ += fmt::format(",{}_radial_force [N]", w.name);
+    pending_ += fmt::format(",{0}_torque_x [N m],{0}_torque_y [N m],{0}_torque_z [N m]", w.name);
   }
   for (const ParticleId id : tracked_) {
-    text_ += fmt::format(
+    pending_ += fmt::format(
         ",particle_{0}_force_x [N],particle_{0}_force_y [N],particle_{0}_force_z [N],"
         "particle_{0}_torque_x [N m],particle_{0}_torque_y [N m],particle_{0}_torque_z [N m]",
         id);
   }
-  text_ += '\n';
+  pending_ += '\n';
 }
 
 void HistoryWriter::record(const Simulation& sim) {
   const ContactStatistics c = sim.contact_statistics();
   const double ratio = sim.unbalanced_force_ratio();
-  text_ += fmt::format(
+  pending_ += fmt::format(
       "{},{},{},{},{},{},{},{},{}", sim.step_count(), num(sim.time()), num(sim.kinetic_energy()),
       std::isnan(ratio) ? std::string("nan") : num(ratio), c.contact_count, c.wall_contact_count,
       num(c.mean_contact_force), sim.intact_bond_count(), sim.cracks().size());
   for (const Wall& w : sim.walls()) {
-    text_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
-    if (w.shape == WallShape::kCylinder) text_ += fmt::format(",{}", num(w.radial_force));
-    text_ += fmt::format(",{},{},{}", num(w.torque.x()), num(w.torque.y()), num(w.torque.z()));
+    pending_ += fmt::format(",{},{},{}", num(w.force.x()), num(w.force.y()), num(w.force.z()));
+    if (w.shape == WallShape::kCylinder) pending_ += fmt::format(",{}", num(w.radial_force));
+    pending_ += fmt::format(",{},{},{}", num(w.torque.x()), num(w.torque.y()), num(w.torque.z()));
   }
   const ParticleStore& p = sim.particles();
   for (const ParticleId id : tracked_) {
     const std::uint32_t i = p.index_of(id);
     const Vec3& f = p.force[i];
     const Vec3& t = p.torque[i];
-    text_ += fmt::format(",{},{},{},{},{},{}", num(f.x()), num(f.y()), num(f.z()), num(t.x()),
+    pending_ += fmt::format(",{},{},{},{},{},{}", num(f.x()), num(f.y()), num(f.z()), num(t.x()),
                          num(t.y()), num(t.z()));
   }
-  text_ += '\n';
+  pending_ += '\n';
   ++rows_;
+  if (pending_.size() > (1u << 20)) flush();
 }
 
-void HistoryWriter::write(const std::filesystem::path& file) const {
-  write_file_atomically(file, text_);
+void HistoryWriter::flush() {
+  if (!created_) {
+    // The header and the first rows appear at once (a reader never sees an empty file).
+    write_file_atomically(file_, pending_);
+    created_ = true;
+    pending_.clear();
+    return;
+  }
+  if (pending_.empty()) return;
+  std::FILE* file = std::fopen(file_.c_str(), "ab");
+  if (file == nullptr) {
+    throw std::runtime_error(
+        fmt::format("cannot append to {}: {}", file_.string(), std::strerror(errno)));
+  }
+  const bool written = std::fwrite(pending_.data(), 1, pending_.size(), file) == pending_.size();
+  const bool closed = std::fclose(file) == 0;  // fclose flushes
+  if (!written || !closed) {
+    throw std::runtime_error(
+        fmt::format("cannot append to {}: {}", file_.string(), std::strerror(errno)));
+  }
+  pending_.clear();
 }
 
 namespace {

@@ -10,16 +10,21 @@ namespace micpdem {
 
 // history.csv: one row per record, the unit of every column in its header. Walls give their force
 // and torque (about their origin); `tracked` particles (ids) the force and torque on them.
+// Rows are streamed: flush() appends the rows recorded since the last flush to `file` (the first
+// flush creates it, header included) and flushes it, so that the memory holds at most the rows
+// of one snapshot interval (or 1 MiB of them, when the rows flush themselves).
 class HistoryWriter {
  public:
-  explicit HistoryWriter(const Simulation& sim, std::vector<ParticleId> tracked = {});
+  HistoryWriter(const Simulation& sim, std::filesystem::path file,
+                std::vector<ParticleId> tracked = {});
   void record(const Simulation& sim);
-  // Rewrites the whole file atomically (histories are small; readers never see half a file).
-  void write(const std::filesystem::path& file) const;
+  void flush();
   std::size_t rows() const { return rows_; }
 
  private:
-  std::string text_;
+  std::filesystem::path file_;
+  std::string pending_;  // text not yet in the file
+  bool created_ = false;
   std::size_t rows_ = 0;
   std::vector<ParticleId> tracked_;
 };

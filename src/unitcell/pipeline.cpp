@@ -293,14 +293,16 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
         [](const BondRow& b) { return b.compressive_elastic_limit; });
 
   // Plots: one PNG per load case, every level on it.
+  // plot.gp names the final PNGs (a user may edit and rerun it); the run draws into .part files
+  // and renames them, so that a PNG only ever appears complete.
   std::string gp =
       "# gnuplot script written by micpdem unitcell; run: gnuplot plot.gp\n"
       "set datafile separator ','\nset terminal pngcairo size 900,600\n"
       "set key left top\nset grid\n";
   for (LoadCase c : config.cases) {
     const std::string name = to_string(c);
-    gp += fmt::format("set output 'curves_{}.png'\nset title '{} (grain 2 driven, {})'\n", name,
-                      name, case_unit(c));
+    gp += fmt::format("set output 'curves_{}.png@PART@'\nset title '{} (grain 2 driven, {})'\n",
+                      name, name, case_unit(c));
     gp += (c == LoadCase::kBending || c == LoadCase::kTwist)
               ? "set xlabel 'rotation (rad)'\nset ylabel 'moment (N m)'\n"
               : "set xlabel 'displacement (m)'\nset ylabel 'force (N)'\n";
@@ -313,10 +315,28 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
     }
     gp += "\n";
   }
-  write_file_atomically(out / "plot.gp", gp);
+  auto with_part = [&gp](const std::string& part) {
+    std::string text = gp;
+    for (std::size_t at = text.find("@PART@"); at != std::string::npos; at = text.find("@PART@")) {
+      text.replace(at, 6, part);
+    }
+    return text;
+  };
+  write_file_atomically(out / "plot.gp", with_part(""));
   bool plotted = false;
   if (find_executable("gnuplot")) {
-    plotted = wait_for(start_process({"gnuplot", "plot.gp"}, out, "/dev/null")) == 0;
+    write_file_atomically(out / "plot.gp.part", with_part(".part"));
+    plotted = wait_for(start_process({"gnuplot", "plot.gp.part"}, out, "/dev/null")) == 0;
+    std::filesystem::remove(out / "plot.gp.part");
+    for (LoadCase c : config.cases) {
+      const std::string png = "curves_" + to_string(c) + ".png";
+      std::error_code ec;
+      if (plotted) {
+        std::filesystem::rename(out / (png + ".part"), out / png, ec);
+      } else {
+        std::filesystem::remove(out / (png + ".part"), ec);
+      }
+    }
     if (!plotted && warn) warn("gnuplot failed on plot.gp: no PNG plots written");
   } else if (warn) {
     warn("gnuplot not found: plot.gp written, no PNG plots (apt-get install gnuplot-nox)");

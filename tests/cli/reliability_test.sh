@@ -180,6 +180,13 @@ grep -q "lattice sites" "$work/stderr" || fail "lattice cap: $(cat "$work/stderr
 usage_error "27000 sweep cases" sweep "$work/many.toml" --out "$work/out"
 grep -q "at most 10000 cases" "$work/stderr" || fail "sweep cap: $(cat "$work/stderr")"
 
+# history.csv is streamed (appended at each snapshot): the same bytes as when written at once.
+sed 's/history_interval = 50/history_interval = 50\nsnapshot_interval = 700/' "$work/ok.toml" \
+  >"$work/streamed.toml"
+"$micpdem" run "$work/streamed.toml" --out "$work/streamed" --quiet >/dev/null 2>&1 || fail "streamed"
+cmp -s "$work/streamed/history.csv" "$work/again/history.csv" ||
+  fail "history.csv streamed at snapshots differs from the one written at the end"
+
 # SIGTERM: the run stops at the end of a step and writes its results.
 sed 's/max_time = 0.05/max_time = 1000/' "$work/ok.toml" >"$work/long.toml"
 "$micpdem" run "$work/long.toml" --out "$work/long" --quiet >/dev/null 2>"$work/stderr" &

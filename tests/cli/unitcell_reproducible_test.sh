@@ -41,4 +41,10 @@ assert results("b") == a, ("two runs differ", a, results("b"))
 assert results("c") == a, ("1 and 2 threads differ", a, results("c"))
 PY
 grep -q "^100,tension" "$work/a/curves.csv" || { echo "FAIL: no 100 % tension curve"; exit 1; }
+# The PNGs are drawn into .part files and renamed: complete images, no leftovers.
+if command -v gnuplot >/dev/null; then
+  [ -s "$work/a/curves_tension.png" ] || { echo "FAIL: no curves_tension.png"; exit 1; }
+  ! ls "$work/a"/*.part >/dev/null 2>&1 || { echo "FAIL: .part files left"; exit 1; }
+  grep -q "set output 'curves_tension.png'" "$work/a/plot.gp" || { echo "FAIL: plot.gp"; exit 1; }
+fi
 echo "unitcell_reproducible_test: ok"
