@@ -21,6 +21,12 @@ add_test(NAME cli_bad_scenario COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_
 set_tests_properties(cli_bad_scenario PROPERTIES LABELS unit)
 add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
+# Seeded mutation fuzz of the scenario loader: crashes, hangs, exit codes, files after exit 2.
+add_test(NAME cli_scenario_fuzz
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_fuzz.py $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_scenario_fuzz PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # The shipped examples run end to end (the default pour shortened; the bonded column in full).
 add_test(NAME example_pour

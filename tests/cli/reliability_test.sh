@@ -120,6 +120,10 @@ grep -q "key 'name'" "$work/stderr" || fail "comma: key not named: $(cat "$work/
 sed 's/name = "sand"/name = "sand\\nx"/; s/material = "sand"/material = "sand\\nx"/' "$work/ok.toml" \
   >"$work/newline.toml"
 usage_error "material name with a newline" run "$work/newline.toml" --out "$work/out"
+# Found by the fuzz test: a newline inside any quoted value made the error two lines.
+sed 's|^\[simulation\]|[sample]\nmaterial = "sand"\nshape = "a\\nb"\n[simulation]|' "$work/ok.toml" \
+  >"$work/shape.toml"
+usage_error "[sample] shape with a newline" run "$work/shape.toml" --out "$work/out"
 
 # The lab tests' walls are resolved at load: a wrong name is exit 2 with nothing written, in
 # run, check and the sweep's check of its cases.
