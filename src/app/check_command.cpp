@@ -51,8 +51,9 @@ EndEstimate estimate_end(const Scenario& s) {
     if (!h->enabled || h->lift_speed > 0) continue;  // a lift takes as long as the mould is high
     const double after = h->profile_time_after_removal > 0 ? h->profile_time_after_removal
                                                            : h->max_time_after_removal;
-    candidate(h->settle_max_time + after, h == &s.heap ? "[heap] settle_max_time + time after removal"
-                                                       : "[slump] settle_max_time + time after removal");
+    candidate(h->settle_max_time + after, h == &s.heap
+                                              ? "[heap] settle_max_time + time after removal"
+                                              : "[slump] settle_max_time + time after removal");
   }
   return e;
 }
@@ -84,7 +85,9 @@ void print_scenario(const Scenario& s) {
   auto add = [&](const std::string& c) { criteria += (criteria.empty() ? "" : ", ") + c; };
   if (stop.max_steps > 0) add(fmt::format("max_steps {}", stop.max_steps));
   if (std::isfinite(stop.max_time)) add(fmt::format("max_time {:g} s", stop.max_time));
-  if (stop.kinetic_energy_below > 0) add(fmt::format("kinetic_energy_below {:g} J", stop.kinetic_energy_below));
+  if (stop.kinetic_energy_below > 0) {
+    add(fmt::format("kinetic_energy_below {:g} J", stop.kinetic_energy_below));
+  }
   if (stop.unbalanced_force_below > 0) {
     add(fmt::format("unbalanced_force_below {:g}", stop.unbalanced_force_below));
   }
@@ -94,8 +97,9 @@ void print_scenario(const Scenario& s) {
   if (s.triaxial.enabled) add("[triaxial] end");
   fmt::print("  stop: {}\n", criteria);
   fmt::print("  output: history every {} steps, snapshots {}{}{}\n", s.output.history_interval,
-             s.output.snapshot_interval > 0 ? fmt::format("every {} steps", s.output.snapshot_interval)
-                                            : std::string("first and last"),
+             s.output.snapshot_interval > 0
+                 ? fmt::format("every {} steps", s.output.snapshot_interval)
+                 : std::string("first and last"),
              s.output.particles_vtk || s.output.contacts_vtk ? "" : " (no ParaView files)",
              s.output.plots ? ", plots" : "");
   if (s.bonds.enabled) {
@@ -124,13 +128,15 @@ int check_command(const CheckOptions& options) {
   if (scenario.sample.enabled) {
     // The grains, and so the critical time step, exist only after the packing.
     if (scenario.time_step) {
-      fmt::print("  time step {:.4g} s (from the scenario; the critical one is checked against "
-                 "the packed grains at the start of the run)\n",
-                 dt);
+      fmt::print(
+          "  time step {:.4g} s (from the scenario; the critical one is checked against "
+          "the packed grains at the start of the run)\n",
+          dt);
     } else {
-      fmt::print("  time step: {} x the critical time step of the packed grains (known at the "
-                 "start of the run)\n",
-                 scenario.time_step_safety);
+      fmt::print(
+          "  time step: {} x the critical time step of the packed grains (known at the "
+          "start of the run)\n",
+          scenario.time_step_safety);
     }
   } else {
     omp_set_num_threads(1);

@@ -180,7 +180,8 @@ int run_command(const RunOptions& options) {
   }
 
   // The lab tests resolve their walls before anything is written. The heap test, or the slump
-  // box (the same procedure in a box; they exclude each other): outputs <heap_name>_profile.csv, <heap_name>_convergence.csv and summary "<heap_name>".
+  // box (the same procedure in a box; they exclude each other): outputs
+  // <heap_name>_profile.csv, <heap_name>_convergence.csv and summary "<heap_name>".
   std::unique_ptr<HeapTest> heap;
   const bool slump = scenario.slump.enabled;
   const std::string heap_name = slump ? "slump" : "heap";

@@ -34,9 +34,8 @@ bool all_digits(const std::string& s) {
 
 // Names only micpdem run writes, whatever the scenario: see remove_previous_results().
 bool written_only_by_micpdem(const std::string& name) {
-  static const std::set<std::string> fixed = {
-      "summary.json", "history.csv", "final_particles.txt", kRunFilesName, "cracks.csv",
-      "cracks.vtu"};
+  static const std::set<std::string> fixed = {"summary.json", "history.csv", "final_particles.txt",
+                                              kRunFilesName,  "cracks.csv",  "cracks.vtu"};
   if (fixed.count(name)) return true;
   static const std::vector<std::string> collections = {"particles", "contacts", "bonds",
                                                        "damage_pairs"};
@@ -45,8 +44,7 @@ bool written_only_by_micpdem(const std::string& name) {
     // prefix_NNNNNNNNN.vtu
     const std::string head = prefix + "_";
     if (name.size() == head.size() + 9 + 4 && name.compare(0, head.size(), head) == 0 &&
-        name.compare(name.size() - 4, 4, ".vtu") == 0 &&
-        all_digits(name.substr(head.size(), 9))) {
+        name.compare(name.size() - 4, 4, ".vtu") == 0 && all_digits(name.substr(head.size(), 9))) {
       return true;
     }
   }
@@ -57,8 +55,8 @@ bool written_only_by_micpdem(const std::string& name) {
 
 // A name from run_files.txt that may be deleted: a plain name in the folder, no path.
 bool plain_name(const std::string& name) {
-  return !name.empty() && name != "." && name != ".." &&
-         name.find('/') == std::string::npos && name.find('\0') == std::string::npos;
+  return !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos &&
+         name.find('\0') == std::string::npos;
 }
 
 }  // namespace

@@ -1195,7 +1195,9 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     TableReader r(*t, file, "[slump]");
     read_heap(r, s.slump, /*slump=*/true);
     wall_references.push_back({"slump", "walls", s.slump.mould});
-    for (const std::string& w : s.slump.also_removed) wall_references.push_back({"slump", "walls", w});
+    for (const std::string& w : s.slump.also_removed) {
+      wall_references.push_back({"slump", "walls", w});
+    }
     wall_references.push_back({"slump", "floor", s.slump.floor});
     check_floor_material(r, s.slump);
     r.finish();
