@@ -23,6 +23,12 @@ add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/relia
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
+# Seeded mutation fuzz of the scenario loader: crashes, hangs, exit codes, files after exit 2.
+add_test(NAME cli_scenario_fuzz
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_fuzz.py $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_scenario_fuzz PROPERTIES LABELS unit TIMEOUT 300
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # The shipped examples run end to end (the default pour shortened; the bonded column in full).
 add_test(NAME example_pour

@@ -90,6 +90,107 @@ code=$?
 python3 -c "import json,sys; s=json.load(open(sys.argv[1])); assert s['status']=='failed', s['status']" \
   "$work/heavy/summary.json" || fail "density 1e300: status"
 
+# A folder that holds another run's results is refused (one line, exit 2, nothing touched);
+# --overwrite deletes that run's files, and only them.
+sed 's/particles_vtk = false/particles_vtk = true/' "$work/ok.toml" >"$work/vtk.toml"
+"$micpdem" run "$work/vtk.toml" --out "$work/again" --quiet >/dev/null 2>&1 || fail "first run"
+echo "mine" >"$work/again/notes.txt"
+ls -l --time-style=full-iso "$work/again" >"$work/before"
+"$micpdem" run "$work/ok.toml" --out "$work/again" >/dev/null 2>"$work/stderr"
+code=$?
+[ "$code" -eq 2 ] || fail "rerun into a result folder: exit code $code, expected 2"
+[ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "rerun: expected one line, got: $(cat "$work/stderr")"
+grep -q -- "--overwrite" "$work/stderr" || fail "rerun: no hint at --overwrite: $(cat "$work/stderr")"
+ls -l --time-style=full-iso "$work/again" | cmp -s - "$work/before" || fail "rerun touched the folder"
+ls "$work/again"/particles_*.vtu >/dev/null 2>&1 || fail "first run wrote no particles_*.vtu"
+"$micpdem" run "$work/ok.toml" --out "$work/again" --overwrite --quiet >/dev/null 2>"$work/stderr" ||
+  fail "--overwrite: $(cat "$work/stderr")"
+[ "$(cat "$work/again/notes.txt")" = "mine" ] || fail "--overwrite deleted a file it did not write"
+! ls "$work/again"/particles_*.vtu >/dev/null 2>&1 || fail "--overwrite left the old snapshots"
+grep -qx "summary.json" "$work/again/run_files.txt" || fail "run_files.txt lacks summary.json"
+! grep -qx "notes.txt" "$work/again/run_files.txt" || fail "run_files.txt lists a user's file"
+# A folder with only a user's files (a sweep case's scenario.toml, a log) is fine.
+mkdir "$work/fresh" && echo x >"$work/fresh/log.txt"
+"$micpdem" run "$work/ok.toml" --out "$work/fresh" --quiet >/dev/null 2>&1 || fail "folder with a log"
+
+# Names become history.csv columns: a comma (or newline) in a wall or material name is refused.
+sed 's/name = "floor"/name = "floor,x"/' "$work/ok.toml" >"$work/comma.toml"
+usage_error "wall name with a comma" run "$work/comma.toml" --out "$work/out"
+grep -q "key 'name'" "$work/stderr" || fail "comma: key not named: $(cat "$work/stderr")"
+sed 's/name = "sand"/name = "sand\\nx"/; s/material = "sand"/material = "sand\\nx"/' "$work/ok.toml" \
+  >"$work/newline.toml"
+usage_error "material name with a newline" run "$work/newline.toml" --out "$work/out"
+# Found by the fuzz test: a newline inside any quoted value made the error two lines.
+sed 's|^\[simulation\]|[sample]\nmaterial = "sand"\nshape = "a\\nb"\n[simulation]|' "$work/ok.toml" \
+  >"$work/shape.toml"
+usage_error "[sample] shape with a newline" run "$work/shape.toml" --out "$work/out"
+
+# The lab tests' walls are resolved at load: a wrong name is exit 2 with nothing written, in
+# run, check and the sweep's check of its cases.
+wall_error() {  # $1: description, $2: table text appended to ok.toml
+  { cat "$work/ok.toml"; printf '%b\n' "$2"; } >"$work/lab.toml"
+  usage_error "$1" run "$work/lab.toml" --out "$work/out"
+  grep -q "no wall has that name\|platen must face" "$work/stderr" || fail "$1: $(cat "$work/stderr")"
+  usage_error "$1 (check)" check "$work/lab.toml"
+  { cat "$work/lab.toml"; printf '[sweep]\n"simulation.local_damping" = [0.1, 0.2]\n'; } \
+    >"$work/lab_sweep.toml"
+  usage_error "$1 (sweep)" sweep "$work/lab_sweep.toml" --out "$work/out"
+}
+wall_error "compression top" '[compression]\ntop = "platen"\nbottom = "floor"'
+wall_error "compression remove_at_start" \
+  '[[wall]]\nname = "platen"\ntype = "plane"\npoint = [0, 0, 0.01]\nnormal = [0, 0, -1]\nmaterial = "sand"\n[compression]\nremove_at_start = ["mould"]'
+wall_error "triaxial bottom facing down" \
+  '[[wall]]\nname = "platen"\ntype = "plane"\npoint = [0, 0, 0.01]\nnormal = [0, 0, -1]\nmaterial = "sand"\n[triaxial]\nbottom = "platen"\nconfining_pressure = 1e4'
+wall_error "heap floor" '[[wall]]\nname = "mould"\ntype = "cylinder"\nbase_center = [0, 0, 0]\nradius = 0.01\nheight = 0.01\nmaterial = "sand"\n[heap]\nfloor = "ground"'
+
+# micpdem check: the resolved parameters, the time step and the steps; writes nothing.
+mkdir "$work/checkdir"
+(cd "$work/checkdir" && "$micpdem" check "$work/ok.toml" >"$work/check.out" 2>"$work/stderr") ||
+  fail "check of a valid scenario: $(cat "$work/stderr")"
+[ -z "$(ls -A "$work/checkdir")" ] || fail "check wrote files"
+grep -q "critical time step" "$work/check.out" || fail "check: no critical time step"
+grep -q "steps: at most about 5003" "$work/check.out" || fail "check: steps: $(cat "$work/check.out")"
+usage_error "check of a bad scenario" check "$work/stiff.toml"
+usage_error "check of a missing file" check "$work/missing.toml"
+
+# Particle files: overlapping spheres warn (worst pair, relative to the smaller radius), above
+# max_overlap (default 0.5) or duplicated they are an error; a clump's members may overlap.
+sed '/^\[\[particles\]\]/,$d' "$work/ok.toml" >"$work/file.toml"
+printf '[[particles]]\ntype = "file"\nfile = "spheres.txt"\nmaterial = "sand"\n' >>"$work/file.toml"
+printf '0 0 0.002 0.001\n0.0017 0 0.002 0.001\n0.01 0 0.002 0.001\n' >"$work/spheres.txt"
+"$micpdem" check "$work/file.toml" >/dev/null 2>"$work/stderr" || fail "overlap 0.3: refused"
+grep -q "warning: .*spheres.txt:2: .* line 1 by 0.3 of the smaller radius" "$work/stderr" ||
+  fail "overlap 0.3: no warning: $(cat "$work/stderr")"
+printf '0 0 0.002 0.001\n0.0013 0 0.002 0.001\n' >"$work/spheres.txt"
+usage_error "overlap 0.7" run "$work/file.toml" --out "$work/out"
+grep -q "max_overlap" "$work/stderr" || fail "overlap 0.7: $(cat "$work/stderr")"
+sed 's/^file = "spheres.txt"/file = "spheres.txt"\nmax_overlap = 0.8/' "$work/file.toml" \
+  >"$work/file_08.toml"
+"$micpdem" check "$work/file_08.toml" >/dev/null 2>&1 || fail "max_overlap = 0.8 not applied"
+printf '0 0 0.002 0.001\n0.01 0 0.002 0.001\n0 0 0.002 0.001\n' >"$work/spheres.txt"
+usage_error "duplicated sphere" run "$work/file.toml" --out "$work/out"
+grep -q "spheres.txt:3: the sphere duplicates the one on line 1" "$work/stderr" ||
+  fail "duplicate: $(cat "$work/stderr")"
+printf '0 0 0.002 0.001 1\n0.0005 0 0.002 0.001 1\n' >"$work/spheres.txt"
+"$micpdem" check "$work/file.toml" >/dev/null 2>"$work/stderr" || fail "a clump refused"
+[ ! -s "$work/stderr" ] || fail "a clump's members warned: $(cat "$work/stderr")"
+
+# Caps: lattice sites (counted without overflow) and sweep cases.
+sed 's/upper = \[0.008, 0.008, 0.006\]/upper = [1e30, 1e30, 1e30]/' "$work/ok.toml" >"$work/huge.toml"
+usage_error "1e97 lattice sites" run "$work/huge.toml" --out "$work/out"
+grep -q "lattice sites" "$work/stderr" || fail "lattice cap: $(cat "$work/stderr")"
+{ cat "$work/ok.toml"; echo '[sweep]'; for k in density contact_modulus stiffness_ratio; do
+  echo "\"material.0.$k\" = [$(seq -s, 1 30)]"; done; } >"$work/many.toml"
+usage_error "27000 sweep cases" sweep "$work/many.toml" --out "$work/out"
+grep -q "at most 10000 cases" "$work/stderr" || fail "sweep cap: $(cat "$work/stderr")"
+
+# history.csv is streamed (appended at each snapshot): the same bytes as when written at once.
+sed 's/history_interval = 50/history_interval = 50\nsnapshot_interval = 700/' "$work/ok.toml" \
+  >"$work/streamed.toml"
+"$micpdem" run "$work/streamed.toml" --out "$work/streamed" --quiet >/dev/null 2>&1 || fail "streamed"
+cmp -s "$work/streamed/history.csv" "$work/again/history.csv" ||
+  fail "history.csv streamed at snapshots differs from the one written at the end"
+
 # SIGTERM: the run stops at the end of a step and writes its results.
 sed 's/max_time = 0.05/max_time = 1000/' "$work/ok.toml" >"$work/long.toml"
 "$micpdem" run "$work/long.toml" --out "$work/long" --quiet >/dev/null 2>"$work/stderr" &
