@@ -132,3 +132,9 @@ add_test(NAME cli_sweep_seeds
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_seeds_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_sweep_seeds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# Reproduction of the study's experiments (docs/reproduction.md): one small stage rerun against
+# stored numbers. Labels reproduction and validation: not in the default test command.
+add_test(NAME reproduction_triaxial_loose
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduction/triaxial_loose_test.sh $<TARGET_FILE:micpdem> ${CMAKE_SOURCE_DIR})
+set_tests_properties(reproduction_triaxial_loose PROPERTIES LABELS "reproduction;validation" TIMEOUT 1200)
