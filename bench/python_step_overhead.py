@@ -11,7 +11,8 @@ build/bench/python_step_overhead.md.
 
     PYTHONPATH=build/python python3 bench/python_step_overhead.py [--steps 20000] [--repeats 3]
         [--threads 1] [--per-step-calls]
-Environment: MICPDEM_SHARED, the shared/ folder with bench/gen_settle.py (default ../shared).
+Environment: MICPDEM_SHARED (optional), a folder whose bench/gen_settle.py makes the state instead
+of the project's bench/make_settle_state.py.
 """
 import argparse
 import json
@@ -36,10 +37,11 @@ def main() -> None:
     parser.add_argument("--per-step-calls", action="store_true")
     args = parser.parse_args()
 
-    shared = pathlib.Path(os.environ.get("MICPDEM_SHARED", ROOT.parent / "shared"))
-    gen = shared / "bench" / "gen_settle.py"
+    shared = os.environ.get("MICPDEM_SHARED")
+    gen = (pathlib.Path(shared) / "bench" / "gen_settle.py" if shared
+           else ROOT / "bench" / "make_settle_state.py")
     if not gen.is_file():
-        sys.exit(f"cannot find {gen} (set MICPDEM_SHARED)")
+        sys.exit(f"cannot find {gen}")
     bench = ROOT / "build" / "bench"
     bench.mkdir(parents=True, exist_ok=True)
     subprocess.run([sys.executable, str(gen), str(bench)], check=True, capture_output=True)

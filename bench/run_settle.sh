@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Side-by-side throughput benchmark on the shared "settle" problem
-# (../shared/bench/README.md): micpdem vs LIGGGHTS, on 1 and 2 threads/processes.
+# Side-by-side throughput benchmark on the settle problem (docs/performance.md): micpdem vs
+# LIGGGHTS, on 1 and 2 threads/processes, from the same initial state.
 #
 # Usage (from the repo root):
 #   bench/run_settle.sh [--steps N] [--repeats K] [--no-liggghts]
@@ -8,7 +8,9 @@
 #     --repeats K     repetitions of every configuration (default 3)
 #     --no-liggghts   run micpdem only
 # Environment:
-#   MICPDEM_SHARED  location of the shared/ folder (default: <repo>/../shared)
+#   MICPDEM_SHARED  optional: a folder whose bench/ holds gen_settle.py and liggghts_settle.in
+#                   (the cross-code benchmark's own files); default: the project's
+#                   bench/make_settle_state.py and bench/liggghts_settle.in
 #
 # Figure of merit: particle-steps/s = particles * steps / wall time of the stepping
 # loop, set-up excluded. Results: a table on stdout and build/bench/settle_results.md.
@@ -35,14 +37,19 @@ done
 ROOT="$(git rev-parse --show-toplevel)"
 cd "$ROOT"
 # Absolute, because LIGGGHTS runs from inside build/bench.
-SHARED="$(cd "${MICPDEM_SHARED:-$ROOT/../shared}" && pwd)" \
-    || { echo "shared/ folder not found (set MICPDEM_SHARED)" >&2; exit 1; }
-GEN="$SHARED/bench/gen_settle.py"
-LIG_IN="$SHARED/bench/liggghts_settle.in"
+if [[ -n "${MICPDEM_SHARED:-}" ]]; then
+    SHARED="$(cd "$MICPDEM_SHARED" && pwd)" \
+        || { echo "MICPDEM_SHARED=$MICPDEM_SHARED: folder not found" >&2; exit 1; }
+    GEN="$SHARED/bench/gen_settle.py"
+    LIG_IN="$SHARED/bench/liggghts_settle.in"
+else
+    GEN="$ROOT/bench/make_settle_state.py"
+    LIG_IN="$ROOT/bench/liggghts_settle.in"
+fi
 BENCH=build/bench
 MICPDEM=build/micpdem
 THREADS=(1 2)
-[[ -f "$GEN" ]] || { echo "cannot find $GEN (set MICPDEM_SHARED)" >&2; exit 1; }
+[[ -f "$GEN" ]] || { echo "cannot find $GEN" >&2; exit 1; }
 
 mkdir -p "$BENCH"
 # The generator is seeded, so regenerating gives the identical state every time and
