@@ -8,7 +8,8 @@
 #     --repeats K   repetitions of each thread count (default 3)
 #     EXTRA         passed to every run, e.g. -- --fixed-threads to see the threads alone
 # Environment:
-#   MICPDEM_SHARED  location of the shared/ folder (default: <repo>/../shared)
+#   MICPDEM_SHARED  optional: a folder whose bench/gen_settle.py makes the state (default: the
+#                   project's bench/make_settle_state.py)
 #
 # Prints particle-steps/s per run, the medians and their ratio (2 threads / 1 thread), and the
 # load average before and after. Target: a ratio of at least 0.9. Runs much shorter than a second
@@ -33,13 +34,14 @@ done
 
 ROOT="$(git rev-parse --show-toplevel)"
 cd "$ROOT"
-SHARED="$(cd "${MICPDEM_SHARED:-$ROOT/../shared}" && pwd)" \
-    || { echo "shared/ folder not found (set MICPDEM_SHARED)" >&2; exit 1; }
+GEN="$ROOT/bench/make_settle_state.py"
+[[ -n "${MICPDEM_SHARED:-}" ]] && GEN="$MICPDEM_SHARED/bench/gen_settle.py"
+[[ -f "$GEN" ]] || { echo "cannot find $GEN" >&2; exit 1; }
 BENCH=build/bench
 MICPDEM=build/micpdem
 [[ -x "$MICPDEM" ]] || { echo "$MICPDEM not found (build it first)" >&2; exit 1; }
 mkdir -p "$BENCH"
-python3 "$SHARED/bench/gen_settle.py" "$BENCH" > /dev/null
+python3 "$GEN" "$BENCH" > /dev/null
 cp bench/settle.toml "$BENCH/"
 
 # The competing load: one busy loop, stopped however this script ends.
