@@ -23,6 +23,9 @@ add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/relia
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
+# --set KEY=VALUE overrides on run and check.
+add_test(NAME cli_set_override COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/set_override_test.sh $<TARGET_FILE:micpdem> ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_small.toml)
+set_tests_properties(cli_set_override PROPERTIES LABELS unit)
 # Seeded mutation fuzz of the scenario loader: crashes, hangs, exit codes, files after exit 2.
 add_test(NAME cli_scenario_fuzz
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_fuzz.py $<TARGET_FILE:micpdem>

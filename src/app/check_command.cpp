@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/build.hpp"
+#include "io/overrides.hpp"
 #include "lab/compression_test.hpp"
 #include "lab/heap_test.hpp"
 #include "lab/triaxial_test.hpp"
@@ -116,7 +117,7 @@ void print_scenario(const Scenario& s) {
 int check_command(const CheckOptions& options) {
   Scenario scenario;
   try {
-    scenario = load_scenario(options.scenario);
+    scenario = load_scenario_with_overrides(options.scenario, parse_key_overrides(options.set));
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

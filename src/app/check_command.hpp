@@ -1,10 +1,13 @@
 #pragma once
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace micpdem {
 
 struct CheckOptions {
   std::filesystem::path scenario;
+  std::vector<std::string> set;  // --set KEY=VALUE scenario overrides, in order
 };
 
 // `micpdem check`: validates a scenario as `micpdem run` would (the scenario, its files, the

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--fixed-threads", run.fixed_threads,
                     "Run every step on --threads (by default a multi-threaded run falls back to "
                     "one thread while that is faster, on a busy machine)");
+  run_cmd->add_option("--set", run.set,
+                      "Set a scenario key before loading, KEY=VALUE with a key path as in [sweep] "
+                      "(cementation.level=50, triaxial.confining_pressure=3e5); repeatable");
   run_cmd->add_option("--max-steps", max_steps, "Override [stop] max_steps (an integer >= 1)");
   run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line");
   run_cmd->add_flag("--oversubscribe", run.oversubscribe,
@@ -71,6 +74,8 @@ int main(int argc, char** argv) {
       "resolved parameters, the time step and an estimate of the steps. Writes nothing; exit "
       "code 0 when valid, 2 with a one-line error otherwise.");
   check_cmd->add_option("scenario", check.scenario, "Scenario file (.toml)")->required();
+  check_cmd->add_option("--set", check.set,
+                        "Set a scenario key before loading, KEY=VALUE (as for run); repeatable");
 
   micpdem::PlotCommandOptions plot;
   CLI::App* plot_cmd = app.add_subcommand(

@@ -18,6 +18,7 @@
 #include "damage/damage_tracker.hpp"
 #include "io/build.hpp"
 #include "io/output.hpp"
+#include "io/overrides.hpp"
 #include "io/result_folder.hpp"
 #include "sim/health.hpp"
 #include "sim/thread_governor.hpp"
@@ -145,7 +146,7 @@ int run_command(const RunOptions& options) {
   Scenario scenario;
   BuiltScenario built;
   try {
-    scenario = load_scenario(options.scenario);
+    scenario = load_scenario_with_overrides(options.scenario, parse_key_overrides(options.set));
     check_result_folder(options.out, options.overwrite);
     if (options.max_steps) scenario.stop.max_steps = *options.max_steps;
     const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -471,6 +472,7 @@ int run_command(const RunOptions& options) {
     summary["version"] = kVersion;
     summary["git_revision"] = kGitRevision;
     summary["scenario"] = options.scenario.string();
+    if (!options.set.empty()) summary["overrides"] = options.set;  // --set KEY=VALUE, in order
     summary["name"] = scenario.name;
     summary["status"] =
         !error.empty() ? "failed" : (g_stop_signal != 0 ? "interrupted" : "completed");

@@ -2,6 +2,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace micpdem {
 
@@ -14,6 +16,7 @@ struct RunOptions {
   bool oversubscribe = false;  // allow more threads than hardware threads
   bool fixed_threads = false;  // every step on `threads` (no fallback to one on a busy machine)
   bool overwrite = false;      // delete a previous run's results in `out` first
+  std::vector<std::string> set;  // --set KEY=VALUE scenario overrides, in order
 };
 
 // `micpdem run`: returns the process exit code (0 ok, 1 failed during the run, 2 bad input).

@@ -355,8 +355,17 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
                          std::string(ex.description())));
     }
     if (e.base.contains("sweep")) {
-      r.fail("scenario", "\"" + scenario + "\"",
-             "has a [sweep] table: give a plain scenario (the calibration varies it)");
+      // A sweep over the seed alone (a stage's three-seed run) is replaced by the calibration's
+      // seeds; any other swept key would be varied behind the optimiser's back.
+      const toml::table* sweep = e.base["sweep"].as_table();
+      const bool seeds_only = sweep != nullptr && sweep->size() == 1 &&
+                              sweep->contains("simulation.seed") && !plan.settings.seeds.empty();
+      if (!seeds_only) {
+        r.fail("scenario", "\"" + scenario + "\"",
+               "has a [sweep] table: give a plain scenario (the calibration varies it; a sweep "
+               "over \"simulation.seed\" alone is allowed when [calibration] seeds is given)");
+      }
+      e.base.erase("sweep");
     }
     make_scenario_paths_absolute(e.base, e.scenario.parent_path());
     plan.experiments.push_back(std::move(e));

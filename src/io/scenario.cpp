@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/overrides.hpp"
 
 namespace micpdem {
 
@@ -1339,6 +1340,10 @@ Scenario load_scenario_text(const std::string& text, const std::filesystem::path
     throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
                                  e.source().begin.column, std::string(e.description())));
   }
+  return scenario_from_table(root, path);
+}
+
+Scenario load_scenario_table(const toml::table& root, const std::filesystem::path& path) {
   return scenario_from_table(root, path);
 }
 

@@ -52,6 +52,17 @@ for c in "${cases[@]}"; do
   [ ! -e "$work/out" ] || fail "$expression: the output folder was created"
   echo "ok: $(cat "$work/stderr")"
 done
+# A base scenario with a [sweep]: refused, unless it sweeps the seed alone and seeds are given.
+{ cat "$here/impact.toml"; printf '[sweep]\n"simulation.local_damping" = [0.1, 0.2]\n'; } \
+    >"$work/impact_swept.toml"
+{ cat "$here/impact.toml"; printf '[sweep]\n"simulation.seed" = [1, 2]\n'; } >"$work/impact_seeds.toml"
+for swept in impact_swept impact_seeds; do
+  printf '%s\n' "$good" | sed "s/impact.toml/$swept.toml/" >"$work/bad.toml"
+  "$micpdem" calibrate "$work/bad.toml" --out "$work/out" >/dev/null 2>"$work/stderr"
+  code=$?
+  [ "$code" -eq 2 ] && grep -q "sweep" "$work/stderr" || fail "$swept: exit $code: $(cat "$work/stderr")"
+  [ ! -e "$work/out" ] || fail "$swept: the output folder was created"
+done
 printf '%s\n' "$good" >"$work/good.toml"
 "$micpdem" calibrate "$work/good.toml" --out "$work/out" --jobs 0 >/dev/null 2>"$work/stderr"
 [ $? -eq 2 ] && grep -q -- "--jobs" "$work/stderr" || fail "--jobs 0 accepted"
