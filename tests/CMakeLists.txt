@@ -23,6 +23,9 @@ add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/relia
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
+# [bonds.table_scale]: multipliers on a level table's columns.
+add_test(NAME cli_table_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/table_scale_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli_table_scale PROPERTIES LABELS unit)
 # --set KEY=VALUE overrides on run and check.
 add_test(NAME cli_set_override COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/set_override_test.sh $<TARGET_FILE:micpdem> ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_small.toml)
 set_tests_properties(cli_set_override PROPERTIES LABELS unit)

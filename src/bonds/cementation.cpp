@@ -185,6 +185,45 @@ BondTableRow BondTable::at(double level, LevelInterpolation interpolation) const
   return out;
 }
 
+const std::vector<std::string>& BondTable::scalable_columns() {
+  static const std::vector<std::string> names = {
+      "normal_cohesion_pa",      "shear_cohesion_pa",     "elastic_modulus_pa",
+      "rolling_resistance_coeff", "twist_resistance_coeff", "rolling_stiffness_coeff",
+      "twist_stiffness_coeff",   "rolling_cohesion_pa",   "twist_cohesion_pa"};
+  return names;
+}
+
+BondTable BondTable::scaled(const std::vector<std::pair<std::string, double>>& multipliers) const {
+  BondTable out = *this;
+  for (const auto& [name, factor] : multipliers) {
+    double BondTableRow::*member = nullptr;
+    if (name == "normal_cohesion_pa") member = &BondTableRow::normal_cohesion;
+    if (name == "shear_cohesion_pa") member = &BondTableRow::shear_cohesion;
+    if (name == "elastic_modulus_pa") member = &BondTableRow::elastic_modulus;
+    if (name == "rolling_resistance_coeff") member = &BondTableRow::rolling_resistance;
+    if (name == "twist_resistance_coeff") member = &BondTableRow::twist_resistance;
+    if (name == "rolling_stiffness_coeff") member = &BondTableRow::rolling_stiffness_coeff;
+    if (name == "twist_stiffness_coeff") member = &BondTableRow::twist_stiffness_coeff;
+    if (name == "rolling_cohesion_pa") member = &BondTableRow::rolling_cohesion;
+    if (name == "twist_cohesion_pa") member = &BondTableRow::twist_cohesion;
+    if (member == nullptr) {
+      throw InputError(fmt::format("'{}' is not a column that can be scaled (valid: {})", name,
+                                   fmt::join(scalable_columns(), ", ")));
+    }
+    if (!(std::isfinite(factor) && factor > 0)) {
+      throw InputError(fmt::format("'{}' = {}: the multiplier must be a number > 0", name, factor));
+    }
+    // The stiffnesses follow the modulus (k_n = 2 E_c R1 R2 / (R1 + R2)), their ratio is kept;
+    // a column the table does not have (NaN) or an elastic twist (+inf) stays as it is.
+    if (std::all_of(out.rows_.begin(), out.rows_.end(),
+                    [&](const BondTableRow& row) { return std::isnan(row.*member); })) {
+      throw InputError(fmt::format("'{}': the table has no such column to scale", name));
+    }
+    for (BondTableRow& row : out.rows_) row.*member *= factor;
+  }
+  return out;
+}
+
 std::vector<CementationGroup> read_graded_model(const std::filesystem::path& file,
                                                 int model_number) {
   const NumericCsv csv = read_numeric_csv(file);

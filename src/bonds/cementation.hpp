@@ -40,6 +40,10 @@ class BondTable {
   static BondTable read_csv(const std::filesystem::path& file);
   BondTableRow at(double level, LevelInterpolation interpolation) const;
   const std::vector<BondTableRow>& rows() const { return rows_; }
+  // The table with every value of the named columns multiplied (BondTable::kScalableColumns);
+  // throws InputError for another name or a multiplier that is not finite and > 0.
+  BondTable scaled(const std::vector<std::pair<std::string, double>>& multipliers) const;
+  static const std::vector<std::string>& scalable_columns();
   double min_level() const { return rows_.front().level; }
   double max_level() const { return rows_.back().level; }
 

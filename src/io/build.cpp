@@ -561,7 +561,13 @@ BuiltScenario build_simulation(const Scenario& s) {
             bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
       };
     } else {
-      const auto table = std::make_shared<BondTable>(BondTable::read_csv(config.table));
+      BondTable read = BondTable::read_csv(config.table);
+      try {
+        read = read.scaled(config.table_scale);
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: [bonds.table_scale] {}", config.table.string(), e.what()));
+      }
+      const auto table = std::make_shared<BondTable>(std::move(read));
       built.bond_table_range = {table->min_level(), table->max_level()};
       std::vector<double> levels;
       const CementationConfig& cem = s.cementation;

@@ -945,6 +945,24 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
       }
       b.friction_from_angle = friction == "friction_angle";
       b.bond_zero_level = r.boolean("bond_zero_level", false);
+      if (r.has("table_scale")) {
+        const toml::table* scale = t->get("table_scale")->as_table();
+        const std::string valid = fmt::format(
+            "must be a table of column = multiplier (> 0), columns: {}",
+            fmt::join(BondTable::scalable_columns(), ", "));
+        if (scale == nullptr) r.fail("table_scale", "(not a table)", valid);
+        for (const auto& [key, node] : *scale) {
+          const std::string name(key.str());
+          const auto& names = BondTable::scalable_columns();
+          const std::optional<double> v = node.value<double>();
+          if (std::find(names.begin(), names.end(), name) == names.end() || !v ||
+              !std::isfinite(*v) || *v <= 0) {
+            throw InputError(fmt::format("{}: [bonds.table_scale] key '{}' = {}: {}", file, name,
+                                         describe(node), valid));
+          }
+          b.table_scale.emplace_back(name, *v);
+        }
+      }
     } else if (parameters == "explicit") {
       b.explicit_parameters = true;
       b.normal_cohesion =

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# [bonds.table_scale] (docs/scenario-format.md): multipliers on a level table's columns, as a
+# calibration's best values are stored. A run with the multipliers gives the same bits as a run
+# on a copy of the table with those columns multiplied; a bad column or multiplier is one line,
+# exit code 2, nothing written.
+# Usage: table_scale_test.sh MICPDEM DATA_DIR
+set -u
+micpdem="$1"
+data="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+write_scenario() {  # $1 file, $2 table, $3 extra [bonds] lines
+  cat >"$1" <<TOML
+[simulation]
+seed = 5
+gravity = [0, 0, -9.81]
+[stop]
+max_steps = 300
+[output]
+particles_vtk = false
+contacts_vtk = false
+plots = false
+[[material]]
+name = "sand"
+density = 2500.0
+contact_modulus = 8e7
+stiffness_ratio = 0.3
+friction_angle_deg = 30
+[[particles]]
+type = "lattice"
+material = "sand"
+lower = [-0.004, -0.004, 0.001]
+upper = [0.004, 0.004, 0.012]
+spacing = 0.0021
+jitter = 0.00005
+radius = 0.001
+[[wall]]
+name = "floor"
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "sand"
+[bonds]
+interaction_distance_factor = 1.1
+parameters = "table"
+table = "$2"
+moment_breakage = true
+time_step = "auto"
+$3
+[cementation]
+model = "homogeneous"
+level = 47
+TOML
+}
+hash() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['state_hash'])" "$1"; }
+
+table="$data/unitcell_bond_params.csv"
+python3 - "$table" "$work/scaled.csv" <<'PY'
+import csv, sys
+factors = {"normal_cohesion_pa": 0.5, "elastic_modulus_pa": 1e-3, "rolling_cohesion_pa": 2.0,
+           "normal_stiffness_n_per_m": 1e-3, "shear_stiffness_n_per_m": 1e-3}
+with open(sys.argv[1]) as f:
+    lines = [l for l in f if not l.startswith("#")]
+rows = list(csv.reader(lines))
+header = rows[0]
+out = [header]
+for r in rows[1:]:
+    out.append([repr(float(v) * factors[h]) if h in factors else v for h, v in zip(header, r)])
+csv.writer(open(sys.argv[2], "w", newline="")).writerows(out)
+PY
+write_scenario "$work/by_scale.toml" "$table" $'[bonds.table_scale]\nnormal_cohesion_pa = 0.5\nelastic_modulus_pa = 1e-3\nrolling_cohesion_pa = 2.0'
+write_scenario "$work/by_copy.toml" "$work/scaled.csv" ""
+write_scenario "$work/plain.toml" "$table" ""
+for c in by_scale by_copy plain; do
+  "$micpdem" run "$work/$c.toml" --out "$work/$c" -q >/dev/null 2>"$work/$c.err" \
+    || fail "$c run failed: $(cat "$work/$c.err")"
+done
+[ "$(hash "$work/by_scale/summary.json")" = "$(hash "$work/by_copy/summary.json")" ] \
+  || fail "table_scale and a scaled copy of the table differ"
+[ "$(hash "$work/by_scale/summary.json")" != "$(hash "$work/plain/summary.json")" ] \
+  || fail "table_scale has no effect"
+
+for bad in $'[bonds.table_scale]\nnormal_cohesion = 0.5' $'[bonds.table_scale]\nnormal_cohesion_pa = 0' \
+           $'[bonds.table_scale]\nnormal_cohesion_pa = "x"'; do
+  write_scenario "$work/bad.toml" "$table" "$bad"
+  err=$("$micpdem" run "$work/bad.toml" --out "$work/bad" 2>&1 >/dev/null)
+  code=$?
+  [ "$code" = 2 ] || fail "$bad: exit code $code"
+  [ "$(wc -l <<<"$err")" = 1 ] && grep -q "table_scale" <<<"$err" || fail "$bad: $err"
+  [ ! -e "$work/bad" ] || fail "$bad: wrote $work/bad"
+done
+# A column the table does not have (the study's table has no moment strengths).
+write_scenario "$work/bad.toml" "$data/cementation_bond_params.csv" $'[bonds.table_scale]\nrolling_cohesion_pa = 2'
+err=$("$micpdem" run "$work/bad.toml" --out "$work/bad" 2>&1 >/dev/null)
+[ $? = 2 ] && grep -q "no such column" <<<"$err" || fail "missing column accepted: $err"
+[ ! -e "$work/bad" ] || fail "missing column: wrote $work/bad"
+echo PASS
