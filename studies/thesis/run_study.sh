@@ -2,7 +2,7 @@
 # The study's experiments end to end (docs/reproduction.md): every stage's scenarios at their
 # current parameter sets, three seeds each, then one HTML report with the laboratory data and one
 # table. Calls micpdem commands only.
-#   studies/thesis/run_study.sh --out DIR [--jobs N] [--micpdem PATH] [--calibrate] [--stages "heap slump triaxial"]
+#   studies/thesis/run_study.sh --out DIR [--jobs N] [--micpdem PATH] [--calibrate] [--stages "heap slump triaxial ucs"]
 # --calibrate also reruns the stages' calibrations (hours; resumable: the same command goes on
 # where a cut-short one stopped).
 set -euo pipefail
@@ -12,7 +12,7 @@ micpdem="$root/build/micpdem"
 out=""
 jobs=2
 calibrate=0
-stages="heap slump triaxial"
+stages="heap slump triaxial ucs"
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -31,6 +31,11 @@ experiments=()
 stage_on() { [[ " $stages " == *" $1 "* ]]; }
 
 if stage_on heap; then
+  if [ "$calibrate" = 1 ]; then
+    "$micpdem" calibrate "$here/heap/heap_untreated_calibration.toml" \
+      --out "$out/heap_untreated_calibration" --jobs "$jobs"
+    folders+=("$out/heap_untreated_calibration")
+  fi
   "$micpdem" sweep "$here/heap/heap_untreated.toml" --out "$out/heap_untreated" --jobs "$jobs"
   "$micpdem" sweep "$here/heap/heap_4day.toml" --out "$out/heap_4day" --jobs "$jobs"
   folders+=("$out/heap_untreated" "$out/heap_4day")
@@ -48,7 +53,21 @@ if stage_on triaxial; then
   fi
   "$micpdem" sweep "$here/triaxial/triaxial_loose_full.toml" --out "$out/triaxial_loose_full" --jobs "$jobs"
   folders+=("$out/triaxial_loose_full")
+  if [ "$calibrate" = 1 ]; then
+    "$micpdem" calibrate "$here/triaxial/triaxial_cemented_calibration.toml" \
+      --out "$out/triaxial_cemented_calibration" --jobs "$jobs"
+    folders+=("$out/triaxial_cemented_calibration")
+  fi
   experiments+=(--experiment "$root/data/experiments/triaxial_experiments.csv")
+fi
+if stage_on ucs; then
+  if [ -f "$here/ucs/ucs_stage.toml" ]; then
+    "$micpdem" sweep "$here/ucs/ucs_stage.toml" --out "$out/ucs" --jobs "$jobs"
+    folders+=("$out/ucs")
+    experiments+=(--experiment "$root/data/experiments/ucs_experiments.csv")
+  else
+    echo "run_study: no ucs/ucs_stage.toml yet (make_stage_scenarios.sh writes it with the cemented multipliers); UCS stage skipped" >&2
+  fi
 fi
 "$micpdem" report "${folders[@]}" "${experiments[@]}" --out "$out/report.html"
 # One table: every sweep's seed means and standard deviations, stage by stage.

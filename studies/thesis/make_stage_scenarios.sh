@@ -1,0 +1,256 @@
+#!/usr/bin/env bash
+# Writes the cemented stages' scenarios from the calibrated sets (docs/reproduction.md): the
+# loose stage's grain parameters (data/calibrated/triaxial_loose.toml) and the cemented stage's
+# multipliers on the unit cell's level table (cohesions, bond modulus, rolling limit). Run again
+# when a calibration changes; the files name the values they were written with.
+#   studies/thesis/make_stage_scenarios.sh FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS \
+#       [COHESION_MULTIPLIER MODULUS_MULTIPLIER ROLLING_LIMIT_MULTIPLIER]
+# Writes:
+#   triaxial/cemented/triaxial_{20,35,55,70,88}.toml  the cemented calibration samples (3 000
+#       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
+#   predict/triaxial.toml, predict/ucs.toml  one template per test, at the given multipliers;
+#       inputs cementation.level and triaxial.confining_pressure (micpdem run --set)
+#   ucs/ucs_stage.toml  the UCS stage: the template at 20, 35, 70 % x 3 seeds (micpdem sweep)
+set -euo pipefail
+if [ $# != 3 ] && [ $# != 6 ]; then
+  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT]" >&2
+  exit 2
+fi
+for v in "$@"; do
+  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>0 else 1)" "$v" 2>/dev/null \
+    || { echo "error: '$v' is not a number > 0" >&2; exit 2; }
+done
+friction=$1 rolling=$2 modulus=$3
+cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
+here="$(cd "$(dirname "$0")" && pwd)"
+mkdir -p "$here/triaxial/cemented" "$here/predict" "$here/ucs"
+
+# The grains and the sample of the triaxial stage (thesis section 4.3: 50 x 100 mm, 0.2-0.8 mm).
+grains_block() {  # $1 grains
+  cat <<TOML
+[[material]]
+name = "sand"
+density = 2500.0
+contact_modulus = $modulus
+stiffness_ratio = 0.1
+friction_angle_deg = $friction
+rolling_stiffness_coefficient = 0.6
+rolling_friction_coefficient = $rolling
+
+[sample]
+material = "sand"
+shape = "cylinder"
+diameter = 0.05
+height = 0.10
+porosity = 0.40
+scaling = "grain_size"
+grains = $1
+
+[sample.distribution]
+type = "uniform"
+min_diameter = 0.2e-3
+max_diameter = 0.8e-3
+TOML
+}
+
+# $1: the folder depth below studies/thesis (relative path to data/).
+bonds_block() {
+  cat <<TOML
+[bonds]
+create_at_time = 0.0
+time_step = "auto"                 # the bonds are stiffer than the grains: their step
+interaction_distance_factor = 1.02
+reference = "stress_free"
+parameters = "table"
+table = "$1/data/unitcell_bond_params.csv"
+friction = "friction_angle"
+moment_breakage = true
+TOML
+  if [ -n "$cohesion_mult" ]; then
+    cat <<TOML
+
+[bonds.table_scale]                # the cemented stage's multipliers
+normal_cohesion_pa = $cohesion_mult
+shear_cohesion_pa = $cohesion_mult
+rolling_cohesion_pa = $cohesion_mult
+twist_cohesion_pa = $cohesion_mult
+elastic_modulus_pa = $modulus_mult
+rolling_resistance_coeff = $rolling_mult
+TOML
+  fi
+}
+
+written="Written by make_stage_scenarios.sh $*."
+for level in 20 35 55 70 88; do
+  {
+    cat <<TOML
+# Cemented sand ($level %) in triaxial compression at 100 kPa: a calibration sample of the study's
+# triaxial stage (docs/reproduction.md). The loose calibration sample (3 000 grains, 50 x 100 mm,
+# 40 % porosity) with the loose stage's calibrated grain parameters, bonded where grains touch
+# (homogeneous level $level %) with the unit cell's level table; the calibration
+# (triaxial_cemented_calibration.toml) multiplies the table's cohesions, modulus and rolling limit.
+# $written
+[simulation]
+name = "triaxial-cemented-$level"
+seed = 1
+gravity = [0, 0, -9.81]
+local_damping = 0.4
+time_step_safety = 0.5
+
+[output]
+history_interval = 1000
+snapshot_interval = 0
+
+TOML
+    grains_block 3000
+    echo
+    cohesion_mult="" bonds_block "../../../.."
+    cat <<TOML
+
+[cementation]
+model = "homogeneous"
+level = $level
+
+[triaxial]
+top = "top"
+bottom = "bottom"
+remove_at_start = ["mould"]
+confining_pressure = 1e5
+pressure_ramp_time = 0.01
+strain_rate = 1.0
+max_axial_strain = 0.20   # the measured peaks of 35-88 % lie at 15-19 % strain
+stop_after_drop = 0.3
+record_interval = 200
+TOML
+  } >"$here/triaxial/cemented/triaxial_$level.toml"
+done
+
+if [ -z "$cohesion_mult" ]; then
+  echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml (no multipliers given: no templates)"
+  exit 0
+fi
+
+{
+  cat <<TOML
+# Prediction template: cemented sand in triaxial compression (docs/reproduction.md, "Predictions").
+# Inputs (set them on the command line; the values below are the defaults):
+#   cementation.level            0-100 % (the unit cell's level table, interpolated)
+#   triaxial.confining_pressure  Pa
+#   simulation.seed              the sample; run 3 seeds for a mean and a scatter
+#   micpdem run studies/thesis/predict/triaxial.toml --out DIR --set cementation.level=50 --set triaxial.confining_pressure=3e5
+# The calibrated sets: grains from the loose stage, multipliers from the cemented stage
+# (data/calibrated/). 3 000 grains of 0.2-0.8 mm scaled to the 50 x 100 mm column.
+# $written
+[simulation]
+name = "predict-triaxial"
+seed = 1
+gravity = [0, 0, -9.81]
+local_damping = 0.4
+time_step_safety = 0.5
+
+[output]
+history_interval = 1000
+snapshot_interval = 0
+
+TOML
+  grains_block 3000
+  echo
+  bonds_block "../../.."
+  cat <<TOML
+
+[cementation]
+model = "homogeneous"
+level = 50
+
+[triaxial]
+top = "top"
+bottom = "bottom"
+remove_at_start = ["mould"]
+confining_pressure = 1e5
+pressure_ramp_time = 0.01
+strain_rate = 1.0
+max_axial_strain = 0.20
+stop_after_drop = 0.3
+record_interval = 200
+
+[damage]
+levels = [0.1, 0.2, 0.5, 0.75, 1.0]
+TOML
+} >"$here/predict/triaxial.toml"
+
+ucs_body() {
+  cat <<TOML
+[output]
+history_interval = 1000
+snapshot_interval = 0
+
+TOML
+  grains_block 3000
+  echo
+  bonds_block "../../.."
+  cat <<TOML
+
+[cementation]
+model = "homogeneous"
+level = 50
+
+# Capped ends (thesis section 5.2.4): flat rigid platens on the column's ends; no membrane.
+[compression]
+top = "top"
+bottom = "bottom"
+remove_at_start = ["mould"]
+strain_rate = 1.0
+max_axial_strain = 0.20        # the measured peaks lie at 7.5-12 % strain
+stop_after_drop = 0.3
+peak = "quasi_static"          # seating and dynamic bursts left out (docs/ucs.md)
+record_interval = 200
+
+[damage]
+levels = [0.1, 0.2, 0.5, 0.75, 1.0]
+TOML
+}
+
+{
+  cat <<TOML
+# Prediction template: cemented sand in unconfined compression (docs/reproduction.md,
+# "Predictions"). The triaxial stage's sample, grains and bonds (the same calibrated sets), with
+# platens only. Inputs (the values below are the defaults):
+#   cementation.level  0-100 % (the unit cell's level table, interpolated)
+#   simulation.seed    the sample; run 3 seeds for a mean and a scatter
+#   micpdem run studies/thesis/predict/ucs.toml --out DIR --set cementation.level=60
+# $written
+[simulation]
+name = "predict-ucs"
+seed = 1
+gravity = [0, 0, -9.81]
+local_damping = 0.4
+time_step_safety = 0.5
+
+TOML
+  ucs_body
+} >"$here/predict/ucs.toml"
+
+{
+  cat <<TOML
+# Stage 3 of the study (docs/reproduction.md): UCS at the three measured levels (thesis Table 5.2:
+# 20, 35, 70 %) with the triaxial stage's calibrated sets, three seeds each. The same scenario as
+# predict/ucs.toml, swept.
+#   micpdem sweep studies/thesis/ucs/ucs_stage.toml --out DIR/ucs --jobs 2
+# $written
+[simulation]
+name = "thesis-ucs"
+seed = 1
+gravity = [0, 0, -9.81]
+local_damping = 0.4
+time_step_safety = 0.5
+
+TOML
+  ucs_body
+  cat <<TOML
+
+[sweep]
+"cementation.level" = [20, 35, 70]
+"simulation.seed" = [1, 2, 3]
+TOML
+} >"$here/ucs/ucs_stage.toml"
+echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml"
