@@ -333,6 +333,8 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
       {&unrolled_, "distance_change", "largest inter-grain distance change (d - d0)/d0 [-]", {}},
       {&face_, "horizontal_strain", "horizontal strain E_xx (Green-Lagrange) [-]", {}},
       {&face_, "distance_change", "largest inter-grain distance change (d - d0)/d0 [-]", {}}};
+  std::vector<std::vector<double>> level_changes;  // per reached level, per reference pair
+  std::vector<std::vector<std::uint8_t>> level_separated;
   for (const Level& level : levels) {
     if (!level.state) {
       level_json.push_back({{"fraction_of_peak", level.fraction},
@@ -345,6 +347,8 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
     const std::vector<double> change = relative_distance_change(pairs_, x);
     const std::vector<std::uint8_t> separated = separated_pairs(pairs_, x, threshold_);
     const std::vector<double> grain_change = grain_max_distance_change(x.size(), pairs_, change);
+    level_changes.push_back(change);
+    level_separated.push_back(separated);
     for (Map& m : maps) {
       m.grids.push_back(map_values(*m.layout, m.quantity == "horizontal_strain"
                                                   ? horizontal_strain(*m.layout, strains)
@@ -426,6 +430,46 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
     }
     plots.emplace_back(m.layout, std::move(view_plots));
   }
+  // The inter-grain network of the surface pairs on each view, per level (as the study's figures
+  // draw it), on one colour range per view: 2-98 % of the sequence's values.
+  json networks = json::array();
+  std::vector<std::pair<const SurfaceLayout*, std::vector<MapPlot>>> network_plots;
+  for (const SurfaceLayout* layout : {&unrolled_, &face_}) {
+    const std::vector<SurfaceSegment> segments =
+        surface_pair_segments(*layout, column_, reference_, pairs_);
+    std::vector<double> pooled;
+    for (const std::vector<double>& change : level_changes) {
+      for (const SurfaceSegment& s : segments) pooled.push_back(change[s.pair]);
+    }
+    const double low = quantile(pooled, 0.02), high = quantile(pooled, 0.98);
+    std::vector<MapPlot> view_plots;
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+      const std::string stem =
+          fmt::format("damage_network_{}_{}", view_name(layout->view), levels[k].tag);
+      write_file_atomically(folder / (stem + ".csv"),
+                            surface_network_csv(*layout, segments, level_changes[k],
+                                                level_separated[k]));
+      MapPlot p;
+      p.csv = stem + ".csv";
+      p.png = stem + ".png";
+      p.title = fmt::format("{} surface pairs: {:.0f} % of peak ({} peak), axial strain {:.3g} %",
+                            view_name(layout->view), 100 * levels[k].fraction,
+                            levels[k].after ? "after" : "before",
+                            100 * levels[k].state->axial_strain);
+      p.colour_label = "inter-grain distance change (d - d0)/d0 [-] (thick: separated)";
+      p.low = low;
+      p.high = high;
+      view_plots.push_back(p);
+      const ImageSize size = map_image_size(*layout);
+      networks.push_back({{"csv", stem + ".csv"},
+                          {"png", stem + ".png"},
+                          {"width", size.width},
+                          {"height", size.height},
+                          {"segments", segments.size()},
+                          {"colour_range", json::array({low, high})}});
+    }
+    network_plots.emplace_back(layout, std::move(view_plots));
+  }
   bool images_written = false;
   if (config_.images && !levels.empty()) {
     // damage_maps.gp names the final PNGs, so that a user can edit and rerun it in the folder
@@ -437,6 +481,11 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
       for (MapPlot& p : list) p.png += ".part";
       run_script += map_gnuplot_script(*layout, list);
     }
+    for (auto [layout, list] : network_plots) {
+      script += network_gnuplot_script(*layout, list);
+      for (MapPlot& p : list) p.png += ".part";
+      run_script += network_gnuplot_script(*layout, list);
+    }
     write_file_atomically(folder / "damage_maps.gp", script);
     write_file_atomically(folder / "damage_maps.gp.part", run_script);
     const std::string problem = run_gnuplot(folder, "damage_maps.gp.part");
@@ -446,15 +495,18 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
                          (folder / "damage_maps.gp").string() + " are written");
     } else {
       images_written = true;
-      for (const auto& [layout, list] : plots) {
-        for (const MapPlot& p : list) {
-          std::filesystem::rename(folder / (p.png.string() + ".part"), folder / p.png);
+      for (const auto* group : {&plots, &network_plots}) {
+        for (const auto& [layout, list] : *group) {
+          for (const MapPlot& p : list) {
+            std::filesystem::rename(folder / (p.png.string() + ".part"), folder / p.png);
+          }
         }
       }
     }
   }
   out["images_written"] = images_written;
   out["maps"] = images;
+  out["networks"] = networks;
 
   // The failure mode: from the final state (after the peak, when the test ran past it).
   const FailureMetrics final_metrics = metrics(sim, positions_by_id(sim), sim.cracks().size());

@@ -64,6 +64,49 @@ std::string map_gnuplot_script(const SurfaceLayout& layout, const std::vector<Ma
   return s;
 }
 
+namespace {
+std::string view_header(const SurfaceLayout& layout, const char* what) {
+  const ImageSize size = map_image_size(layout);
+  return fmt::format(
+      "# micpdem {} (docs/damage.md); run: gnuplot this_file\n"
+      "set terminal pngcairo size {},{} font 'sans,11'\n"
+      "set datafile separator ','\n"
+      "set size ratio -1\n"
+      "set xrange [{}:{}]\nset yrange [{}:{}]\n"
+      "set xlabel '{} [mm]'\nset ylabel 'height z [mm]'\n"
+      "set palette defined (0 '#30123b', 0.25 '#4686fb', 0.5 '#1ae4b6', 0.75 '#faba39', "
+      "1 '#7a0403')\n"
+      "unset key\n",
+      what, size.width, size.height, layout.u_min * 1e3, layout.u_max * 1e3, layout.z_min * 1e3,
+      layout.z_max * 1e3,
+      layout.view == SurfaceView::kUnrolled ? "arc length R theta" : "x (camera on -y)");
+}
+}  // namespace
+
+std::string network_gnuplot_script(const SurfaceLayout& layout, const std::vector<MapPlot>& plots) {
+  std::string s = view_header(layout, "inter-grain networks");
+  for (const MapPlot& p : plots) {
+    double low = p.low, high = p.high;
+    if (!(high > low)) {
+      const double pad = std::max(1e-12, 1e-6 * std::abs(low));
+      low -= pad;
+      high += pad;
+    }
+    // Separated pairs (column 6) drawn again, thicker, so that the cracks stand out as in the
+    // study; filtered on x (an undefined colour column would drop the palette of the whole plot).
+    s += fmt::format(
+        "set output {}\nset title {} noenhanced\nset cblabel {} noenhanced\nset cbrange [{}:{}]\n"
+        "plot {} skip 1 using ($1*1e3):($2*1e3):(($3-$1)*1e3):(($4-$2)*1e3):5 "
+        "with vectors nohead lw 1 lc palette, \\\n"
+        "     {} skip 1 using ($6 > 0 ? $1*1e3 : NaN):($2*1e3):(($3-$1)*1e3):(($4-$2)*1e3):5 "
+        "with vectors nohead lw 3 lc palette\n",
+        quoted(p.png.string()), quoted(p.title), quoted(p.colour_label), low, high,
+        quoted(p.csv.string()), quoted(p.csv.string()));
+  }
+  s += "unset output\n";
+  return s;
+}
+
 std::string run_gnuplot(const std::filesystem::path& folder, const std::string& script) {
   const std::string program = "gnuplot";
   const std::string file = script;

@@ -26,6 +26,10 @@ struct MapPlot {
 // gnuplot commands that draw the plots (pngcairo), each into its png path.
 std::string map_gnuplot_script(const SurfaceLayout& layout, const std::vector<MapPlot>& plots);
 
+// gnuplot commands that draw network plots: each segment of `csv` (surface_network_csv) as a line
+// coloured by its relative distance change on [low, high], on the layout's extent.
+std::string network_gnuplot_script(const SurfaceLayout& layout, const std::vector<MapPlot>& plots);
+
 // Runs `gnuplot script` (no shell) in `folder`, so that the script's file names are relative to it.
 // Returns "" on success, else why it failed (gnuplot missing, exit status), so that the caller can
 // warn and go on.

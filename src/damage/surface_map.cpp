@@ -12,6 +12,17 @@ const char* view_name(SurfaceView view) {
   return view == SurfaceView::kUnrolled ? "unrolled" : "face";
 }
 
+namespace {
+// The view's horizontal coordinate of a point: arc length R theta (theta in [0, 2 pi) from +x
+// about +z) for the unrolled view, x for the face.
+double surface_u(SurfaceView view, const ColumnGeometry& column, const Vec3& p) {
+  if (view == SurfaceView::kFace) return p.x();
+  double theta = std::atan2(p.y() - column.axis_y, p.x() - column.axis_x);
+  if (theta < 0) theta += 2 * M_PI;
+  return column.radius * theta;
+}
+}  // namespace
+
 SurfaceLayout surface_layout(const std::vector<Vec3>& reference, const ColumnGeometry& column,
                              SurfaceView view, double cell_size) {
   SurfaceLayout l;
@@ -105,6 +116,42 @@ std::string surface_grid_csv(const SurfaceLayout& layout, const SurfaceGrid& gri
           std::isnan(grid.value[k]) ? std::string("nan") : fmt::format("{}", grid.value[k]),
           grid.grains[k]);
     }
+  }
+  return out;
+}
+
+std::vector<SurfaceSegment> surface_pair_segments(const SurfaceLayout& layout,
+                                                  const ColumnGeometry& column,
+                                                  const std::vector<Vec3>& reference,
+                                                  const std::vector<ReferencePair>& pairs) {
+  std::vector<SurfaceSegment> out;
+  const double half_width = 0.5 * (layout.u_max - layout.u_min);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const ReferencePair& p = pairs[k];
+    if (p.grain_1 >= layout.cell_of_grain.size() || p.grain_2 >= layout.cell_of_grain.size() ||
+        layout.cell_of_grain[p.grain_1] < 0 || layout.cell_of_grain[p.grain_2] < 0) {
+      continue;
+    }
+    const Vec3& a = reference[p.grain_1];
+    const Vec3& b = reference[p.grain_2];
+    SurfaceSegment s{surface_u(layout.view, column, a), a.z(), surface_u(layout.view, column, b),
+                     b.z(), k};
+    if (layout.view == SurfaceView::kUnrolled && std::abs(s.u_2 - s.u_1) > half_width) continue;
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string surface_network_csv(const SurfaceLayout& layout,
+                                const std::vector<SurfaceSegment>& segments,
+                                const std::vector<double>& change,
+                                const std::vector<std::uint8_t>& separated) {
+  const char* u = layout.view == SurfaceView::kUnrolled ? "arc_length" : "x";
+  std::string out = fmt::format(
+      "{0}_1 [m],z_1 [m],{0}_2 [m],z_2 [m],relative_distance_change [-],separated\n", u);
+  for (const SurfaceSegment& s : segments) {
+    out += fmt::format("{},{},{},{},{},{}\n", s.u_1, s.z_1, s.u_2, s.z_2, change[s.pair],
+                       separated[s.pair] ? 1 : 0);
   }
   return out;
 }

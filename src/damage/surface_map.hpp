@@ -5,6 +5,7 @@
 
 #include "damage/failure_modes.hpp"
 #include "damage/grain_strain.hpp"
+#include "damage/pair_distance.hpp"
 
 namespace micpdem {
 
@@ -41,6 +42,26 @@ SurfaceGrid map_values(const SurfaceLayout& layout, const std::vector<double>& g
 // Horizontal normal strain in the surface, h^T E h, per grain (0 off the surface).
 std::vector<double> horizontal_strain(const SurfaceLayout& layout,
                                       const std::vector<GrainStrain>& strains);
+
+// The inter-grain network on the surface, as the study's damage figures draw it: every reference
+// pair whose two grains are both surface grains of the layout, as a segment between the grains'
+// reference positions in the view (u, z). On the unrolled view a pair that straddles the seam at
+// theta = 0 is left out (its segment would cross the whole map).
+struct SurfaceSegment {
+  double u_1 = 0, z_1 = 0, u_2 = 0, z_2 = 0;  // m
+  std::size_t pair = 0;                       // index into the reference pairs
+};
+std::vector<SurfaceSegment> surface_pair_segments(const SurfaceLayout& layout,
+                                                  const ColumnGeometry& column,
+                                                  const std::vector<Vec3>& reference,
+                                                  const std::vector<ReferencePair>& pairs);
+
+// One row per segment: u_1, z_1, u_2, z_2 [m], the pair's relative distance change and whether
+// it is separated (a crack).
+std::string surface_network_csv(const SurfaceLayout& layout,
+                                const std::vector<SurfaceSegment>& segments,
+                                const std::vector<double>& change,
+                                const std::vector<std::uint8_t>& separated);
 
 // u [m], z [m] of each cell centre, value, grains: one row per cell, NaN for empty cells.
 std::string surface_grid_csv(const SurfaceLayout& layout, const SurfaceGrid& grid,

@@ -30,8 +30,16 @@ assert len(maps) == 4 * sum(1 for l in d["levels"] if l["reached"])
 for m in maps:
     grid = list(csv.reader(open(os.path.join(out, m["csv"]))))
     assert len(grid) > 10
+# The surface pair networks: two views per reached level, each segment a surface pair whose
+# distance change is the per-pair CSV's.
+networks = d["networks"]
+assert len(networks) == 2 * sum(1 for l in d["levels"] if l["reached"])
+for n in networks:
+    rows = list(csv.reader(open(os.path.join(out, n["csv"]))))
+    assert len(rows) - 1 == n["segments"] > 20, (n["csv"], len(rows))
+    assert all(float(r[5]) in (0.0, 1.0) for r in rows[1:])
 if d["images_written"]:
-    for m in maps:
+    for m in maps + networks:
         data = open(os.path.join(out, m["png"]), "rb").read(24)
         assert data[:8] == b"\x89PNG\r\n\x1a\n", m["png"]
         assert data[12:16] == b"IHDR"

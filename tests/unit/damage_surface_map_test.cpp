@@ -129,5 +129,51 @@ TEST(DamageSurfaceMap, PngImagesAreValidWithTheExpectedSize) {
   std::filesystem::remove_all(folder);
 }
 
+// The surface network holds exactly the reference pairs whose two grains are surface grains,
+// each drawn between the grains' view coordinates, and no pair across the unrolled seam.
+TEST(DamageSurfaceMap, SurfaceNetworkHoldsThePairsOfSurfaceGrains) {
+  const test::Sample sample = test::cylinder_sample(0.010, 0.030, 0.0005, 0.00005, 21);
+  const ColumnGeometry column = column_geometry(sample.position, sample.radius);
+  const std::vector<ReferencePair> pairs = reference_pairs(sample.position, sample.radius, {});
+  for (const SurfaceView view : {SurfaceView::kUnrolled, SurfaceView::kFace}) {
+    const SurfaceLayout layout = surface_layout(sample.position, column, view, 0.0015);
+    const std::vector<SurfaceSegment> segments =
+        surface_pair_segments(layout, column, sample.position, pairs);
+    ASSERT_GT(segments.size(), 50u);
+    std::size_t surface_pairs = 0, across_seam = 0;
+    for (const ReferencePair& p : pairs) {
+      if (layout.cell_of_grain[p.grain_1] < 0 || layout.cell_of_grain[p.grain_2] < 0) continue;
+      ++surface_pairs;
+      const double u1 = std::atan2(sample.position[p.grain_1].y() - column.axis_y,
+                                   sample.position[p.grain_1].x() - column.axis_x);
+      const double u2 = std::atan2(sample.position[p.grain_2].y() - column.axis_y,
+                                   sample.position[p.grain_2].x() - column.axis_x);
+      // Across the seam at theta = 0: one just above 0, the other just below 2 pi.
+      if (view == SurfaceView::kUnrolled && ((u1 >= 0) != (u2 >= 0)) && std::abs(u1) < 0.5 &&
+          std::abs(u2) < 0.5) {
+        ++across_seam;
+      }
+    }
+    EXPECT_EQ(segments.size() + across_seam, surface_pairs) << view_name(view);
+    const double length_limit = 2.2 * 0.0005 + 4 * 0.00005;  // touching grains' centres
+    for (const SurfaceSegment& s : segments) {
+      const ReferencePair& p = pairs[s.pair];
+      EXPECT_GE(layout.cell_of_grain[p.grain_1], 0);
+      EXPECT_GE(layout.cell_of_grain[p.grain_2], 0);
+      EXPECT_DOUBLE_EQ(s.z_1, sample.position[p.grain_1].z());
+      EXPECT_DOUBLE_EQ(s.z_2, sample.position[p.grain_2].z());
+      // On the surface the unrolled arc between touching grains is about their distance.
+      EXPECT_LT(std::hypot(s.u_2 - s.u_1, s.z_2 - s.z_1), 1.5 * length_limit) << view_name(view);
+    }
+    const std::vector<double> change(pairs.size(), 0.25);
+    std::vector<std::uint8_t> separated(pairs.size(), 0);
+    separated[segments.front().pair] = 1;
+    const std::string csv = surface_network_csv(layout, segments, change, separated);
+    EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')),
+              segments.size() + 1);
+    EXPECT_NE(csv.find(",0.25,1\n"), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace micpdem
