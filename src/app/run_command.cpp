@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <sstream>
 #include <thread>
 #include <nlohmann/json.hpp>
+#include <toml++/toml.h>
 
 #include "app/plot_command.hpp"
 #include "app/progress.hpp"
@@ -138,6 +140,43 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
                  {"particles_vtk", s.output.particles_vtk},
                  {"contacts_vtk", s.output.contacts_vtk}};
   return p;
+}
+
+// The cementation level the run stands for, so that plots and reports can pick the matching rows
+// of an experiment table: homogeneous -> its level, no bonds -> 0 (loose sand); binary and graded
+// samples have no single level (null), only the mass-weighted mean of their groups.
+json cementation_json(const Scenario& s) {
+  const CementationConfig& c = s.cementation;
+  if (!s.bonds.enabled) return {{"model", "none"}, {"level", 0.0}, {"mean_level", 0.0}};
+  if (c.source.empty()) return {{"model", "explicit bond parameters"}, {"level", nullptr}};
+  double mean = 0;
+  for (const CementationGroup& g : c.groups) mean += g.fraction * g.level;
+  if (c.model == CementationConfig::Model::kHomogeneous) mean = c.level;
+  const char* model = c.model == CementationConfig::Model::kHomogeneous ? "homogeneous"
+                      : c.model == CementationConfig::Model::kBinary    ? "binary"
+                                                                        : "graded";
+  return {{"model", model},
+          {"level", c.model == CementationConfig::Model::kHomogeneous ? json(c.level) : json()},
+          {"mean_level", mean},
+          {"source", c.source}};
+}
+
+// A fingerprint of the scenario file without its seed (and [sweep]): runs with equal fingerprints
+// differ only by seed, so a report can draw them as one ensemble. FNV-1a over toml++'s
+// re-serialisation, so comments and number spelling do not count.
+std::string scenario_without_seed_hash(const std::filesystem::path& file) {
+  try {
+    toml::table t = toml::parse_file(file.string());
+    if (toml::table* sim = t["simulation"].as_table()) sim->erase("seed");
+    t.erase("sweep");
+    std::ostringstream text;
+    text << t;
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char ch : text.str()) h = (h ^ ch) * 1099511628211ull;
+    return fmt::format("{:016x}", h);
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 
 }  // namespace
@@ -480,6 +519,8 @@ int run_command(const RunOptions& options) {
     if (!health_failure.empty()) summary["failed_health_check"] = health_failure;
     summary["stop_reason"] = stop_reason;
     summary["seed"] = scenario.seed;
+    summary["scenario_without_seed_hash"] = scenario_without_seed_hash(options.scenario);
+    summary["cementation"] = cementation_json(scenario);
     summary["threads"] = options.threads;
     summary["steps_on_one_thread"] = governor ? governor->steps_on_one_thread() : 0;
     summary["steps"] = steps;
