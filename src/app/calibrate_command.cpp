@@ -591,6 +591,12 @@ int calibrate_command(const CalibrateOptions& requested) {
   try {
     render_plot(options.out, convergence_plot(plan.settings.name), {}, plots);
     if (any_scalar) render_plot(options.out, fit_plot(plan.settings.name), {}, plots);
+    // The best point's seed runs as one curve with its band (best/EXPERIMENT/seed_band_*.png).
+    if (seeds_per_point > 1) {
+      const PlotReport bands = write_seed_band_plots(options.out, {});
+      for (const std::string& w : bands.warnings) plots.warnings.push_back(w);
+      plots.gnuplot_missing = plots.gnuplot_missing || bands.gnuplot_missing;
+    }
   } catch (const std::exception& e) {
     plots.warnings.push_back(e.what());
   }

@@ -43,11 +43,26 @@ int plot_command(const PlotCommandOptions& options) {
     return 2;
   }
   PlotReport report;
+  // A sweep or calibration folder: the seed bands of its ensembles (cases that differ only by
+  // their seed, the seed runs of the best point).
+  const bool ensembles = std::filesystem::is_regular_file(options.folder / "sweep.json") ||
+                         std::filesystem::is_regular_file(options.folder / "calibration.json");
   try {
-    report = write_result_plots(options.folder, plot);
+    report = ensembles ? write_seed_band_plots(options.folder, plot)
+                       : write_result_plots(options.folder, plot);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: writing plots in {}: {}\n", options.folder.string(), e.what());
     return 1;
+  }
+  if (report.scripts.empty() && ensembles) {
+    for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
+    fmt::print(stderr,
+               "error: {}: nothing to plot: a sweep or calibration folder is plotted as seed "
+               "bands, which need cases that differ only by simulation.seed (or calibration "
+               "seeds) with compression.csv, triaxial.csv, heap_profile.csv or "
+               "slump_profile.csv; plot a case folder for its own plots\n",
+               options.folder.string());
+    return 2;
   }
   if (report.scripts.empty()) {
     for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);

@@ -429,8 +429,18 @@ int sweep_command(const SweepOptions& requested) {
       report.warnings.push_back(
           "gnuplot not found (Debian package gnuplot-nox): wrote sweep.gp but no image");
     }
-    for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
     if (!report.images.empty()) plotted = ", sweep.png";
+    // The seed ensembles' curves: mean and min-max band (seed_band_*.png).
+    if (!seeds_csv.empty()) {
+      try {
+        const PlotReport bands = write_seed_band_plots(options.out, {});
+        for (const std::string& w : bands.warnings) report.warnings.push_back(w);
+        if (!bands.scripts.empty()) plotted += ", seed_band_*.png";
+      } catch (const std::exception& e) {
+        report.warnings.push_back(e.what());
+      }
+    }
+    for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
   }
   fmt::print("results: {} (sweep.csv, sweep.json{}{}); {} of {} cases completed in {:.1f} s\n",
              options.out.string(), seeds_csv.empty() ? "" : ", sweep_seeds.csv", plotted,

@@ -11,6 +11,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
+#include "lab/ensemble.hpp"
 #include "micpdem/version.hpp"
 
 namespace micpdem {
@@ -152,31 +153,89 @@ std::optional<double> number_in(const std::optional<json>& summary, const std::s
   return s[key].get<double>();
 }
 
-// The plot clauses that draw the experiments over a stress-strain plot in % and kPa.
-std::string experiment_clauses(const PlotOptions& options) {
-  std::string out;
-  // Experiments in black (simulations in colour), told apart by their point shapes.
+// The experiments over a stress-strain plot in % and kPa. They come first in the plot command,
+// so that the model curves are drawn over them, and in half-transparent black with open markers,
+// so that they do not hide the model. A peak table with several cementation levels (and
+// confining pressures) shows only the rows of the result's level (summary.json
+// cementation.level, triaxial.confining_pressure): the script tests each row against the
+// variables result_level and result_confining_kpa that `setup` defines.
+struct ExperimentClauses {
+  std::string setup, clauses;  // clauses: each ends with ", \\\n     "
+};
+ExperimentClauses experiment_clauses(const PlotOptions& options, const std::optional<json>& summary,
+                                     PlotReport& report) {
+  ExperimentClauses out;
+  std::optional<double> level, confining_kpa;
+  if (summary && summary->contains("cementation") && (*summary)["cementation"].is_object()) {
+    const json& l = (*summary)["cementation"].value("level", json());
+    if (l.is_number()) level = l.get<double>();
+  }
+  if (const auto p = number_in(summary, "triaxial", "confining_pressure")) confining_kpa = *p / 1000;
+  bool need_level = false, need_confining = false;
   int point_type = 4;
   for (const ExperimentData& e : options.experiments) {
     point_type += 2;
     const std::string file = gnuplot_string(e.file.string());
     const std::string name = e.file.filename().string();
     if (e.kind == ExperimentData::Kind::kCurve) {
-      out += fmt::format(
-          ", \\\n     {} using (100*$1):($2/1000) with linespoints lc rgb 'black' pt {} ps 0.7 "
-          "lw 1.5 title {}",
+      if (level && e.level && std::abs(*e.level - *level) > 0.5) continue;  // another level's
+      out.clauses += fmt::format(
+          "{} using (100*$1):($2/1000) with linespoints lc rgb '#80000000' pt {} ps 0.7 lw 1 "
+          "title {}, \\\n     ",
           file, point_type, gnuplot_string(name + " (experiment)"));
-    } else {
-      out +=
-          fmt::format(", \\\n     {} using {}:{} with points lc rgb 'black' pt {} ps 1.6 title {}",
-                      file, e.strain_column, e.stress_column, point_type + 1,
-                      gnuplot_string(name + " (experimental peaks)"));
-      if (e.label_column > 0) {
-        out += fmt::format(
-            ", \\\n     {} using {}:{}:(strcol({}).' %') with labels offset char 0,1 notitle", file,
-            e.strain_column, e.stress_column, e.label_column);
-      }
+      continue;
     }
+    std::size_t matching = 0;
+    for (std::size_t i = 0; i < e.row_levels.size(); ++i) {
+      const bool by_level = e.label_column > 0 && level;
+      const bool by_pressure = e.confining_column > 0 && confining_kpa;
+      matching += experiment_row_matches(by_level ? e.row_levels[i] : NAN,
+                                         by_pressure ? e.row_confining[i] * 1000 : NAN, level,
+                                         confining_kpa ? std::optional(*confining_kpa * 1000)
+                                                       : std::nullopt);
+    }
+    if (matching == 0) {
+      report.warnings.push_back(fmt::format(
+          "{}: no row at the result's cementation level {} % and confining pressure {} kPa: not "
+          "drawn",
+          e.file.string(), level ? fmt::format("{:g}", *level) : "-",
+          confining_kpa ? fmt::format("{:g}", *confining_kpa) : "-"));
+      continue;
+    }
+    std::string condition;
+    if (e.label_column > 0 && level) {
+      condition = fmt::format("abs(column({})-result_level)<=0.5", e.label_column);
+      need_level = true;
+    }
+    if (e.confining_column > 0 && confining_kpa) {
+      condition += fmt::format("{}abs(column({})-result_confining_kpa)<=0.01*result_confining_kpa",
+                               condition.empty() ? "" : " && ", e.confining_column);
+      need_confining = true;
+    }
+    const std::string x = condition.empty()
+                              ? fmt::format("{}", e.strain_column)
+                              : fmt::format("(({}) ? column({}) : NaN)", condition, e.strain_column);
+    const std::string what = condition.empty() ? " (experimental peaks)"
+                                               : " (experimental peak at this level)";
+    out.clauses += fmt::format(
+        "{} using {}:{} with points lc rgb '#60000000' pt {} ps 1.6 lw 1.5 title {}, \\\n     ",
+        file, x, e.stress_column, point_type, gnuplot_string(name + what));
+    if (e.label_column > 0) {
+      out.clauses += fmt::format(
+          "{} using {}:{}:(strcol({}).' %') with labels offset char 0,1 tc rgb 'gray40' notitle, "
+          "\\\n     ",
+          file, x, e.stress_column, e.label_column);
+    }
+  }
+  if (need_level) {
+    out.setup += fmt::format(
+        "result_level = {:g}  # % (summary.json cementation.level): experiment rows at it\n",
+        *level);
+  }
+  if (need_confining) {
+    out.setup += fmt::format(
+        "result_confining_kpa = {:g}  # summary.json triaxial.confining_pressure / 1000\n",
+        *confining_kpa);
   }
   return out;
 }
@@ -199,7 +258,8 @@ std::optional<PlotScript> compression_plot(const std::filesystem::path& dir,
   PlotScript p;
   p.stem = "compression";
   p.description = "Unconfined compression: stress and broken bonds vs axial strain";
-  p.setup = *vars;
+  const ExperimentClauses lab = experiment_clauses(options, summary, report);
+  p.setup = *vars + lab.setup;
   const BrokenBondAxis bonds = broken_bond_axis(dir / "compression.csv");
   p.body = title_line("Unconfined compression", scenario_name(summary)) +
            "set xlabel 'axial strain [%]'\n"
@@ -207,13 +267,14 @@ std::optional<PlotScript> compression_plot(const std::filesystem::path& dir,
            bonds.settings +
            "set grid\n"
            "set key bottom right opaque box\n"
-           "plot 'compression.csv' using (100*column(c_strain)):(column(c_stress)/1000) "
+           "plot " + lab.clauses +
+           "'compression.csv' using (100*column(c_strain)):(column(c_stress)/1000) "
            "with lines lw 2 title 'platen force / initial area', \\\n"
            "     '' using (100*column(c_strain)):(column(c_corrected)/1000) with lines dt 2 "
            "title 'area-corrected', \\\n"
            "     '' using (100*column(c_strain)):(column(c_love_weber)/1000) with lines "
            "title 'Love-Weber sigma_zz'" +
-           bonds.clause + experiment_clauses(options) + "\n";
+           bonds.clause + "\n";
   return p;
 }
 
@@ -236,7 +297,8 @@ std::optional<PlotScript> triaxial_plot(const std::filesystem::path& dir,
   PlotScript p;
   p.stem = "triaxial";
   p.description = "Triaxial compression: deviator and volumetric strain vs axial strain";
-  p.setup = *vars;
+  const ExperimentClauses lab = experiment_clauses(options, summary, report);
+  p.setup = *vars + lab.setup;
   const BrokenBondAxis bonds = broken_bond_axis(dir / "triaxial.csv");
   // Both panels share the strain axis: the lower one reuses the range of the upper one.
   p.body = "set multiplot layout 2,1\n" + title_line(what, scenario_name(summary)) +
@@ -248,11 +310,12 @@ std::optional<PlotScript> triaxial_plot(const std::filesystem::path& dir,
            bonds.settings +
            "set grid\n"
            "set key bottom right opaque box\n"
-           "plot 'triaxial.csv' using (100*column(c_strain)):(column(c_deviator)/1000) "
+           "plot " + lab.clauses +
+           "'triaxial.csv' using (100*column(c_strain)):(column(c_deviator)/1000) "
            "with lines lw 2 title 'deviator (platen - membrane)', \\\n"
            "     '' using (100*column(c_strain)):((column(c_lw_axial)-column(c_lw_lateral))/1000) "
            "with lines dt 2 title 'Love-Weber deviator'" +
-           bonds.clause + experiment_clauses(options) +
+           bonds.clause +
            "\n"
            "unset title\n"
            "unset y2tics\n"
@@ -275,9 +338,15 @@ std::optional<PlotScript> profile_plot(const std::filesystem::path& dir, const s
       report);
   if (!vars) return std::nullopt;
   std::string what = test == "heap" ? "Heap profile" : "Slump profile";
-  const auto theta = number_in(summary, test, "theta_deg");
-  const auto eta = number_in(summary, test, "eta");
-  if (theta && eta) what += fmt::format(" (theta = {:.1f} deg, eta = {:.3f})", *theta, *eta);
+  // A heap is described by the cubic's theta and eta (the study's measures); a slump by its
+  // repose angle, the slope of the flank that the slump test is about.
+  if (test == "heap") {
+    const auto theta = number_in(summary, test, "theta_deg");
+    const auto eta = number_in(summary, test, "eta");
+    if (theta && eta) what += fmt::format(" (theta = {:.1f} deg, eta = {:.3f})", *theta, *eta);
+  } else if (const auto repose = number_in(summary, test, "repose_angle_deg")) {
+    what += fmt::format(" (repose angle = {:.1f} deg)", *repose);
+  }
   // A few grains roll far from the heap; show the heap, not them (to 1.5 x the fitted base).
   std::string range;
   if (const auto l = number_in(summary, test, "base_half_width"); l && *l > 0) {
@@ -302,6 +371,79 @@ std::optional<PlotScript> profile_plot(const std::filesystem::path& dir, const s
            "title 'surface', \\\n"
            "     '' using (1000*column(c_x)):(1000*column(c_fitted)) with lines lw 2 "
            "title 'fitted cubic'\n";
+  return p;
+}
+
+// The triaxial sample's slice radii at the start of shearing and at the end against the height:
+// the bulging (or shear-band) profile that the summary's mid-height and end changes condense.
+std::optional<PlotScript> radius_profile_plot(const std::filesystem::path& dir,
+                                              const std::optional<json>& summary,
+                                              PlotReport& report) {
+  const auto vars = column_variables(dir / "triaxial_radius_profile.csv",
+                                     {{"c_height", "height_fraction [-]"},
+                                      {"c_start", "radius_at_shear_start [m]"},
+                                      {"c_end", "radius_at_end [m]"}},
+                                     report);
+  if (!vars) return std::nullopt;
+  std::string what = "Bulging profile";
+  const auto mid = number_in(summary, "triaxial", "mid_height_radius_change");
+  const auto ends = number_in(summary, "triaxial", "end_radius_change");
+  if (mid && ends) {
+    what += fmt::format(" (radius change: mid-height {:+.2f} %, ends {:+.2f} %)", 100 * *mid,
+                        100 * *ends);
+  }
+  PlotScript p;
+  p.stem = "triaxial_radius_profile";
+  p.description = "Triaxial: slice radius vs height at the start of shearing and at the end";
+  p.setup = *vars;
+  // An empty slice has radius 0: left out rather than drawn at the axis.
+  p.body = title_line(what, scenario_name(summary)) +
+           "set xlabel 'radius of the membrane slice [mm]'\n"
+           "set ylabel 'height / sample height [-]'\n"
+           "set yrange [0:1]\n"
+           "set grid\n"
+           "set key top right opaque box\n"
+           "plot 'triaxial_radius_profile.csv' using (column(c_start) > 0 ? "
+           "1000*column(c_start) : NaN):(column(c_height)) with linespoints pt 6 lw 1.5 dt 2 "
+           "title 'start of shearing', \\\n"
+           "     '' using (column(c_end) > 0 ? 1000*column(c_end) : NaN):(column(c_height)) "
+           "with linespoints pt 7 lw 2 title 'end'\n";
+  return p;
+}
+
+// The sample's grain size distribution by mass (grading.csv): the scenario's target grading
+// (the sieve curve when the sample reads one) and what the generated packing achieved.
+std::optional<PlotScript> grading_plot(const std::filesystem::path& dir,
+                                       const std::optional<json>& summary, PlotReport& report) {
+  const auto vars = column_variables(dir / "grading.csv",
+                                     {{"c_d", "diameter [m]"},
+                                      {"c_target", "target_passing [%]"},
+                                      {"c_achieved", "achieved_passing [%]"}},
+                                     report);
+  if (!vars) return std::nullopt;
+  std::string what = "Grading curve";
+  const auto d50 = number_in(summary, "sample", "d50");
+  const auto deviation = number_in(summary, "sample", "max_grading_deviation_percent_passing");
+  if (d50 && deviation) {
+    what += fmt::format(" (d50 = {:.3g} mm, within {:.2g} % passing of the target)", 1000 * *d50,
+                        *deviation);
+  }
+  PlotScript p;
+  p.stem = "grading";
+  p.description = "Sample: grain size distribution by mass, target and achieved";
+  p.setup = *vars;
+  p.body = title_line(what, scenario_name(summary)) +
+           "set xlabel 'grain diameter [mm]'\n"
+           "set ylabel 'passing by mass [%]'\n"
+           "set logscale x\n"
+           "set autoscale xfix\n"  // the sample's sizes, not whole decades
+           "set yrange [0:100]\n"
+           "set grid xtics mxtics ytics\n"
+           "set key top left opaque box\n"
+           "plot 'grading.csv' using (1000*column(c_d)):(column(c_target)) with lines lw 2 "
+           "title 'target (the scenario grading)', \\\n"
+           "     '' using (1000*column(c_d)):(column(c_achieved)) with linespoints pt 7 ps 0.8 "
+           "title 'achieved (generated sample)'\n";
   return p;
 }
 
@@ -390,6 +532,7 @@ ExperimentData read_experiment(const std::filesystem::path& file) {
         e.stress_column = stress;
         e.strain_column = strain;
         e.label_column = column_of(cells, "cementation_percent");
+        e.confining_column = column_of(cells, "confining_kpa");
         e.has_header = true;
         continue;
       }
@@ -407,7 +550,16 @@ ExperimentData read_experiment(const std::filesystem::path& file) {
                                    e.stress_column, valid));
     }
     ++e.rows;
+    if (e.kind == ExperimentData::Kind::kPeaks) {
+      const auto value = [&](int column) {
+        return column > 0 && cell_ok(column) ? std::strtod(cells[column - 1].c_str(), nullptr)
+                                              : NAN;
+      };
+      e.row_levels.push_back(value(e.label_column));
+      e.row_confining.push_back(value(e.confining_column));
+    }
   }
+  if (e.kind == ExperimentData::Kind::kCurve) e.level = curve_file_level(file);
   if (e.rows == 0) {
     throw InputError(fmt::format("{}: no data rows: {}", file.string(), valid));
   }
@@ -502,6 +654,8 @@ std::vector<PlotScript> result_plot_scripts(const std::filesystem::path& result_
   if (exists("triaxial.csv")) add(triaxial_plot(result_dir, summary, options, report));
   if (exists("heap_profile.csv")) add(profile_plot(result_dir, "heap", summary, report));
   if (exists("slump_profile.csv")) add(profile_plot(result_dir, "slump", summary, report));
+  if (exists("triaxial_radius_profile.csv")) add(radius_profile_plot(result_dir, summary, report));
+  if (exists("grading.csv")) add(grading_plot(result_dir, summary, report));
   if (exists("history.csv")) add(history_plot(result_dir, summary, report));
   return plots;
 }
@@ -516,6 +670,106 @@ PlotReport write_result_plots(const std::filesystem::path& result_dir, const Plo
         fmt::format("gnuplot not found ('{}'; Debian package gnuplot-nox): wrote {} plot "
                     "script(s) in {} but no images; run them there with gnuplot",
                     options.gnuplot, report.scripts.size(), result_dir.string()));
+  }
+  return report;
+}
+
+namespace {
+
+const char* kBandColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+
+// One plot of the bands of `ensembles` for one curve: seed_band_STEM.csv (one block per ensemble,
+// blocks apart by two blank lines, so gnuplot's `index` picks them) and its script.
+std::optional<PlotScript> seed_band_plot(const std::filesystem::path& folder,
+                                         const std::vector<Ensemble>& ensembles,
+                                         const EnsembleCurve& curve, const PlotOptions& options,
+                                         PlotReport& report) {
+  std::string csv = fmt::format(
+      "# Seed bands of {} ({} vs {}, SI units): the runs of each ensemble resampled on the {} "
+      "range every run reached; mean, sample standard deviation, min, max over the runs\n"
+      "# columns: {} [SI], mean, sd, min, max\n",
+      curve.file, curve.y_column, curve.x_column, curve.x_column, curve.x_column);
+  std::string clauses;
+  std::size_t block = 0;
+  std::optional<json> first_summary;
+  for (std::size_t k = 0; k < ensembles.size(); ++k) {
+    const Ensemble& e = ensembles[k];
+    std::vector<XYCurve> curves;
+    for (const std::filesystem::path& run : e.runs) {
+      if (auto c = read_xy_columns(run / curve.file, curve.x_column, curve.y_column)) {
+        curves.push_back(std::move(*c));
+      }
+    }
+    if (curves.size() < 2 || curves.size() != e.runs.size()) continue;
+    const CurveBand band = curve_band(curves);
+    if (band.x.empty()) continue;
+    if (!first_summary) first_summary = read_summary(e.runs.front());
+    std::string seeds;
+    for (std::int64_t seed : e.seeds) seeds += (seeds.empty() ? "" : " ") + std::to_string(seed);
+    csv += fmt::format("{}# ensemble {}: {} (seeds {})\n", block ? "\n\n" : "", block, e.label,
+                       seeds);
+    for (std::size_t i = 0; i < band.x.size(); ++i) {
+      csv += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", band.x[i], band.mean[i],
+                         std::isfinite(band.sd[i]) ? band.sd[i] : 0.0, band.min[i], band.max[i]);
+    }
+    const std::string colour = kBandColours[block % 6];
+    const std::string x = fmt::format("({:g}*$1)", curve.x_scale);
+    const auto y = [&](int column) { return fmt::format("({:g}*${})", curve.y_scale, column); };
+    clauses += fmt::format(
+        "{}'seed_band_{}.csv' index {} using {}:{}:{} with filledcurves fc rgb '{}' fs "
+        "transparent solid 0.25 noborder title {}, \\\n"
+        "     '' index {} using {}:{} with lines lw 2.5 lc rgb '{}' title {}",
+        block ? ", \\\n     " : "", curve.stem, block, x, y(4), y(5), colour,
+        gnuplot_string(fmt::format("{}: min-max of {} seeds", e.label, curves.size())), block, x,
+        y(2), colour, gnuplot_string(e.label + ": mean"));
+    ++block;
+  }
+  if (block == 0) return std::nullopt;
+  write_file_atomically(folder / ("seed_band_" + curve.stem + ".csv"), csv);
+  PlotScript p;
+  p.stem = "seed_band_" + curve.stem;
+  p.description = "Seed band of " + curve.title + ": mean and min-max envelope over the seeds";
+  ExperimentClauses lab;
+  if (curve.stress) lab = experiment_clauses(options, first_summary, report);
+  p.setup = lab.setup;
+  const bool profile = curve.stem == "heap" || curve.stem == "slump";
+  p.body = fmt::format("set title {}\n", gnuplot_string("Seed band: " + curve.title +
+                                                          " (mean, shaded: min-max over the seeds)")) +
+           (profile ? "set size ratio -1\n" : "") +
+           fmt::format("set xlabel {}\nset ylabel {}\n", gnuplot_string(curve.x_label),
+                       gnuplot_string(curve.y_label)) +
+           "set grid\nset key bottom right opaque box\nplot " + lab.clauses + clauses + "\n";
+  return p;
+}
+
+}  // namespace
+
+PlotReport write_seed_band_plots(const std::filesystem::path& folder, const PlotOptions& options) {
+  PlotReport report;
+  // A sweep draws all its ensembles in one plot per curve, in the sweep folder; a calibration one
+  // plot per experiment, in best/EXPERIMENT/ next to its seed runs.
+  std::vector<std::pair<std::filesystem::path, std::vector<Ensemble>>> plots;
+  if (std::filesystem::is_regular_file(folder / "sweep.json")) {
+    std::vector<Ensemble> e = sweep_seed_ensembles(folder);
+    if (!e.empty()) plots.emplace_back(folder, std::move(e));
+  } else if (std::filesystem::is_regular_file(folder / "calibration.json")) {
+    for (Ensemble& e : calibration_seed_ensembles(folder)) {
+      const std::filesystem::path where = e.runs.front().parent_path();
+      plots.emplace_back(where, std::vector<Ensemble>{std::move(e)});
+    }
+  }
+  for (const auto& [where, ensembles] : plots) {
+    for (const EnsembleCurve& curve : ensemble_curves()) {
+      if (auto p = seed_band_plot(where, ensembles, curve, options, report)) {
+        render_plot(where, *p, options, report);
+      }
+    }
+  }
+  if (report.gnuplot_missing) {
+    report.warnings.push_back(
+        fmt::format("gnuplot not found ('{}'; Debian package gnuplot-nox): wrote {} seed band "
+                    "script(s) but no images",
+                    options.gnuplot, report.scripts.size()));
   }
   return report;
 }

@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,12 @@ struct ExperimentData {
   bool has_header = false;     // kCurve: the first non-comment line is a header row
   // kPeaks: 1-based column numbers; label_column 0 when there is no cementation_percent column.
   int strain_column = 1, stress_column = 2, label_column = 0;
+  int confining_column = 0;  // kPeaks: confining_kpa, 0 when absent
+  // kCurve: the level it declares ("# cementation_percent = 35"); a result at another level
+  // leaves it out.
+  std::optional<double> level;
   std::size_t rows = 0;  // data rows
+  std::vector<double> row_levels, row_confining;  // kPeaks: per row (NaN without the column)
 };
 
 // Reads and classifies an experiment file. Throws InputError (one line naming the file and what
@@ -74,5 +80,13 @@ std::vector<PlotScript> result_plot_scripts(const std::filesystem::path& result_
 
 // result_plot_scripts() + render_plot() for each: the plots of one result folder.
 PlotReport write_result_plots(const std::filesystem::path& result_dir, const PlotOptions& options);
+
+// Seed bands (src/lab/ensemble.hpp): for the seed ensembles of a sweep folder (sweep.json) or of a
+// calibration's best point (calibration.json, best/EXPERIMENT/seed_N/), per curve that the runs
+// have (compression.csv, triaxial.csv, heap/slump profiles): seed_band_CURVE.csv (the curves
+// resampled on the strain or radius range every run reached: mean, sample sd, min, max) and
+// seed_band_CURVE.png/.svg, the mean with the min-max envelope shaded. In the sweep folder, or in
+// best/EXPERIMENT/ for a calibration. An empty report when there is no ensemble.
+PlotReport write_seed_band_plots(const std::filesystem::path& folder, const PlotOptions& options);
 
 }  // namespace micpdem

@@ -2,6 +2,7 @@
 // by gnuplot is a PNG of the requested size, and without gnuplot the scripts are still written.
 #include "lab/plots.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -169,4 +170,101 @@ TEST_F(PlotFolder, TriaxialScriptFollowsTheContractHeaderAndDropsAnEmptyBondAxis
   EXPECT_NE(text.find("set multiplot layout 2,1"), std::string::npos);
   // No bond broke (or there are none): no right axis for them.
   EXPECT_EQ(text.find("broken bonds"), std::string::npos);
+}
+
+TEST_F(PlotFolder, SlumpTitleGivesTheReposeAngleAndTheHeapKeepsThetaAndEta) {
+  const std::string profile =
+      "radius [m],height [m],fitted_height [m]\n-0.02,0.001,0.0\n0,0.01,0.01\n0.02,0.002,0.0\n";
+  write("slump_profile.csv", profile);
+  write("summary.json",
+        R"({"slump": {"theta_deg": 40.5, "eta": 0.7, "repose_angle_deg": 23.25}})");
+  PlotReport report;
+  std::vector<PlotScript> plots = result_plot_scripts(folder_, {}, report);
+  ASSERT_EQ(plots.size(), 1u);
+  std::string text = gnuplot_script_text(plots[0], {});
+  EXPECT_NE(text.find("Slump profile (repose angle = 23.2 deg)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("theta"), std::string::npos);
+  std::filesystem::remove(folder_ / "slump_profile.csv");
+  write("heap_profile.csv", profile);
+  write("summary.json", R"({"heap": {"theta_deg": 40.5, "eta": 0.7, "repose_angle_deg": 23.25}})");
+  plots = result_plot_scripts(folder_, {}, report);
+  ASSERT_EQ(plots.size(), 1u);
+  text = gnuplot_script_text(plots[0], {});
+  EXPECT_NE(text.find("theta = 40.5 deg, eta = 0.700"), std::string::npos);
+  EXPECT_EQ(text.find("repose"), std::string::npos);
+}
+
+TEST_F(PlotFolder, PeakTableShowsOnlyTheResultLevelUnderTheModel) {
+  write_results();
+  std::filesystem::remove(folder_ / "heap_profile.csv");
+  const auto table = write("ucs.csv",
+                           "cementation_percent,peak_stress_kpa,strain_at_peak_percent\n"
+                           "20,1029.66,12\n35,1837.05,10\n70,2590.87,7.5\n");
+  PlotOptions options;
+  options.experiments.push_back(read_experiment(table));
+  write("summary.json", R"({"name": "s", "cementation": {"model": "homogeneous", "level": 35}})");
+  PlotReport report;
+  std::vector<PlotScript> plots = result_plot_scripts(folder_, options, report);
+  ASSERT_EQ(plots.size(), 1u);
+  std::string text = gnuplot_script_text(plots[0], options);
+  EXPECT_NE(text.find("result_level = 35"), std::string::npos) << text;
+  EXPECT_NE(text.find("abs(column(1)-result_level)<=0.5"), std::string::npos) << text;
+  // The experiment comes first in the plot command, so the model is drawn over it.
+  const std::size_t lab = text.find(gnuplot_string(table.string()));
+  const std::size_t model = text.find("'compression.csv' using");
+  ASSERT_NE(lab, std::string::npos);
+  ASSERT_NE(model, std::string::npos);
+  EXPECT_LT(lab, model);
+  EXPECT_TRUE(report.warnings.empty());
+  // A level the table does not have: nothing drawn, one warning.
+  write("summary.json", R"({"name": "s", "cementation": {"model": "homogeneous", "level": 50}})");
+  plots = result_plot_scripts(folder_, options, report);
+  ASSERT_EQ(plots.size(), 1u);
+  text = gnuplot_script_text(plots[0], options);
+  EXPECT_EQ(text.find(gnuplot_string(table.string())), std::string::npos);
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_NE(report.warnings[0].find("level 50 %"), std::string::npos) << report.warnings[0];
+}
+
+TEST_F(PlotFolder, CurveOfAnotherLevelIsLeftOut) {
+  write_results();
+  std::filesystem::remove(folder_ / "heap_profile.csv");
+  const auto curve = write("c20.csv", "# cementation_percent = 20\n0,0\n0.01,2e5\n");
+  PlotOptions options;
+  options.experiments.push_back(read_experiment(curve));
+  ASSERT_TRUE(options.experiments[0].level.has_value());
+  EXPECT_EQ(*options.experiments[0].level, 20.0);
+  for (const auto& [level, drawn] : {std::pair{20, true}, std::pair{35, false}}) {
+    write("summary.json", fmt::format(R"({{"cementation": {{"level": {}}}}})", level));
+    PlotReport report;
+    const auto plots = result_plot_scripts(folder_, options, report);
+    ASSERT_EQ(plots.size(), 1u);
+    const std::string text = gnuplot_script_text(plots[0], options);
+    EXPECT_EQ(text.find(gnuplot_string(curve.string())) != std::string::npos, drawn) << level;
+  }
+}
+
+TEST_F(PlotFolder, BulgingProfileAndGradingGetTheirPlots) {
+  write("triaxial_radius_profile.csv",
+        "height_fraction [-],radius_at_shear_start [m],radius_at_end [m]\n0.25,0.008,0.0081\n"
+        "0.75,0.008,0.0082\n");
+  write("grading.csv",
+        "diameter [m],target_passing [%],achieved_passing [%]\n0.0002,0,0\n0.0004,50,48\n"
+        "0.0008,100,100\n");
+  write("summary.json",
+        R"({"triaxial": {"mid_height_radius_change": 0.025, "end_radius_change": 0.01},
+            "sample": {"d50": 0.0004, "max_grading_deviation_percent_passing": 2.0}})");
+  PlotReport report;
+  const auto plots = result_plot_scripts(folder_, {}, report);
+  ASSERT_EQ(plots.size(), 2u);
+  EXPECT_TRUE(report.warnings.empty());
+  EXPECT_EQ(plots[0].stem, "triaxial_radius_profile");
+  const std::string bulging = gnuplot_script_text(plots[0], {});
+  EXPECT_NE(bulging.find("c_end = 3"), std::string::npos);
+  EXPECT_NE(bulging.find("mid-height +2.50 %, ends +1.00 %"), std::string::npos) << bulging;
+  EXPECT_EQ(plots[1].stem, "grading");
+  const std::string grading = gnuplot_script_text(plots[1], {});
+  EXPECT_NE(grading.find("c_achieved = 3"), std::string::npos);
+  EXPECT_NE(grading.find("set logscale x"), std::string::npos);
+  EXPECT_NE(grading.find("d50 = 0.4 mm"), std::string::npos) << grading;
 }
