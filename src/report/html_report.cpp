@@ -16,6 +16,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "micpdem/version.hpp"
+#include "lab/ensemble.hpp"
 #include "report/svg_plot.hpp"
 
 namespace micpdem {
@@ -115,6 +116,7 @@ struct LabData {
   Kind kind = Kind::kCurve;
   fs::path file;
   Table table;
+  std::optional<double> curve_level;  // a curve's "# cementation_percent = L" comment
 };
 
 LabData read_lab_data(const fs::path& file) {
@@ -133,8 +135,53 @@ LabData read_lab_data(const fs::path& file) {
     d.kind = LabData::Kind::kPeaks;
   } else if (t->column("exp_theta_deg")) {
     d.kind = LabData::Kind::kHeap;
+  } else {
+    d.curve_level = curve_file_level(file);
   }
   return d;
+}
+
+// What the laboratory data is matched against: the result's cementation level (%) and confining
+// pressure (Pa), when it has them (summary.json cementation.level, triaxial.confining_pressure).
+struct Match {
+  std::optional<double> level, confining;
+};
+
+Match match_of(const json& summary) {
+  Match m;
+  if (summary.contains("cementation") && summary["cementation"].is_object()) {
+    const json& l = summary["cementation"].value("level", json());
+    if (l.is_number()) m.level = l.get<double>();
+  }
+  if (summary.contains("triaxial") && summary["triaxial"].is_object()) {
+    const json& p = summary["triaxial"].value("confining_pressure", json());
+    if (p.is_number()) m.confining = p.get<double>();
+  }
+  return m;
+}
+
+// The rows of a peak table that belong to the result: a table of several levels (and confining
+// pressures) contributes only the rows at the result's.
+std::vector<std::size_t> matching_rows(const LabData& d, const Match& m) {
+  std::vector<std::size_t> rows;
+  const auto* level = d.table.column("cementation_percent");
+  const auto* confining = d.table.column("confining_kpa");
+  for (std::size_t i = 0; i < d.table.columns.front().size(); ++i) {
+    if (experiment_row_matches(level ? (*level)[i] : NAN, confining ? 1e3 * (*confining)[i] : NAN,
+                               m.level, m.confining)) {
+      rows.push_back(i);
+    }
+  }
+  return rows;
+}
+
+std::string row_name(const LabData& d, std::size_t i) {
+  const auto* level = d.table.column("cementation_percent");
+  const auto* confining = d.table.column("confining_kpa");
+  std::string name = level ? fmt::format("{} % cementation", number((*level)[i]))
+                           : fmt::format("row {}", i + 1);
+  if (confining) name += fmt::format(", {} kPa", number((*confining)[i]));
+  return d.file.filename().string() + ", " + name;
 }
 
 class Page {
@@ -185,34 +232,40 @@ void flatten(const json& j, const std::string& prefix,
   }
 }
 
-void add_lab_curves(SvgPlot& plot, const std::vector<LabData>& lab, double x_scale_to_result,
-                    double y_scale_to_result) {
+// The laboratory data over a stress-strain plot: only what matches the result (a curve of
+// another level, the rows of other levels of a peak table are left out), put before the model's
+// series so that the model is drawn on top, half transparent with open markers.
+void add_lab_curves(SvgPlot& plot, const std::vector<LabData>& lab, const Match& match) {
+  std::vector<PlotSeries> under;
   int colour = 1;
   for (const LabData& d : lab) {
+    PlotSeries s;
+    s.points = true;
+    s.hollow = true;
+    s.opacity = 0.6;
+    s.colour = kColours[colour++ % 6];
     if (d.kind == LabData::Kind::kCurve) {
-      PlotSeries s;
+      if (match.level && d.curve_level && std::abs(*d.curve_level - *match.level) > 0.5) continue;
       s.label = "lab: " + d.file.filename().string();
       s.x = d.table.columns[0];
       s.y = d.table.columns[1];
-      for (double& x : s.x) x *= x_scale_to_result;
-      for (double& y : s.y) y *= y_scale_to_result;
-      s.points = true;
-      s.colour = kColours[colour++ % 6];
-      plot.series.push_back(s);
     } else if (d.kind == LabData::Kind::kPeaks) {
-      PlotSeries s;
-      s.label = "lab peaks: " + d.file.filename().string();
+      const std::vector<std::size_t> rows = matching_rows(d, match);
+      if (rows.empty()) continue;
       const auto* strain = d.table.column("strain_at_peak_percent");
       const auto* peak = d.table.column("peak_stress_kpa");
-      for (std::size_t i = 0; i < peak->size(); ++i) {
+      for (std::size_t i : rows) {
         s.x.push_back(strain ? (*strain)[i] / 100.0 : NAN);
         s.y.push_back((*peak)[i] * 1000.0);
       }
-      s.points = true;
-      s.colour = kColours[colour++ % 6];
-      plot.series.push_back(s);
+      s.label = (rows.size() == 1 ? "lab peak: " : "lab peaks: ") +
+                (rows.size() == 1 ? row_name(d, rows.front()) : d.file.filename().string());
+    } else {
+      continue;
     }
+    under.push_back(std::move(s));
   }
+  plot.series.insert(plot.series.begin(), under.begin(), under.end());
 }
 
 // Measured curves that calibrate wrote next to a best run (measured_TARGET.csv: x, y in the
@@ -233,6 +286,126 @@ std::vector<LabData> folder_lab_curves(const fs::path& folder) {
   return out;
 }
 
+// A model quantity (summary.json section.key): one run's value (n = 1) or a seed ensemble's
+// statistics; nullopt when the result does not have it.
+using ModelValue = std::function<std::optional<Statistics>(const std::string&, const std::string&)>;
+
+ModelValue single_run(const json& summary) {
+  return [&summary](const std::string& section,
+                    const std::string& key) -> std::optional<Statistics> {
+    if (!summary.contains(section) || !summary[section].is_object()) return std::nullopt;
+    const json& v = summary[section].value(key, json());
+    if (!v.is_number()) return std::nullopt;
+    return statistics_of({v.get<double>()});
+  };
+}
+
+std::string model_text(const Statistics& s, double scale) {
+  if (s.n > 1) {
+    return fmt::format("{} ± {} ({} seeds)", number(scale * s.mean), number(scale * s.sd), s.n);
+  }
+  return number(scale * s.mean);
+}
+
+// Model vs experiment: peak tables (the rows at the result's level) against compression and
+// triaxial peaks, heap tables against heap and slump theta and eta.
+std::vector<std::vector<std::string>> comparison_rows(const std::vector<LabData>& lab,
+                                                      const ModelValue& model, const Match& match,
+                                                      std::vector<std::string>& notes) {
+  std::vector<std::vector<std::string>> rows;
+  const auto compare = [&](const std::string& quantity, const std::optional<Statistics>& m,
+                           double scale, double measured, const std::string& spread,
+                           const std::string& source) {
+    if (!m) return;
+    rows.push_back({quantity, model_text(*m, scale), number(measured), spread,
+                    relative_error(scale * m->mean, measured), source});
+  };
+  for (const LabData& d : lab) {
+    if (d.kind == LabData::Kind::kPeaks) {
+      const bool ucs = model("compression", "peak_stress").has_value();
+      const bool triaxial = model("triaxial", "peak_deviator").has_value();
+      if (!ucs && !triaxial) continue;
+      const std::vector<std::size_t> matching = matching_rows(d, match);
+      if (matching.empty()) {
+        notes.push_back(fmt::format(
+            "{}: no row at this result's cementation level ({} %){}: nothing compared",
+            d.file.filename().string(), match.level ? number(*match.level) : "-",
+            match.confining ? fmt::format(" and confining pressure {} kPa",
+                                          number(*match.confining / 1e3))
+                            : ""));
+      }
+      const auto* peak = d.table.column("peak_stress_kpa");
+      const auto* strain = d.table.column("strain_at_peak_percent");
+      for (std::size_t i : matching) {
+        if (ucs) {
+          compare("peak stress [kPa]", model("compression", "peak_stress"), 1e-3, (*peak)[i], "-",
+                  row_name(d, i));
+          if (strain) {
+            compare("strain at peak [%]", model("compression", "strain_at_peak"), 100,
+                    (*strain)[i], "-", row_name(d, i));
+          }
+        }
+        if (triaxial) {
+          compare("peak deviator [kPa]", model("triaxial", "peak_deviator"), 1e-3, (*peak)[i],
+                  "-", row_name(d, i));
+          if (strain) {
+            compare("strain at peak [%]", model("triaxial", "axial_strain_at_peak"), 100,
+                    (*strain)[i], "-", row_name(d, i));
+          }
+        }
+      }
+    } else if (d.kind == LabData::Kind::kHeap) {
+      const auto* theta = d.table.column("exp_theta_deg");
+      const auto* theta_pm = d.table.column("exp_theta_pm");
+      const auto* eta = d.table.column("exp_eta");
+      const auto* eta_pm = d.table.column("exp_eta_pm");
+      const auto* days = d.table.column("treatment_days");
+      for (const std::string test : {"heap", "slump"}) {
+        if (!model(test, "theta_deg")) continue;
+        for (std::size_t i = 0; i < theta->size(); ++i) {
+          const std::string row = days ? fmt::format("{} treatment days", number((*days)[i]))
+                                       : fmt::format("row {}", i + 1);
+          compare(test + " theta [deg]", model(test, "theta_deg"), 1, (*theta)[i],
+                  theta_pm ? number((*theta_pm)[i]) : "-", d.file.filename().string() + ", " + row);
+          if (eta) {
+            compare(test + " eta", model(test, "eta"), 1, (*eta)[i],
+                    eta_pm ? number((*eta_pm)[i]) : "-", d.file.filename().string() + ", " + row);
+          }
+        }
+      }
+    }
+  }
+  return rows;
+}
+
+void comparison_table(Page& page, const std::vector<std::vector<std::string>>& rows,
+                      const std::vector<std::string>& notes, bool ensemble) {
+  if (!rows.empty()) {
+    page.table({"quantity", ensemble ? "model (mean ± sd over the seeds)" : "model", "experiment",
+                "experimental spread", "relative error", "experiment"},
+               rows, "Model vs experiment");
+  }
+  for (const std::string& n : notes) page.body += "<p class=\"note\">" + esc(n) + "</p>\n";
+}
+
+// The title of a heap or slump profile: a heap by the cubic's theta and eta (the study's
+// measures), a slump by its repose angle, the slope of the flank the slump test is about.
+std::string profile_title(const std::string& test, const ModelValue& model) {
+  if (test == "heap") {
+    const auto theta = model("heap", "theta_deg");
+    const auto eta = model("heap", "eta");
+    if (theta && eta) {
+      return fmt::format("heap profile (theta = {} deg, eta = {})", model_text(*theta, 1),
+                         model_text(*eta, 1));
+    }
+    return "heap profile";
+  }
+  if (const auto repose = model("slump", "repose_angle_deg")) {
+    return fmt::format("slump profile (repose angle = {} deg)", model_text(*repose, 1));
+  }
+  return "slump profile";
+}
+
 void result_section(Page& page, const fs::path& folder, const json& summary,
                     const std::vector<LabData>& given_lab, const std::string& title, int level) {
   const std::string id = page.anchor();
@@ -241,6 +414,8 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
   page.body += fmt::format("<p class=\"path\">{}</p>\n", esc(folder.string()));
   std::vector<LabData> lab = given_lab;
   for (LabData& d : folder_lab_curves(folder)) lab.push_back(std::move(d));
+  const Match match = match_of(summary);
+  const ModelValue model = single_run(summary);
 
   // Manifest.
   std::vector<std::vector<std::string>> manifest;
@@ -249,15 +424,15 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
                           "scenario"}) {
     if (summary.contains(key)) manifest.push_back({key, json_text(summary[key])});
   }
+  if (summary.contains("cementation") && summary["cementation"].is_object()) {
+    const json& c = summary["cementation"];
+    manifest.push_back({"cementation", json_text(c.value("model", json())) +
+                                           (c.value("level", json()).is_number()
+                                                ? ", level " + json_text(c["level"]) + " %"
+                                                : std::string())});
+  }
   if (summary.contains("error")) manifest.push_back({"error", json_text(summary["error"])});
   page.table({"run", "value"}, manifest, "Run manifest");
-
-  std::vector<std::vector<std::string>> comparison;
-  const auto compare = [&](const std::string& quantity, double model, double measured,
-                           const std::string& spread, const std::string& source) {
-    comparison.push_back({quantity, number(model), number(measured), spread,
-                          relative_error(model, measured), source});
-  };
 
   // Compression (UCS).
   if (const auto t = read_table(folder / "compression.csv"); t && t->column("axial_strain")) {
@@ -268,27 +443,8 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
     p.x_scale = 100;
     p.y_scale = 1e-3;
     p.series.push_back({"model", *t->column("axial_strain"), *t->column("axial_stress")});
-    add_lab_curves(p, lab, 1.0, 1.0);
+    add_lab_curves(p, lab, match);
     page.plot(p);
-  }
-  if (summary.contains("compression")) {
-    const json& c = summary["compression"];
-    for (const LabData& d : lab) {
-      if (d.kind != LabData::Kind::kPeaks) continue;
-      const auto* peak = d.table.column("peak_stress_kpa");
-      const auto* strain = d.table.column("strain_at_peak_percent");
-      const auto* level = d.table.column("cementation_percent");
-      for (std::size_t i = 0; i < peak->size(); ++i) {
-        const std::string row = level ? fmt::format("{} % cementation", number((*level)[i]))
-                                      : fmt::format("row {}", i + 1);
-        compare("peak stress [kPa]", c.value("peak_stress", NAN) / 1e3, (*peak)[i], "-",
-                d.file.filename().string() + ", " + row);
-        if (strain) {
-          compare("strain at peak [%]", c.value("strain_at_peak", NAN) * 100, (*strain)[i], "-",
-                  d.file.filename().string() + ", " + row);
-        }
-      }
-    }
   }
   // Triaxial.
   if (const auto t = read_table(folder / "triaxial.csv"); t && t->column("axial_strain")) {
@@ -299,7 +455,7 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
     p.x_scale = 100;
     p.y_scale = 1e-3;
     p.series.push_back({"model", *t->column("axial_strain"), *t->column("deviator_stress")});
-    add_lab_curves(p, lab, 1.0, 1.0);
+    add_lab_curves(p, lab, match);
     page.plot(p);
     if (t->column("volumetric_strain")) {
       SvgPlot v;
@@ -312,29 +468,42 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
       page.plot(v);
     }
   }
-  if (summary.contains("triaxial")) {
-    const json& c = summary["triaxial"];
-    for (const LabData& d : lab) {
-      if (d.kind != LabData::Kind::kPeaks) continue;
-      const auto* peak = d.table.column("peak_stress_kpa");
-      const auto* strain = d.table.column("strain_at_peak_percent");
-      for (std::size_t i = 0; i < peak->size(); ++i) {
-        compare("peak deviator [kPa]", c.value("peak_deviator", NAN) / 1e3, (*peak)[i], "-",
-                d.file.filename().string() + fmt::format(", row {}", i + 1));
-        if (strain) {
-          compare("strain at peak [%]", c.value("axial_strain_at_peak", NAN) * 100, (*strain)[i],
-                  "-", d.file.filename().string() + fmt::format(", row {}", i + 1));
-        }
+  // The bulging profile: slice radii against height at the start of shearing and at the end.
+  if (const auto t = read_table(folder / "triaxial_radius_profile.csv");
+      t && t->column("height_fraction") && t->column("radius_at_end")) {
+    SvgPlot p;
+    p.title = title + ": bulging profile";
+    if (const auto mid = model("triaxial", "mid_height_radius_change")) {
+      if (const auto ends = model("triaxial", "end_radius_change")) {
+        p.title += fmt::format(" (radius change: mid-height {:+.2f} %, ends {:+.2f} %)",
+                               100 * mid->mean, 100 * ends->mean);
       }
     }
+    p.x_label = "radius of the membrane slice [mm]";
+    p.y_label = "height / sample height [-]";
+    p.x_scale = 1e3;
+    // An empty slice has radius 0: left out.
+    const auto positive = [](std::vector<double> r) {
+      for (double& v : r) v = v > 0 ? v : NAN;
+      return r;
+    };
+    if (t->column("radius_at_shear_start")) {
+      PlotSeries start{"start of shearing", positive(*t->column("radius_at_shear_start")),
+                       *t->column("height_fraction"), kColours[3]};
+      start.dashed = true;
+      p.series.push_back(start);
+    }
+    p.series.push_back({"end", positive(*t->column("radius_at_end")),
+                        *t->column("height_fraction"), kColours[2]});
+    page.plot(p);
   }
   // Heap and slump profiles.
   for (const std::string test : {"heap", "slump"}) {
     const auto t = read_table(folder / (test + "_profile.csv"));
     if (!t || !t->column("radius")) continue;
     SvgPlot p;
-    p.title = title + ": " + test + " profile";
-    p.x_label = "radius [mm]";
+    p.title = title + ": " + profile_title(test, model);
+    p.x_label = test == "heap" ? "radius [mm]" : "x along the box [mm]";
     p.y_label = "height [mm]";
     p.x_scale = 1e3;
     p.y_scale = 1e3;
@@ -347,27 +516,24 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
                           kColours[1]});
     }
     page.plot(p);
-    if (summary.contains(test)) {
-      const json& h = summary[test];
-      for (const LabData& d : lab) {
-        if (d.kind != LabData::Kind::kHeap) continue;
-        const auto* theta = d.table.column("exp_theta_deg");
-        const auto* theta_pm = d.table.column("exp_theta_pm");
-        const auto* eta = d.table.column("exp_eta");
-        const auto* eta_pm = d.table.column("exp_eta_pm");
-        const auto* days = d.table.column("treatment_days");
-        for (std::size_t i = 0; i < theta->size(); ++i) {
-          const std::string row = days ? fmt::format("{} treatment days", number((*days)[i]))
-                                       : fmt::format("row {}", i + 1);
-          compare("theta [deg]", h.value("theta_deg", NAN), (*theta)[i],
-                  theta_pm ? number((*theta_pm)[i]) : "-", d.file.filename().string() + ", " + row);
-          if (eta) {
-            compare("eta", h.value("eta", NAN), (*eta)[i], eta_pm ? number((*eta_pm)[i]) : "-",
-                    d.file.filename().string() + ", " + row);
-          }
-        }
-      }
+  }
+  // The grading: the scenario's target grain size distribution and the generated sample's.
+  if (const auto t = read_table(folder / "grading.csv");
+      t && t->column("diameter") && t->column("achieved_passing")) {
+    SvgPlot p;
+    p.title = title + ": grading (passing by mass)";
+    p.x_label = "grain diameter [mm]";
+    p.y_label = "passing by mass [%]";
+    p.x_scale = 1e3;
+    if (t->column("target_passing")) {
+      p.series.push_back({"target (the scenario grading)", *t->column("diameter"),
+                          *t->column("target_passing"), kColours[1]});
     }
+    PlotSeries achieved{"achieved (generated sample)", *t->column("diameter"),
+                        *t->column("achieved_passing")};
+    achieved.points = true;
+    p.series.push_back(achieved);
+    page.plot(p);
   }
   // Other measured curves (calibrate's): drawn over the history when they are its columns.
   if (const auto t = read_table(folder / "history.csv"); t && t->column("time")) {
@@ -381,19 +547,21 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
       p.y_label = d.table.names[1];
       // Only the span of the measurement, so that both stay readable.
       const double lo = d.table.columns[0].front(), hi = d.table.columns[0].back();
-      PlotSeries model{"model", {}, {}};
-      for (std::size_t i = 0; i < y->size(); ++i) {
-        const double x = (*t->column("time"))[i];
-        if (x >= lo && x <= hi) {
-          model.x.push_back(x);
-          model.y.push_back((*y)[i]);
-        }
-      }
-      p.series.push_back(model);
       PlotSeries m{"lab: " + d.file.filename().string(), d.table.columns[0], d.table.columns[1],
                    kColours[1]};
       m.points = true;
+      m.hollow = true;
+      m.opacity = 0.6;
       p.series.push_back(m);
+      PlotSeries model_curve{"model", {}, {}};
+      for (std::size_t i = 0; i < y->size(); ++i) {
+        const double x = (*t->column("time"))[i];
+        if (x >= lo && x <= hi) {
+          model_curve.x.push_back(x);
+          model_curve.y.push_back((*y)[i]);
+        }
+      }
+      p.series.push_back(model_curve);
       page.plot(p);
     }
     if (const auto* ke = t->column("kinetic_energy")) {
@@ -406,11 +574,8 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
       page.plot(p);
     }
   }
-  if (!comparison.empty()) {
-    page.table({"quantity", "model", "experiment", "experimental spread", "relative error",
-                "experiment"},
-               comparison, "Model vs experiment");
-  }
+  std::vector<std::string> notes;
+  comparison_table(page, comparison_rows(lab, model, match, notes), notes, false);
   // Headline numbers and parameters.
   std::vector<std::vector<std::string>> headline;
   for (const char* section : {"compression", "triaxial", "heap", "slump", "bonds", "sample"}) {
@@ -433,7 +598,88 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
   }
 }
 
-void sweep_section(Page& page, const fs::path& folder, const json& sweep) {
+// Runs that differ only by their seed, as one result: each curve as the mean over the seeds with
+// the min-max envelope shaded, the numbers as mean ± sample standard deviation.
+void ensemble_section(Page& page, const Ensemble& e, const std::vector<LabData>& lab,
+                      const std::string& title, int level) {
+  std::vector<json> summaries;
+  for (const fs::path& run : e.runs) {
+    if (auto s = read_json(run / "summary.json")) summaries.push_back(std::move(*s));
+  }
+  if (summaries.size() < 2) return;
+  const std::string id = page.anchor();
+  const std::string heading = fmt::format("Seed ensemble: {} ({} seeds)", title, summaries.size());
+  page.toc += fmt::format("<li><a href=\"#{}\">{}</a></li>", id, esc(heading));
+  page.body += fmt::format("<h{0} id=\"{1}\" class=\"ensemble\">{2}</h{0}>\n", level, id,
+                           esc(heading));
+  page.body +=
+      "<p>These runs differ only by their seed. Curves: the mean over the seeds, each run "
+      "resampled (linear interpolation) on 200 points of the strain or radius range that every "
+      "run reached; shaded: the band between the lowest and the highest run (min-max). Numbers: "
+      "mean ± sample standard deviation over the seeds.</p>\n";
+  std::vector<std::vector<std::string>> members;
+  for (std::size_t i = 0; i < e.runs.size() && i < summaries.size(); ++i) {
+    members.push_back({e.runs[i].string(), std::to_string(e.seeds[i]),
+                       json_text(summaries[i].value("status", json())),
+                       json_text(summaries[i].value("wall_seconds", json()))});
+  }
+  page.table({"run", "seed", "status", "wall time [s]"}, members, "Members");
+  const Match match = match_of(summaries.front());
+  const ModelValue model = [&summaries](const std::string& section,
+                                        const std::string& key) -> std::optional<Statistics> {
+    std::vector<double> v;
+    for (const json& s : summaries) {
+      if (!s.contains(section) || !s[section].is_object()) return std::nullopt;
+      const json& x = s[section].value(key, json());
+      if (!x.is_number()) return std::nullopt;
+      v.push_back(x.get<double>());
+    }
+    return statistics_of(v);
+  };
+  for (const EnsembleCurve& c : ensemble_curves()) {
+    std::vector<XYCurve> curves;
+    for (const fs::path& run : e.runs) {
+      if (auto xy = read_xy_columns(run / c.file, c.x_column, c.y_column)) {
+        curves.push_back(std::move(*xy));
+      }
+    }
+    if (curves.size() != e.runs.size()) continue;
+    const CurveBand band = curve_band(curves);
+    if (band.x.empty()) continue;
+    SvgPlot p;
+    p.title = title + ": " +
+              (c.stem == "heap" || c.stem == "slump" ? profile_title(c.stem, model) : c.title);
+    p.x_label = c.x_label;
+    p.y_label = c.y_label;
+    p.x_scale = c.x_scale;
+    p.y_scale = c.y_scale;
+    p.bands.push_back({fmt::format("min-max of {} seeds", band.members), band.x, band.min,
+                       band.max, kColours[0]});
+    p.series.push_back({fmt::format("mean of {} seeds", band.members), band.x, band.mean});
+    if (c.stress) add_lab_curves(p, lab, match);
+    page.plot(p);
+  }
+  std::vector<std::vector<std::string>> stats;
+  for (const char* section : {"compression", "triaxial", "heap", "slump"}) {
+    if (!summaries.front().contains(section) || !summaries.front()[section].is_object()) continue;
+    for (const auto& [k, v] : summaries.front()[section].items()) {
+      if (!v.is_number()) continue;
+      const auto s = model(section, k);
+      if (!s) continue;
+      stats.push_back({std::string(section) + "." + k, number(s->mean), number(s->sd),
+                       number(s->min), number(s->max), std::to_string(s->n)});
+    }
+  }
+  if (!stats.empty()) {
+    page.table({"result", "mean", "sd", "min", "max", "seeds"}, stats,
+               "Results over the seeds (summary.json)");
+  }
+  std::vector<std::string> notes;
+  comparison_table(page, comparison_rows(lab, model, match, notes), notes, true);
+}
+
+void sweep_section(Page& page, const fs::path& folder, const json& sweep,
+                   const std::vector<LabData>& lab) {
   const std::string id = page.anchor();
   const std::string title = "Sweep " + folder.filename().string();
   page.toc += fmt::format("<li><a href=\"#{}\">{}</a></li>", id, esc(title));
@@ -494,6 +740,8 @@ void sweep_section(Page& page, const fs::path& folder, const json& sweep) {
                            json_text(sweep.value("jobs", json())),
                            json_text(sweep.value("threads_per_job", json())),
                            json_text(sweep.value("seconds", json())));
+  // Cases that differ only by simulation.seed: one ensemble per value of the other keys.
+  for (const Ensemble& e : sweep_seed_ensembles(folder)) ensemble_section(page, e, lab, e.label, 3);
 }
 
 void calibration_section(Page& page, const fs::path& folder, const json& c,
@@ -574,7 +822,10 @@ void calibration_section(Page& page, const fs::path& folder, const json& c,
     p.series.push_back({"best so far", *t->column("order"), *t->column("best_so_far"), kColours[1]});
     page.plot(p);
   }
-  // The best point's runs.
+  // The best point's seed runs of each experiment as one ensemble, then every run.
+  for (const Ensemble& e : calibration_seed_ensembles(folder)) {
+    ensemble_section(page, e, lab, "Best point: " + e.label, 3);
+  }
   std::vector<fs::path> runs;
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(folder / "best", ec);
@@ -616,12 +867,20 @@ Report build_report(const ReportRequest& request) {
     }
   }
   Page page;
+  // Result folders given together that differ only by their seed: their ensemble first.
+  std::vector<fs::path> results;
+  for (const fs::path& folder : request.folders) {
+    if (!fs::exists(folder / "calibration.json") && !fs::exists(folder / "sweep.json")) {
+      results.push_back(fs::absolute(folder).lexically_normal());
+    }
+  }
+  for (const Ensemble& e : result_seed_ensembles(results)) ensemble_section(page, e, lab, e.label, 2);
   for (const fs::path& folder : request.folders) {
     const fs::path absolute = fs::absolute(folder).lexically_normal();
     if (const auto c = read_json(folder / "calibration.json")) {
       calibration_section(page, absolute, *c, lab);
     } else if (const auto s = read_json(folder / "sweep.json")) {
-      sweep_section(page, absolute, *s);
+      sweep_section(page, absolute, *s, lab);
     } else if (const auto r = read_json(folder / "summary.json")) {
       result_section(page, absolute, *r, lab, "Run " + r->value("name", folder.filename().string()),
                      2);
@@ -639,6 +898,7 @@ Report build_report(const ReportRequest& request) {
       "caption{font-weight:bold;text-align:left;padding:4px 0}\n"
       "figure{margin:1em 0}.path{color:#666;font-size:0.85em;font-family:monospace}\n"
       "details{margin:0.5em 0}#render-status{color:#666;font-size:0.85em}\n"
+      ".note{color:#8a4b00;font-size:0.9em}\n"
       "</style></head><body>\n";
   html += fmt::format(
       "<h1>micpdem report</h1>\n<p>micpdem {} ({}), written {}. Lab data: {}.</p>\n"

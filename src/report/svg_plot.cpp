@@ -62,6 +62,18 @@ std::string svg_plot(const SvgPlot& plot) {
       y1 = std::max(y1, ty(y));
     }
   }
+  for (const PlotBand& b : plot.bands) {
+    for (std::size_t i = 0; i < std::min({b.x.size(), b.lower.size(), b.upper.size()}); ++i) {
+      const double x = b.x[i] * plot.x_scale;
+      for (double v : {b.lower[i] * plot.y_scale, b.upper[i] * plot.y_scale}) {
+        if (!std::isfinite(x) || !std::isfinite(v) || (plot.log_y && v <= 0)) continue;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, ty(v));
+        y1 = std::max(y1, ty(v));
+      }
+    }
+  }
   if (!std::isfinite(x0)) return "";
   if (x1 == x0) { x0 -= 0.5; x1 += 0.5; }
   if (y1 == y0) { y0 -= 0.5; y1 += 0.5; }
@@ -104,6 +116,42 @@ std::string svg_plot(const SvgPlot& plot) {
                      "font-size=\"12\">{}</text>",
                      top + h / 2, html_escape(plot.y_label));
   int legend = 0;
+  const auto legend_entry = [&](const std::string& label, const std::string& colour) {
+    // The legend in the top right corner, on a white ground so that it stays readable.
+    const double ly = top + 14 + 16 * legend++;
+    return fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"16\" fill=\"#fff\" "
+                       "fill-opacity=\"0.8\"/><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" "
+                       "height=\"4\" fill=\"{}\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" "
+                       "text-anchor=\"end\">{}</text>",
+                       left + w - 30 - 6.2 * static_cast<double>(label.size()), ly - 12,
+                       28 + 6.2 * static_cast<double>(label.size()), left + w - 22, ly - 4,
+                       colour, left + w - 28, ly, html_escape(label));
+  };
+  std::string legends;
+  for (const PlotBand& b : plot.bands) {
+    // The upper edge left to right, then the lower edge back: one closed polygon.
+    std::string upper, lower;
+    const std::size_t n = std::min({b.x.size(), b.lower.size(), b.upper.size()});
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = b.x[i] * plot.x_scale, lo = b.lower[i] * plot.y_scale,
+                   hi = b.upper[i] * plot.y_scale;
+      if (!std::isfinite(x) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+      if (plot.log_y && (lo <= 0 || hi <= 0)) continue;
+      upper += fmt::format("{}{:.1f},{:.1f}", upper.empty() ? "M" : " L", px(x), py(ty(hi)));
+    }
+    for (std::size_t j = n; j-- > 0;) {
+      const double x = b.x[j] * plot.x_scale, lo = b.lower[j] * plot.y_scale,
+                   hi = b.upper[j] * plot.y_scale;
+      if (!std::isfinite(x) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+      if (plot.log_y && (lo <= 0 || hi <= 0)) continue;
+      lower += fmt::format(" L{:.1f},{:.1f}", px(x), py(ty(lo)));
+    }
+    if (upper.empty()) continue;
+    svg += fmt::format("<path class=\"band\" d=\"{}{} Z\" fill=\"{}\" fill-opacity=\"0.25\" "
+                       "stroke=\"none\"><title>{}</title></path>",
+                       upper, lower, b.colour, html_escape(b.label));
+    legends += legend_entry(b.label, b.colour);
+  }
   for (const PlotSeries& s : plot.series) {
     std::string path;
     std::string marks;
@@ -111,28 +159,26 @@ std::string svg_plot(const SvgPlot& plot) {
       const double x = s.x[i] * plot.x_scale, y = s.y[i] * plot.y_scale;
       if (!std::isfinite(x) || !std::isfinite(y) || (plot.log_y && y <= 0)) continue;
       if (s.points) {
-        marks += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\"/>", px(x),
-                             py(ty(y)), s.colour);
+        marks += s.hollow ? fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"none\" "
+                                        "stroke=\"{}\" stroke-width=\"1.5\"/>",
+                                        px(x), py(ty(y)), s.colour)
+                          : fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"3.5\" fill=\"{}\"/>",
+                                        px(x), py(ty(y)), s.colour);
       } else {
         path += fmt::format("{}{:.1f},{:.1f}", path.empty() ? "M" : " L", px(x), py(ty(y)));
       }
     }
     if (path.empty() && marks.empty()) continue;
+    const std::string group = s.opacity < 1 ? fmt::format("<g opacity=\"{:.2f}\">", s.opacity) : "<g>";
+    svg += group;
     if (!path.empty()) {
       svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{}/>", path,
                          s.colour, s.dashed ? " stroke-dasharray=\"6,4\"" : "");
     }
-    svg += marks;
-    // The legend in the top right corner, on a white ground so that it stays readable.
-    const double ly = top + 14 + 16 * legend++;
-    svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"16\" fill=\"#fff\" "
-                       "fill-opacity=\"0.8\"/><rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"14\" "
-                       "height=\"4\" fill=\"{}\"/><text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"11\" "
-                       "text-anchor=\"end\">{}</text>",
-                       left + w - 30 - 6.2 * static_cast<double>(s.label.size()), ly - 12,
-                       28 + 6.2 * static_cast<double>(s.label.size()), left + w - 22, ly - 4,
-                       s.colour, left + w - 28, ly, html_escape(s.label));
+    svg += marks + "</g>";
+    legends += legend_entry(s.label, s.colour);
   }
+  svg += legends;
   return svg + "</svg>";
 }
 

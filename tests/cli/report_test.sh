@@ -47,12 +47,70 @@ TOML
 "$micpdem" calibrate calibration.toml --out calibration --jobs 2 --quiet >calibrate.log 2>&1 || { cat calibrate.log; exit 1; }
 printf '# a made-up heap table in the shared data format\ntreatment_days,exp_theta_deg,exp_theta_pm,exp_eta,exp_eta_pm\n0,17,1,0.23,0.01\n' >heap_lab.csv
 
-"$micpdem" report run sweep calibration --experiment heap_lab.csv --out report.html >report.log 2>&1 || { cat report.log; exit 1; }
+# Two made-up UCS results at 35 % cementation that differ only by their seed (the same
+# scenario_without_seed_hash), with a slump profile, a bulging profile and a grading, and a peak
+# table of three levels: the report draws one seed band, compares only the 35 % row (mean +- sd),
+# titles the slump by its repose angle and plots the bulging and grading.
+for seed in 1 2; do
+  mkdir "ucs$seed"
+  python3 - "ucs$seed" "$seed" <<'PY'
+import json, sys
+folder, seed = sys.argv[1], int(sys.argv[2])
+slope = 1.0e8 * seed  # Pa per unit strain
+json.dump({"name": "ucs-made-up", "status": "completed", "seed": seed,
+           "scenario_without_seed_hash": "0123456789abcdef",
+           "cementation": {"model": "homogeneous", "level": 35.0},
+           "compression": {"peak_stress": slope * 0.02, "strain_at_peak": 0.02},
+           "slump": {"theta_deg": 41.0, "eta": 0.8, "repose_angle_deg": 20.0 + seed},
+           "triaxial": {"mid_height_radius_change": 0.02, "end_radius_change": 0.005}},
+          open(folder + "/summary.json", "w"))
+with open(folder + "/compression.csv", "w") as f:
+    f.write("time [s],axial_strain [-],axial_stress [Pa]\n")
+    for i in range(21):
+        f.write(f"{i},{0.001 * i},{slope * 0.001 * i}\n")
+with open(folder + "/slump_profile.csv", "w") as f:
+    f.write("radius [m],height [m],fitted_height [m]\n")
+    for i in range(-5, 6):
+        f.write(f"{0.002 * i},{0.01 - 0.0018 * abs(i)},{0.01 - 0.0018 * abs(i)}\n")
+with open(folder + "/triaxial_radius_profile.csv", "w") as f:
+    f.write("height_fraction [-],radius_at_shear_start [m],radius_at_end [m]\n")
+    for k in range(8):
+        f.write(f"{(k + 0.5) / 8},0.008,{0.008 * (1.02 - 0.01 * abs(k - 3.5) / 3.5)}\n")
+with open(folder + "/grading.csv", "w") as f:
+    f.write("diameter [m],target_passing [%],achieved_passing [%]\n0.0002,0,0\n0.0004,50,49\n0.0008,100,100\n")
+PY
+done
+printf 'cementation_percent,peak_stress_kpa,strain_at_peak_percent\n20,1029.66,12\n35,1837.05,10\n70,2590.87,7.5\n' >ucs_lab.csv
+
+"$micpdem" report run sweep calibration ucs1 ucs2 --experiment heap_lab.csv --experiment ucs_lab.csv --out report.html >report.log 2>&1 || { cat report.log; exit 1; }
 [ -s report.html ] || fail "no report.html"
 grep -q "<svg" report.html || fail "no inline SVG"
 ! grep -Eq '(src|href)="(https?:)?//' report.html || fail "the page loads something from the network"
 grep -q "Calibration" report.html && grep -q "Sweep" report.html || fail "a section is missing"
 grep -q "Model vs experiment" report.html || fail "no model-vs-experiment table"
+python3 - report.html <<'PY' || fail "seed band, level matching or plot titles (above)"
+import re, sys
+html = open(sys.argv[1]).read()
+def need(cond, what):
+    if not cond:
+        print("report check failed:", what)
+        sys.exit(1)
+need("Seed ensemble: ucs-made-up (2 seeds)" in html, "no seed ensemble of the two UCS runs")
+need(html.count('class="band"') >= 2, "fewer than 2 seed bands (compression, slump)")
+# The calibration at seeds 1 and 2: its best point's runs are an ensemble too.
+need("Seed ensemble: Best point: impact (2 seeds)" in html, "no ensemble of the best point's seeds")
+# Only the 35 % row of the three-level table is compared, and as mean +- sd over the seeds.
+need("ucs_lab.csv, 35 % cementation" in html, "the 35 % row is not compared")
+need("20 % cementation" not in html and "70 % cementation" not in html, "rows of other levels shown")
+need(re.search(r"<td>3000 ± 1414.2 \(2 seeds\)</td>", html), "peak stress not as mean +- sd [kPa]")
+# The model is drawn over the laboratory points: in the UCS plot the lab group comes first.
+svg = html[html.index("ucs-made-up: unconfined compression"):]
+svg = svg[:svg.index("</svg>")]
+need(0 <= svg.find('<g opacity="0.60">') < svg.find("<g>"), "the lab data is drawn over the model")
+need("slump profile (repose angle = 21" in html, "the slump title lacks the repose angle")
+need("bulging profile (radius change: mid-height +2.00 %" in html, "no bulging profile plot")
+need("grading (passing by mass)" in html, "no grading plot")
+PY
 
 profile=$(mktemp -d)
 "$chromium" --headless --no-sandbox --disable-gpu --disable-quic --no-first-run \
