@@ -128,6 +128,12 @@ add_test(NAME calibrate_synthetic_recovery
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(calibrate_synthetic_recovery PROPERTIES LABELS calibration
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+# SIGTERM / SIGINT to calibrate and sweep: forwarded, whole rows only, exit 128 + signal, resume.
+add_test(NAME cli_calibrate_signal
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_signal_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli_calibrate_signal PROPERTIES LABELS calibration TIMEOUT 300
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
 # The HTML report renders in headless Chromium (Debian chromium, scripts/install-deps.sh);
 # the screenshot is kept in build/tests/report_screenshot/.
 add_test(NAME cli_report_chromium

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "calibration/calibration_config.hpp"
@@ -17,6 +18,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
+#include "core/stop_signals.hpp"
 #include "io/sweep.hpp"
 #include "lab/plots.hpp"
 #include "micpdem/version.hpp"
@@ -41,7 +43,8 @@ struct RunTask {
 };
 
 // Runs `tasks` as child processes, `jobs` at a time; `finished(task, exit code, seconds)` is
-// called as each ends.
+// called as each ends. After SIGINT / SIGTERM (forwarded to the running children) nothing more is
+// started: the tasks not started get no call.
 void run_tasks(const std::vector<RunTask>& tasks, const std::filesystem::path& self, int jobs,
                int threads,
                const std::function<void(const RunTask&, int, double)>& finished) {
@@ -51,6 +54,7 @@ void run_tasks(const std::vector<RunTask>& tasks, const std::filesystem::path& s
   std::vector<std::size_t> running_task;
   std::vector<Clock::time_point> started;
   while (!waiting.empty() || !running.empty()) {
+    if (stop_signal_received() != 0) waiting.clear();
     while (!waiting.empty() && running.size() < static_cast<std::size_t>(jobs)) {
       const RunTask& t = tasks[waiting.front()];
       // prepare() made the folder afresh; --overwrite keeps a rerun of a cut-short evaluation
@@ -66,6 +70,7 @@ void run_tasks(const std::vector<RunTask>& tasks, const std::filesystem::path& s
                                              std::to_string(threads)};
       try {
         running.push_back(start_process(argv, {}, t.folder / "log.txt"));
+        register_child(running.back().pid);
         running_task.push_back(waiting.front());
         started.push_back(Clock::now());
       } catch (const std::exception&) {
@@ -75,6 +80,7 @@ void run_tasks(const std::vector<RunTask>& tasks, const std::filesystem::path& s
     }
     if (running.empty()) continue;
     const auto [i, code] = wait_for_any(running);
+    unregister_child(running[i].pid);
     const std::size_t task = running_task[i];
     const double seconds = seconds_since(started[i]);
     running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
@@ -164,10 +170,12 @@ class Calibration {
         requests.size(), std::vector<std::vector<std::vector<double>>>(
                              m, std::vector<std::vector<double>>(k)));
     std::vector<std::size_t> remaining(requests.size(), plan_.experiments.size() * k);
+    // Runs stopped by SIGINT / SIGTERM: their evaluation is not finished and not logged.
+    std::vector<bool> interrupted(requests.size(), false);
     std::vector<RunTask> tasks;
     for (std::size_t r = 0; r < requests.size(); ++r) {
       PointEvaluation& e = out[r];
-      e.index = next_index_++;
+      e.index = take_index();
       e.phase = requests[r].phase;
       e.parameters = requests[r].parameters;
       e.seeds = seeds();
@@ -195,7 +203,9 @@ class Calibration {
               [&](const RunTask& t, int code, double seconds) {
                 PointEvaluation& e = out[t.request];
                 e.wall_seconds += seconds;
-                if (code != 0) {
+                if (code != 0 && stop_signal_received() != 0) {
+                  interrupted[t.request] = true;
+                } else if (code != 0) {
                   e.ok = false;
                   e.error = fmt::format("{} exited with code {} (see {})",
                                         plan_.experiments[t.experiment].name, code,
@@ -215,16 +225,22 @@ class Calibration {
                     }
                   }
                 }
-                if (--remaining[t.request] == 0) finish(e, values[t.request]);
+                if (--remaining[t.request] == 0 && !interrupted[t.request]) {
+                  finish(e, values[t.request]);
+                }
               });
+    const int signal_number = stop_signal_received();
     if (!plan_.settings.keep_runs) {
-      for (const PointEvaluation& e : out) {
+      for (std::size_t r = 0; r < out.size(); ++r) {
+        const PointEvaluation& e = out[r];
         if (e.index == 0) continue;  // kept: a reference run
+        if (signal_number != 0 && (interrupted[r] || remaining[r] != 0)) continue;  // not logged
         std::error_code ec;
         std::filesystem::remove_all(
             options_.out / "evaluations" / fmt::format("eval_{:04}", e.index), ec);
       }
     }
+    if (signal_number != 0) throw CalibrationInterrupted{signal_number};
     return out;
   }
 
@@ -267,14 +283,24 @@ class Calibration {
     std::fflush(stdout);
   }
 
-  void set_next_index(std::size_t i) { next_index_ = i; }
+  // Indices of the logged evaluations. A new one takes the lowest free index, so that a resumed
+  // calibration numbers a point as the uninterrupted one did even when a later point of its batch
+  // finished before the interruption.
+  void set_used_indices(std::set<std::size_t> used) { used_ = std::move(used); }
+  std::size_t take_index() {
+    std::size_t i = 0;
+    while (used_.count(i)) ++i;
+    used_.insert(i);
+    return i;
+  }
   Clock::time_point start_ = Clock::now();
 
  private:
   const CalibrationPlan& plan_;
   const CalibrateOptions& options_;
   std::filesystem::path self_;
-  std::size_t next_index_ = 0, done_ = 0, fresh_ = 0;
+  std::set<std::size_t> used_;
+  std::size_t done_ = 0, fresh_ = 0;
   double fresh_seconds_ = 0;
   std::optional<double> best_;
 };
@@ -390,9 +416,25 @@ int calibrate_command(const CalibrateOptions& requested) {
       logged.empty() ? "" : fmt::format("; {} evaluation(s) in evaluations.csv", logged.size()));
 
   Calibration calibration(plan, options, self);
-  std::size_t next_index = 0;
-  for (const PointEvaluation& e : logged) next_index = std::max(next_index, e.index + 1);
-  calibration.set_next_index(next_index);
+  std::set<std::size_t> used;
+  for (const PointEvaluation& e : logged) used.insert(e.index);
+  calibration.set_used_indices(used);
+  // SIGINT / SIGTERM: forwarded to the runs; finished evaluations stay in evaluations.csv, and
+  // the same command resumes from there.
+  const ForwardingStopSignals stop_signals;
+  const auto interrupted = [&](int signal_number, const std::string& where) {
+    std::size_t rows = 0;
+    try {
+      rows = read_evaluation_log(plan, log_file).size();
+    } catch (const std::exception&) {
+    }
+    fmt::print(stderr,
+               "interrupted by {} {}: {} finished evaluation(s) are in {}; run the same command "
+               "again to resume from them: micpdem calibrate {} --out {} --jobs {}\n",
+               stop_signal_name(signal_number), where, rows, log_file.string(),
+               options.calibration.string(), options.out.string(), options.jobs);
+    return 128 + signal_number;
+  };
   const auto start = Clock::now();
   DriverCallbacks callbacks;
   callbacks.evaluate = [&](const std::vector<PointRequest>& r) { return calibration.evaluate(r); };
@@ -401,7 +443,12 @@ int calibrate_command(const CalibrateOptions& requested) {
     return plan.settings.max_wall_seconds > 0 &&
            seconds_since(start) > plan.settings.max_wall_seconds;
   };
-  const CalibrationOutcome outcome = run_calibration(plan, logged, callbacks);
+  CalibrationOutcome outcome;
+  try {
+    outcome = run_calibration(plan, logged, callbacks);
+  } catch (const CalibrationInterrupted& i) {
+    return interrupted(i.signal_number, "during the evaluations");
+  }
   if (!outcome.best) {
     fmt::print(stderr, "error: no evaluation completed ({}); see {}\n", outcome.stop_reason,
                log_file.string());
@@ -447,6 +494,9 @@ int calibrate_command(const CalibrateOptions& requested) {
                     t.folder.string(), evaluated.string()));
               }
             });
+  if (const int signal_number = stop_signal_received()) {
+    return interrupted(signal_number, "while running the best point (every evaluation is logged)");
+  }
   // Measured curves over the best runs' stress-strain plots, in the result CSV's units.
   for (const Target& t : plan.targets) {
     if (t.kind != TargetKind::kCurve) continue;

@@ -13,6 +13,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
+#include "core/stop_signals.hpp"
 #include "io/sweep.hpp"
 #include "lab/plots.hpp"
 
@@ -34,6 +35,7 @@ struct CaseResult {
   int exit_code = -1;
   double seconds = 0;  // wall time of the child process
   json summary;        // null when the case wrote none
+  bool interrupted = false;  // not run, or stopped, by SIGINT / SIGTERM
   bool completed() const {
     return exit_code == 0 && summary.is_object() && summary.value("status", "") == "completed";
   }
@@ -268,7 +270,14 @@ int sweep_command(const SweepOptions& requested) {
   std::vector<std::size_t> running_case;
   std::vector<clock::time_point> started;
   std::size_t finished = 0;
+  // SIGINT / SIGTERM: forwarded to the running cases, nothing more is started, the tables are
+  // written with the cases stopped or not run marked "interrupted".
+  const ForwardingStopSignals stop_signals;
   while (!waiting.empty() || !running.empty()) {
+    if (stop_signal_received() != 0) {
+      for (std::size_t c : waiting) results[c].interrupted = true;
+      waiting.clear();
+    }
     while (!waiting.empty() && running.size() < static_cast<std::size_t>(options.jobs)) {
       const std::size_t c = waiting.front();
       waiting.pop_front();
@@ -288,6 +297,7 @@ int sweep_command(const SweepOptions& requested) {
       }
       try {
         running.push_back(start_process(argv, {}, results[c].folder / "log.txt"));
+        register_child(running.back().pid);
         running_case.push_back(c);
         started.push_back(clock::now());
       } catch (const std::exception& e) {
@@ -298,8 +308,10 @@ int sweep_command(const SweepOptions& requested) {
     }
     if (running.empty()) continue;
     const auto [i, code] = wait_for_any(running);
+    unregister_child(running[i].pid);
     const std::size_t c = running_case[i];
     results[c].exit_code = code;
+    results[c].interrupted = code != 0 && stop_signal_received() != 0;
     results[c].seconds = std::chrono::duration<double>(clock::now() - started[i]).count();
     running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
     running_case.erase(running_case.begin() + static_cast<std::ptrdiff_t>(i));
@@ -321,6 +333,9 @@ int sweep_command(const SweepOptions& requested) {
     if (results[c].completed()) {
       fmt::print("  [{}/{}] {} ({}): completed in {:.1f} s\n", finished, n, results[c].name, values,
                  results[c].seconds);
+    } else if (results[c].interrupted) {
+      fmt::print(stderr, "  [{}/{}] {} ({}): interrupted (exit code {})\n", finished, n,
+                 results[c].name, values, code);
     } else {
       fmt::print(stderr, "  [{}/{}] {} ({}): FAILED (exit code {}), see {}\n", finished, n,
                  results[c].name, values, code, (results[c].folder / "log.txt").string());
@@ -357,8 +372,8 @@ int sweep_command(const SweepOptions& requested) {
     }
     const json steps = r.summary.is_object() ? r.summary.value("steps", json()) : json();
     const json wall = r.summary.is_object() ? r.summary.value("wall_seconds", json()) : json();
-    csv += fmt::format(",{},{},{},{}", ok ? "completed" : "failed", r.exit_code, cell(steps),
-                       cell(wall));
+    const std::string status = ok ? "completed" : r.interrupted ? "interrupted" : "failed";
+    csv += fmt::format(",{},{},{},{}", status, r.exit_code, cell(steps), cell(wall));
     json headline = json::object();
     const auto h = headlines(r.summary);
     for (const std::string& name : columns) {
@@ -371,7 +386,7 @@ int sweep_command(const SweepOptions& requested) {
     cases.push_back({{"case", r.name},
                      {"folder", r.name},
                      {"values", values},
-                     {"status", ok ? "completed" : "failed"},
+                     {"status", status},
                      {"exit_code", r.exit_code},
                      {"process_seconds", r.seconds},
                      {"steps", steps},
@@ -445,6 +460,13 @@ int sweep_command(const SweepOptions& requested) {
   fmt::print("results: {} (sweep.csv, sweep.json{}{}); {} of {} cases completed in {:.1f} s\n",
              options.out.string(), seeds_csv.empty() ? "" : ", sweep_seeds.csv", plotted,
              n - failed, n, sweep_seconds);
+  if (const int signal_number = stop_signal_received()) {
+    fmt::print(stderr,
+               "interrupted by {}: {} of {} cases completed (the others are 'interrupted' in "
+               "sweep.csv); run the same command again to run the sweep anew\n",
+               stop_signal_name(signal_number), n - failed, n);
+    return 128 + signal_number;
+  }
   if (failed) {
     fmt::print(stderr, "error: {} of {} cases failed (status 'failed' in sweep.csv)\n", failed, n);
     return 1;

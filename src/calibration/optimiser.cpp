@@ -283,8 +283,14 @@ class Driver {
           // The start is the logged point itself, not its round trip through [0, 1].
           const std::vector<double> p =
               u == *c->x0 ? c->start->parameters : c->driver->physical(u);
-          const PointEvaluation e = c->driver->evaluate({{p, "local"}}).front();
-          return c->driver->penalised(e);
+          try {
+            const PointEvaluation e = c->driver->evaluate({{p, "local"}}).front();
+            return c->driver->penalised(e);
+          } catch (const CalibrationInterrupted& i) {
+            // NLopt would turn any other exception into its own failure: stop it, then rethrow.
+            c->driver->interrupted_ = i;
+            throw nlopt::forced_stop();
+          }
         },
         &context);
     double minimum = 0;
@@ -293,6 +299,7 @@ class Driver {
       outcome_.local_result = nlopt_result_text(r);
       outcome_.stop_reason = outcome_.local_result;
     } catch (const nlopt::forced_stop&) {
+      if (interrupted_) throw *interrupted_;
       outcome_.local_result = "stopped: wall-time budget spent";
     } catch (const nlopt::roundoff_limited&) {
       outcome_.local_result = "round-off limited";
@@ -390,6 +397,7 @@ class Driver {
   const DriverCallbacks& callbacks_;
   std::map<std::vector<double>, PointEvaluation> log_;
   CalibrationOutcome outcome_;
+  std::optional<CalibrationInterrupted> interrupted_;  // set by the local method's objective
 };
 
 }  // namespace

@@ -68,6 +68,13 @@ struct CalibrationOutcome {
   std::string local_result;  // NLopt's result code, as text
 };
 
+// Thrown by an evaluator when SIGINT / SIGTERM stopped its runs (src/core/stop_signals.hpp):
+// run_calibration passes it on, without evaluating anything more, so that the command can say
+// where to resume. Not a std::exception, so that no catch-all on the way takes it for a failure.
+struct CalibrationInterrupted {
+  int signal_number = 0;
+};
+
 struct DriverCallbacks {
   BatchEvaluator evaluate;
   std::function<void(const PointEvaluation&)> on_logged;  // a point answered from the log
