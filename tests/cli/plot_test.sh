@@ -40,4 +40,31 @@ printf '0,0\n0.01,high\n' >"$work/bad.csv"
 code=$?
 [ "$code" -eq 2 ] && [ "$(wc -l <"$work/err")" -eq 1 ] && grep -q "bad.csv" "$work/err" ||
   fail "bad experiment: exit $code: $(cat "$work/err")"
+# A sweep folder over simulation.seed: micpdem plot draws the seed band of its cases' curves,
+# whose numbers are the pointwise mean and min-max of the two cases.
+mkdir -p "$work/sw/case_000" "$work/sw/case_001"
+printf '{"parameters": [{"key": "simulation.seed"}], "cases": [
+  {"case": "case_000", "folder": "case_000", "status": "completed", "values": {"simulation.seed": 1}},
+  {"case": "case_001", "folder": "case_001", "status": "completed", "values": {"simulation.seed": 2}}]}\n' \
+  >"$work/sw/sweep.json"
+for k in 0 1; do
+  printf '{"status": "completed", "seed": %d}\n' $((k + 1)) >"$work/sw/case_00$k/summary.json"
+  printf 'time [s],axial_strain [-],axial_stress [Pa]\n0,0,0\n1,0.01,%d\n' $(((k + 1) * 10000)) \
+    >"$work/sw/case_00$k/compression.csv"
+done
+PATH=/nonexistent "$micpdem" plot "$work/sw" >"$work/out" 2>"$work/err"
+code=$?
+[ "$code" -eq 0 ] && [ -s "$work/sw/seed_band_compression.gp" ] || fail "sweep seed band: $code $(cat "$work/err")"
+grep -q "filledcurves" "$work/sw/seed_band_compression.gp" || fail "no band in seed_band_compression.gp"
+# Last row at 1 %: mean 15 kPa, min 10, max 20 kPa (in Pa).
+tail -1 "$work/sw/seed_band_compression.csv" | grep -q '^0.01,15000,7071.06781,10000,20000$' ||
+  fail "band numbers: $(tail -1 "$work/sw/seed_band_compression.csv")"
+if command -v gnuplot >/dev/null; then
+  "$micpdem" plot "$work/sw" >"$work/out" 2>"$work/err" && [ -s "$work/sw/seed_band_compression.png" ] ||
+    fail "no seed_band_compression.png: $(cat "$work/err")"
+fi
+# A sweep without a seed key has nothing to plot: exit code 2.
+sed -i 's/simulation.seed/bonds.normal_cohesion/g' "$work/sw/sweep.json"
+"$micpdem" plot "$work/sw" >/dev/null 2>"$work/err"
+[ $? -eq 2 ] && grep -q "seed bands" "$work/err" || fail "sweep without seeds: $(cat "$work/err")"
 echo "plot_test: ok"
