@@ -707,7 +707,8 @@ void sweep_section(Page& page, const fs::path& folder, const json& sweep,
     for (const auto& h : headlines) r.push_back(json_text(c["headline"].value(h, json())));
     rows.push_back(r);
   }
-  // The first headline of the usual ones against the first key, when it is a number.
+  // The first headline of the usual ones against the first key (the seed is no abscissa: with
+  // it swept, the first other key), when it is a number.
   std::string y_name;
   for (const char* preferred : {"heap.theta_deg", "slump.theta_deg", "compression.peak_stress",
                                 "triaxial.peak_deviator"}) {
@@ -716,22 +717,52 @@ void sweep_section(Page& page, const fs::path& folder, const json& sweep,
       break;
     }
   }
-  if (!y_name.empty() && !keys.empty()) {
+  const bool seeds = std::find(keys.begin(), keys.end(), "simulation.seed") != keys.end();
+  std::string x_key;
+  for (const std::string& k : keys) {
+    if (k != "simulation.seed") {
+      x_key = k;
+      break;
+    }
+  }
+  if (!y_name.empty() && !x_key.empty()) {
     SvgPlot p;
     p.title = title + ": " + y_name;
-    p.x_label = keys.front();
+    p.x_label = x_key;
     p.y_label = y_name;
     PlotSeries s{y_name, {}, {}};
+    std::map<double, std::vector<double>> by_x;  // completed cases' values per abscissa
     for (const json& c : sweep.value("cases", json::array())) {
-      const json x = c["values"].value(keys.front(), json());
+      const json x = c["values"].value(x_key, json());
       const json y = c["headline"].value(y_name, json());
       if (x.is_number() && y.is_number()) {
         s.x.push_back(x.get<double>());
         s.y.push_back(y.get<double>());
+        if (c.value("status", "") == "completed") by_x[x.get<double>()].push_back(y.get<double>());
       }
     }
-    s.points = keys.size() > 1;
-    p.series.push_back(s);
+    s.points = keys.size() > (seeds ? 2u : 1u) || seeds;
+    // Over the seeds (the seed and one other key): each value's mean joined by a line, the band
+    // from the lowest to the highest seed, every case a point.
+    if (seeds && keys.size() == 2) {
+      PlotBand band{"min-max over the seeds", {}, {}, {}, kColours[0]};
+      PlotSeries mean{"mean over the seeds", {}, {}, kColours[0]};
+      for (const auto& [x, ys] : by_x) {
+        const Statistics st = statistics_of(ys);
+        band.x.push_back(x);
+        band.lower.push_back(st.min);
+        band.upper.push_back(st.max);
+        mean.x.push_back(x);
+        mean.y.push_back(st.mean);
+      }
+      if (band.x.size() > 1) p.bands.push_back(band);
+      s.label = y_name + " (each case)";
+      s.hollow = true;
+      p.series.push_back(s);
+      p.series.push_back(mean);
+    } else {
+      p.series.push_back(s);
+    }
     page.plot(p);
   }
   page.table(header, rows, "Cases");

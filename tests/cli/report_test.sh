@@ -22,7 +22,7 @@ cd "$work"
 cp "$source_dir/tests/cli/calibration/impact.toml" .
 "$micpdem" run impact.toml --out run --quiet >run.log 2>&1 || { cat run.log; exit 1; }
 sed 's/^max_time = .*/max_time = 0.01/' impact.toml >sweep.toml
-printf '\n[sweep]\n"material.grain.normal_restitution" = [0.3, 0.6]\n' >>sweep.toml
+printf '\n[sweep]\n"material.grain.normal_restitution" = [0.3, 0.6]\n"simulation.seed" = [1, 2]\n' >>sweep.toml
 "$micpdem" sweep sweep.toml --out sweep >sweep.log 2>&1 || { cat sweep.log; exit 1; }
 ke=$(python3 -c "import json; print(json.load(open('run/summary.json'))['final']['kinetic_energy'])")
 cat >calibration.toml <<TOML
@@ -108,6 +108,8 @@ svg = html[html.index("ucs-made-up: unconfined compression"):]
 svg = svg[:svg.index("</svg>")]
 need(0 <= svg.find('<g opacity="0.60">') < svg.find("<g>"), "the lab data is drawn over the model")
 need("slump profile (repose angle = 21" in html, "the slump title lacks the repose angle")
+# The sweep over two restitutions x two seeds: one ensemble per restitution.
+need("Seed ensemble: material.grain.normal_restitution = 0.3 (2 seeds)" in html, "no sweep ensemble")
 need("bulging profile (radius change: mid-height +2.00 %" in html, "no bulging profile plot")
 need("grading (passing by mass)" in html, "no grading plot")
 PY
