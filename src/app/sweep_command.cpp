@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "core/atomic_file.hpp"
@@ -151,6 +152,52 @@ PlotScript sweep_plot(const SweepPlan& plan, const std::vector<std::string>& hea
     }
     p.body += "\n";
   }
+  return p;
+}
+
+// With the seed and one numeric key swept: the plotted headline's mean over the seeds with error
+// bars of one sample standard deviation (sweep_seeds.csv) against that key, every case a point
+// (sweep.csv), so the trend is read against the scatter.
+std::optional<PlotScript> seed_mean_plot(const SweepPlan& plan,
+                                         const std::vector<std::string>& headline_columns,
+                                         std::size_t first_headline_column, std::size_t seed_key) {
+  if (plan.parameters.size() != 2) return std::nullopt;
+  const std::size_t other = 1 - seed_key;
+  if (!all_numbers(plan.parameters[other].values)) return std::nullopt;
+  std::string y_name;
+  for (const std::string& preferred : kPlottedHeadlines) {
+    if (std::find(headline_columns.begin(), headline_columns.end(), preferred) !=
+        headline_columns.end()) {
+      y_name = preferred;
+      break;
+    }
+  }
+  if (y_name.empty()) y_name = headline_columns.front();
+  const std::size_t index = static_cast<std::size_t>(
+      std::find(headline_columns.begin(), headline_columns.end(), y_name) -
+      headline_columns.begin());
+  // sweep_seeds.csv: the other key, seeds_completed, then NAME_mean, NAME_sd per headline.
+  const std::size_t mean = 3 + 2 * index, sd = mean + 1;
+  const std::size_t case_x = 2 + other, case_y = first_headline_column + index;
+  const std::string key = plan.parameters[other].path;
+  PlotScript p;
+  p.stem = "sweep_seeds";
+  p.description = fmt::format("Sweep: {} over the seeds vs {}", y_name, key);
+  p.setup = fmt::format(
+      "c_x = 1  # sweep_seeds.csv column \"{0}\"\nc_mean = {1}  # \"{2}_mean\"\nc_sd = {3}  # "
+      "\"{2}_sd\"\nc_case_x = {4}  # sweep.csv column \"{0}\"\nc_case_y = {5}  # \"{2}\"\n",
+      key, mean, y_name, sd, case_x, case_y);
+  p.body = fmt::format("set title {}\nset xlabel {}\nset ylabel {}\n",
+                       gnuplot_string(plan.file.filename().string() +
+                                      ": mean +- sd over the seeds, every case a point"),
+                       gnuplot_string(key),
+                       gnuplot_string(y_name + " (SI units, as in summary.json)")) +
+           "set grid\nset key top left\nset offsets graph 0.05, graph 0.05, graph 0.05, graph "
+           "0.05\n"
+           "plot 'sweep.csv' using (column(c_case_x)):(column(c_case_y)) with points pt 6 "
+           "lc rgb 'gray50' title 'each case', \\\n"
+           "     'sweep_seeds.csv' using (column(c_x)):(column(c_mean)):(column(c_sd)) with "
+           "yerrorlines pt 7 lw 2 title 'mean +- sd over the seeds'\n";
   return p;
 }
 
@@ -447,6 +494,17 @@ int sweep_command(const SweepOptions& requested) {
     if (!report.images.empty()) plotted = ", sweep.png";
     // The seed ensembles' curves: mean and min-max band (seed_band_*.png).
     if (!seeds_csv.empty()) {
+      try {
+        const auto p = seed_mean_plot(
+            plan, columns, 5 + plan.parameters.size() + 1,
+            static_cast<std::size_t>(seed_it - plan.parameters.begin()));
+        if (p) {
+          render_plot(options.out, *p, {}, report);
+          plotted += ", sweep_seeds.png";
+        }
+      } catch (const std::exception& e) {
+        report.warnings.push_back(e.what());
+      }
       try {
         const PlotReport bands = write_seed_band_plots(options.out, {});
         for (const std::string& w : bands.warnings) report.warnings.push_back(w);

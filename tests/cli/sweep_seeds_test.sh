@@ -31,5 +31,15 @@ for e in ensembles:
 assert spread, "the seeds gave identical results"
 stats = json.load(open(os.path.join(out, "sweep.json")))["seed_statistics"]
 assert len(stats) == 2 and stats[0]["seeds_completed"] == 3
+# The plots over the seeds: sweep_seeds.gp reads the mean and sd columns of the plotted headline,
+# seed_band_compression.csv holds one band per ensemble.
+import re
+gp = open(os.path.join(out, "sweep_seeds.gp")).read()
+header = open(os.path.join(out, "sweep_seeds.csv")).readline().strip().split(",")
+for var, name in (("c_mean", "compression.peak_stress_mean"), ("c_sd", "compression.peak_stress_sd")):
+    column = int(re.search(rf"^{var} = (\d+)", gp, re.M).group(1))
+    assert header[column - 1] == name, (var, column, header[column - 1])
+band = open(os.path.join(out, "seed_band_compression.csv")).read()
+assert band.count("# ensemble ") == 2, band[:300]
 print("sweep_seeds_test: ok")
 PY
