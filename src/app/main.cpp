@@ -81,14 +81,20 @@ int main(int argc, char** argv) {
   CLI::App* plot_cmd = app.add_subcommand(
       "plot",
       "Plot a result folder with gnuplot: stress-strain curves (compression.csv, triaxial.csv), "
-      "heap and slump profiles with the fitted cubic, the run history. Writes STEM.gp (edit and "
-      "re-run with gnuplot), STEM.png and STEM.svg next to the data (docs/plots.md).");
-  plot_cmd->add_option("folder", plot.folder, "Result folder (the --out of micpdem run)")
+      "the bulging profile, heap and slump profiles with the fitted cubic, the grading, the run "
+      "history; on a sweep or calibration folder the seed bands of its runs that differ only by "
+      "their seed. Writes STEM.gp (edit and re-run with gnuplot), STEM.png and STEM.svg next to "
+      "the data (docs/plots.md).");
+  plot_cmd->add_option("folder", plot.folder,
+                       "Result folder (the --out of micpdem run), or a sweep or calibration "
+                       "folder for its seed bands")
       ->required();
   plot_cmd->add_option("--experiment,-e", plot.experiments,
                        "Experimental CSV to overlay on the stress-strain plots (repeatable): "
-                       "rows of axial strain [-], stress [Pa], or a table with the columns "
-                       "peak_stress_kpa, strain_at_peak_percent (peak markers)");
+                       "rows of axial strain [-], stress [Pa] (a '# cementation_percent = L' "
+                       "comment keeps it to results at level L), or a table with the columns "
+                       "peak_stress_kpa, strain_at_peak_percent (peak markers; only the rows at "
+                       "the result's cementation_percent and confining_kpa)");
   plot_cmd->add_option("--width", plot.width, "PNG width in pixels")->default_val(1000);
   plot_cmd->add_option("--height", plot.height, "PNG height in pixels")->default_val(700);
   bool plot_no_svg = false;
