@@ -509,7 +509,12 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
   out["networks"] = networks;
 
   // The failure mode: from the final state (after the peak, when the test ran past it).
-  const FailureMetrics final_metrics = metrics(sim, positions_by_id(sim), sim.cracks().size());
+  const std::vector<Vec3> final_positions = positions_by_id(sim);
+  const FailureMetrics final_metrics = metrics(sim, final_positions, sim.cracks().size());
+  // The bulging profile behind the bulging index, for its plot (docs/plots.md).
+  write_file_atomically(folder / "damage_radius_profile.csv",
+                        radius_profile_csv(reference_, final_positions, radius_, column_));
+  out["radius_profile_csv"] = "damage_radius_profile.csv";
   out["final"] = metrics_json(final_metrics);
   out["classification"] = final_metrics.classification;
   return out;

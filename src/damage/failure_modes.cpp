@@ -1,5 +1,7 @@
 #include "damage/failure_modes.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -101,6 +103,44 @@ Bulging bulging(const std::vector<Vec3>& reference, const std::vector<Vec3>& cur
   b.end_growth = median(ends);
   b.index = b.mid_height_growth - b.end_growth;
   return b;
+}
+
+std::string radius_profile_csv(const std::vector<Vec3>& reference, const std::vector<Vec3>& current,
+                               const std::vector<double>& radius, const ColumnGeometry& column,
+                               std::size_t slices) {
+  std::string out = "height_fraction [-],radius_at_load_start [m],radius_at_end [m]\n";
+  if (reference.empty() || current.size() != reference.size() || column.radius <= 0 ||
+      slices == 0) {
+    return out;
+  }
+  double cx = 0, cy = 0;
+  for (const Vec3& x : current) {
+    cx += x.x();
+    cy += x.y();
+  }
+  cx /= static_cast<double>(current.size());
+  cy /= static_cast<double>(current.size());
+  std::vector<std::vector<double>> before(slices), after(slices);
+  const double h = column.height();
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    const double r0 =
+        std::hypot(reference[i].x() - column.axis_x, reference[i].y() - column.axis_y);
+    if (r0 < column.radius - 1.5 * column.mean_grain_diameter) continue;  // as bulging()
+    const double height = std::clamp((reference[i].z() - column.bottom) / h, 0.0, 1.0);
+    const std::size_t k =
+        std::min(slices - 1, static_cast<std::size_t>(height * static_cast<double>(slices)));
+    before[k].push_back(r0 + radius[i]);
+    after[k].push_back(std::hypot(current[i].x() - cx, current[i].y() - cy) + radius[i]);
+  }
+  for (std::size_t k = 0; k < slices; ++k) {
+    const double fraction = (static_cast<double>(k) + 0.5) / static_cast<double>(slices);
+    if (before[k].empty()) {
+      out += fmt::format("{},nan,nan\n", fraction);
+    } else {
+      out += fmt::format("{},{},{}\n", fraction, median(before[k]), median(after[k]));
+    }
+  }
+  return out;
 }
 
 std::vector<std::uint8_t> detached_grains(

@@ -47,6 +47,14 @@ struct Bulging {
 Bulging bulging(const std::vector<Vec3>& reference, const std::vector<Vec3>& current,
                 const ColumnGeometry& column);
 
+// The bulging profile: the outer grains (as for bulging()) in `slices` equal slices of the
+// reference height; per slice the median outer radius (radial distance from the axis + grain
+// radius) in the reference state (reference axis) and now (current mean axis); NaN for a slice
+// without an outer grain. As CSV: height_fraction [-], radius_at_load_start [m], radius_at_end [m].
+std::string radius_profile_csv(const std::vector<Vec3>& reference, const std::vector<Vec3>& current,
+                               const std::vector<double>& radius, const ColumnGeometry& column,
+                               std::size_t slices = 12);
+
 // Grains connected by contact (centre distance <= (1 + tolerance)(r_1 + r_2)) or by an intact
 // bond. Returns, per grain, 1 if it is outside the largest connected group.
 std::vector<std::uint8_t> detached_grains(

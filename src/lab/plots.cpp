@@ -374,38 +374,53 @@ std::optional<PlotScript> profile_plot(const std::filesystem::path& dir, const s
   return p;
 }
 
-// The triaxial sample's slice radii at the start of shearing and at the end against the height:
-// the bulging (or shear-band) profile that the summary's mid-height and end changes condense.
+// The bulging profile: the radius of each height slice at the start of loading and at the end.
+// triaxial_radius_profile.csv: the membrane's slices (start of shearing); damage_radius_profile.csv
+// ([damage], UCS or triaxial): the median outer radius of the outer grains per slice. The title
+// gives the summary's mid-height and end radius changes that condense it.
 std::optional<PlotScript> radius_profile_plot(const std::filesystem::path& dir,
+                                              const std::string& file,
                                               const std::optional<json>& summary,
                                               PlotReport& report) {
-  const auto vars = column_variables(dir / "triaxial_radius_profile.csv",
-                                     {{"c_height", "height_fraction [-]"},
-                                      {"c_start", "radius_at_shear_start [m]"},
-                                      {"c_end", "radius_at_end [m]"}},
-                                     report);
+  const bool membrane = file == "triaxial_radius_profile.csv";
+  const std::string start = membrane ? "radius_at_shear_start [m]" : "radius_at_load_start [m]";
+  const auto vars = column_variables(
+      dir / file,
+      {{"c_height", "height_fraction [-]"}, {"c_start", start}, {"c_end", "radius_at_end [m]"}},
+      report);
   if (!vars) return std::nullopt;
-  std::string what = "Bulging profile";
-  const auto mid = number_in(summary, "triaxial", "mid_height_radius_change");
-  const auto ends = number_in(summary, "triaxial", "end_radius_change");
+  std::string what = membrane ? "Bulging profile (membrane)" : "Bulging profile (outer grains)";
+  std::optional<double> mid, ends;
+  if (membrane) {
+    mid = number_in(summary, "triaxial", "mid_height_radius_change");
+    ends = number_in(summary, "triaxial", "end_radius_change");
+  } else if (summary && summary->contains("damage") && (*summary)["damage"].is_object()) {
+    const json final_metrics = (*summary)["damage"].value("final", json::object());
+    const json m = final_metrics.value("mid_height_radial_growth", json());
+    const json e = final_metrics.value("end_radial_growth", json());
+    if (m.is_number() && e.is_number()) {
+      mid = m.get<double>();
+      ends = e.get<double>();
+    }
+  }
   if (mid && ends) {
     what += fmt::format(" (radius change: mid-height {:+.2f} %, ends {:+.2f} %)", 100 * *mid,
                         100 * *ends);
   }
   PlotScript p;
-  p.stem = "triaxial_radius_profile";
-  p.description = "Triaxial: slice radius vs height at the start of shearing and at the end";
+  p.stem = std::filesystem::path(file).stem().string();
+  p.description = "Slice radius vs height at the start of loading and at the end";
   p.setup = *vars;
-  // An empty slice has radius 0: left out rather than drawn at the axis.
+  // An empty slice has radius 0 (membrane) or NaN (grains): left out rather than drawn.
   p.body = title_line(what, scenario_name(summary)) +
-           "set xlabel 'radius of the membrane slice [mm]'\n"
+           "set xlabel 'radius of the slice [mm]'\n"
            "set ylabel 'height / sample height [-]'\n"
            "set yrange [0:1]\n"
            "set grid\n"
            "set key top right opaque box\n"
-           "plot 'triaxial_radius_profile.csv' using (column(c_start) > 0 ? "
+           "plot '" + file + "' using (column(c_start) > 0 ? "
            "1000*column(c_start) : NaN):(column(c_height)) with linespoints pt 6 lw 1.5 dt 2 "
-           "title 'start of shearing', \\\n"
+           "title '" + (membrane ? "start of shearing" : "start of loading") + "', \\\n"
            "     '' using (column(c_end) > 0 ? 1000*column(c_end) : NaN):(column(c_height)) "
            "with linespoints pt 7 lw 2 title 'end'\n";
   return p;
@@ -654,7 +669,9 @@ std::vector<PlotScript> result_plot_scripts(const std::filesystem::path& result_
   if (exists("triaxial.csv")) add(triaxial_plot(result_dir, summary, options, report));
   if (exists("heap_profile.csv")) add(profile_plot(result_dir, "heap", summary, report));
   if (exists("slump_profile.csv")) add(profile_plot(result_dir, "slump", summary, report));
-  if (exists("triaxial_radius_profile.csv")) add(radius_profile_plot(result_dir, summary, report));
+  for (const char* file : {"triaxial_radius_profile.csv", "damage_radius_profile.csv"}) {
+    if (exists(file)) add(radius_profile_plot(result_dir, file, summary, report));
+  }
   if (exists("grading.csv")) add(grading_plot(result_dir, summary, report));
   if (exists("history.csv")) add(history_plot(result_dir, summary, report));
   return plots;

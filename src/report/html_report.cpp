@@ -468,30 +468,44 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
       page.plot(v);
     }
   }
-  // The bulging profile: slice radii against height at the start of shearing and at the end.
-  if (const auto t = read_table(folder / "triaxial_radius_profile.csv");
-      t && t->column("height_fraction") && t->column("radius_at_end")) {
+  // The bulging profile: slice radii against height at the start of loading and at the end
+  // (the membrane's slices of a triaxial; the outer grains' of a [damage] run).
+  for (const bool membrane : {true, false}) {
+    const auto t = read_table(folder / (membrane ? "triaxial_radius_profile.csv"
+                                                 : "damage_radius_profile.csv"));
+    const std::string start = membrane ? "radius_at_shear_start" : "radius_at_load_start";
+    if (!t || !t->column("height_fraction") || !t->column("radius_at_end")) continue;
     SvgPlot p;
-    p.title = title + ": bulging profile";
-    if (const auto mid = model("triaxial", "mid_height_radius_change")) {
-      if (const auto ends = model("triaxial", "end_radius_change")) {
-        p.title += fmt::format(" (radius change: mid-height {:+.2f} %, ends {:+.2f} %)",
-                               100 * mid->mean, 100 * ends->mean);
+    p.title = title + (membrane ? ": bulging profile (membrane)" : ": bulging profile (outer grains)");
+    std::optional<Statistics> mid, ends;
+    if (membrane) {
+      mid = model("triaxial", "mid_height_radius_change");
+      ends = model("triaxial", "end_radius_change");
+    } else if (summary.contains("damage") && summary["damage"].is_object()) {
+      const json f = summary["damage"].value("final", json::object());
+      if (f.value("mid_height_radial_growth", json()).is_number() &&
+          f.value("end_radial_growth", json()).is_number()) {
+        mid = statistics_of({f["mid_height_radial_growth"].get<double>()});
+        ends = statistics_of({f["end_radial_growth"].get<double>()});
       }
     }
-    p.x_label = "radius of the membrane slice [mm]";
+    if (mid && ends) {
+      p.title += fmt::format(" (radius change: mid-height {:+.2f} %, ends {:+.2f} %)",
+                             100 * mid->mean, 100 * ends->mean);
+    }
+    p.x_label = "radius of the slice [mm]";
     p.y_label = "height / sample height [-]";
     p.x_scale = 1e3;
-    // An empty slice has radius 0: left out.
+    // An empty slice has radius 0 or NaN: left out.
     const auto positive = [](std::vector<double> r) {
       for (double& v : r) v = v > 0 ? v : NAN;
       return r;
     };
-    if (t->column("radius_at_shear_start")) {
-      PlotSeries start{"start of shearing", positive(*t->column("radius_at_shear_start")),
-                       *t->column("height_fraction"), kColours[3]};
-      start.dashed = true;
-      p.series.push_back(start);
+    if (t->column(start)) {
+      PlotSeries s0{membrane ? "start of shearing" : "start of loading",
+                    positive(*t->column(start)), *t->column("height_fraction"), kColours[3]};
+      s0.dashed = true;
+      p.series.push_back(s0);
     }
     p.series.push_back({"end", positive(*t->column("radius_at_end")),
                         *t->column("height_fraction"), kColours[2]});

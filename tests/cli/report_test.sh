@@ -62,7 +62,8 @@ json.dump({"name": "ucs-made-up", "status": "completed", "seed": seed,
            "cementation": {"model": "homogeneous", "level": 35.0},
            "compression": {"peak_stress": slope * 0.02, "strain_at_peak": 0.02},
            "slump": {"theta_deg": 41.0, "eta": 0.8, "repose_angle_deg": 20.0 + seed},
-           "triaxial": {"mid_height_radius_change": 0.02, "end_radius_change": 0.005}},
+           "triaxial": {"mid_height_radius_change": 0.02, "end_radius_change": 0.005},
+           "damage": {"final": {"mid_height_radial_growth": 0.015, "end_radial_growth": 0.002}}},
           open(folder + "/summary.json", "w"))
 with open(folder + "/compression.csv", "w") as f:
     f.write("time [s],axial_strain [-],axial_stress [Pa]\n")
@@ -76,6 +77,8 @@ with open(folder + "/triaxial_radius_profile.csv", "w") as f:
     f.write("height_fraction [-],radius_at_shear_start [m],radius_at_end [m]\n")
     for k in range(8):
         f.write(f"{(k + 0.5) / 8},0.008,{0.008 * (1.02 - 0.01 * abs(k - 3.5) / 3.5)}\n")
+with open(folder + "/damage_radius_profile.csv", "w") as f:
+    f.write("height_fraction [-],radius_at_load_start [m],radius_at_end [m]\n0.25,0.008,0.0081\n0.5,nan,nan\n0.75,0.008,0.0082\n")
 with open(folder + "/grading.csv", "w") as f:
     f.write("diameter [m],target_passing [%],achieved_passing [%]\n0.0002,0,0\n0.0004,50,49\n0.0008,100,100\n")
 PY
@@ -110,7 +113,8 @@ need(0 <= svg.find('<g opacity="0.60">') < svg.find("<g>"), "the lab data is dra
 need("slump profile (repose angle = 21" in html, "the slump title lacks the repose angle")
 # The sweep over two restitutions x two seeds: one ensemble per restitution.
 need("Seed ensemble: material.grain.normal_restitution = 0.3 (2 seeds)" in html, "no sweep ensemble")
-need("bulging profile (radius change: mid-height +2.00 %" in html, "no bulging profile plot")
+need("bulging profile (membrane) (radius change: mid-height +2.00 %" in html, "no bulging profile plot")
+need("bulging profile (outer grains) (radius change: mid-height +1.50 %" in html, "no [damage] bulging plot")
 need("grading (passing by mass)" in html, "no grading plot")
 PY
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "damage/failure_modes.hpp"
 #include "damage/pair_distance.hpp"
@@ -110,6 +111,41 @@ TEST(DamageFailureModes, BulgingIndexOfAPrescribedProfile) {
   m.bulging = b;
   classify(m);
   EXPECT_EQ(m.classification, "bulging");
+}
+
+TEST(DamageFailureModes, RadiusProfileShowsTheBulgeSliceBySlice) {
+  // As above: the middle slices' outer radius grows by 3 % of R, the end slices' stays.
+  const test::Sample s = test::cylinder_sample(0.010, 0.040, 0.0005, 0.0, 12);
+  const ColumnGeometry c = column_geometry(s.position, s.radius);
+  std::vector<Vec3> x = s.position;
+  for (Vec3& p : x) {
+    const double h = (p.z() - c.bottom) / c.height();
+    const double r = std::hypot(p.x() - c.axis_x, p.y() - c.axis_y);
+    if (h > 0.3 && h < 0.7 && r > 0) {
+      p.x() += 0.03 * c.radius * (p.x() - c.axis_x) / r;
+      p.y() += 0.03 * c.radius * (p.y() - c.axis_y) / r;
+    }
+  }
+  std::istringstream csv(radius_profile_csv(s.position, x, s.radius, c, 10));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "height_fraction [-],radius_at_load_start [m],radius_at_end [m]");
+  int rows = 0, with_grains = 0;
+  while (std::getline(csv, line)) {
+    double h = 0, before = 0, after = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &h, &before, &after), 3) << line;
+    EXPECT_NEAR(h, (rows + 0.5) / 10, 1e-12);
+    ++rows;
+    if (std::isnan(before)) continue;
+    ++with_grains;
+    EXPECT_NEAR(before, c.radius, 0.1 * c.radius);
+    const double expected = h > 0.35 && h < 0.65 ? 0.03 * c.radius : 0.0;
+    if (h < 0.25 || h > 0.75 || (h > 0.35 && h < 0.65)) {
+      EXPECT_NEAR(after - before, expected, 1e-9) << line;
+    }
+  }
+  EXPECT_EQ(rows, 10);
+  EXPECT_GE(with_grains, 8);
 }
 
 TEST(DamageFailureModes, DetachedGrainsAreSpalled) {

@@ -261,7 +261,10 @@ TEST_F(PlotFolder, BulgingProfileAndGradingGetTheirPlots) {
   EXPECT_EQ(plots[0].stem, "triaxial_radius_profile");
   const std::string bulging = gnuplot_script_text(plots[0], {});
   EXPECT_NE(bulging.find("c_end = 3"), std::string::npos);
-  EXPECT_NE(bulging.find("mid-height +2.50 %, ends +1.00 %"), std::string::npos) << bulging;
+  EXPECT_NE(bulging.find("Bulging profile (membrane) (radius change: mid-height +2.50 %, ends "
+                         "+1.00 %"),
+            std::string::npos)
+      << bulging;
   EXPECT_EQ(plots[1].stem, "grading");
   const std::string grading = gnuplot_script_text(plots[1], {});
   EXPECT_NE(grading.find("c_achieved = 3"), std::string::npos);
