@@ -161,12 +161,13 @@ json cementation_json(const Scenario& s) {
           {"source", c.source}};
 }
 
-// A fingerprint of the scenario file without its seed (and [sweep]): runs with equal fingerprints
-// differ only by seed, so a report can draw them as one ensemble. FNV-1a over toml++'s
-// re-serialisation, so comments and number spelling do not count.
-std::string scenario_without_seed_hash(const std::filesystem::path& file) {
+// A fingerprint of the scenario as run (the file with its --set overrides) without its seed (and
+// [sweep]): runs with equal fingerprints differ only by seed, so a report can draw them as one
+// ensemble. FNV-1a over toml++'s re-serialisation, so comments and number spelling do not count.
+std::string scenario_without_seed_hash(const std::filesystem::path& file,
+                                       const std::vector<std::string>& set) {
   try {
-    toml::table t = toml::parse_file(file.string());
+    toml::table t = scenario_table_with_overrides(file, parse_key_overrides(set));
     if (toml::table* sim = t["simulation"].as_table()) sim->erase("seed");
     t.erase("sweep");
     std::ostringstream text;
@@ -519,7 +520,8 @@ int run_command(const RunOptions& options) {
     if (!health_failure.empty()) summary["failed_health_check"] = health_failure;
     summary["stop_reason"] = stop_reason;
     summary["seed"] = scenario.seed;
-    summary["scenario_without_seed_hash"] = scenario_without_seed_hash(options.scenario);
+    summary["scenario_without_seed_hash"] =
+        scenario_without_seed_hash(options.scenario, options.set);
     summary["cementation"] = cementation_json(scenario);
     summary["threads"] = options.threads;
     summary["steps_on_one_thread"] = governor ? governor->steps_on_one_thread() : 0;

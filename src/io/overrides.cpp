@@ -39,9 +39,8 @@ toml::table value_holder(const KeyOverride& o) {
 
 }  // namespace
 
-Scenario load_scenario_with_overrides(const std::filesystem::path& file,
-                                      const std::vector<KeyOverride>& overrides) {
-  if (overrides.empty()) return load_scenario(file);
+toml::table scenario_table_with_overrides(const std::filesystem::path& file,
+                                          const std::vector<KeyOverride>& overrides) {
   toml::table root;
   try {
     root = toml::parse_file(file.string());
@@ -59,7 +58,13 @@ Scenario load_scenario_with_overrides(const std::filesystem::path& file,
                                    o.value_text, e.what()));
     }
   }
-  return load_scenario_table(root, file);
+  return root;
+}
+
+Scenario load_scenario_with_overrides(const std::filesystem::path& file,
+                                      const std::vector<KeyOverride>& overrides) {
+  if (overrides.empty()) return load_scenario(file);
+  return load_scenario_table(scenario_table_with_overrides(file, overrides), file);
 }
 
 }  // namespace micpdem

@@ -19,6 +19,10 @@ struct KeyOverride {
 // empty key.
 std::vector<KeyOverride> parse_key_overrides(const std::vector<std::string>& arguments);
 
+// The parsed TOML of `file` with every override set (in order). Throws InputError as below.
+toml::table scenario_table_with_overrides(const std::filesystem::path& file,
+                                          const std::vector<KeyOverride>& overrides);
+
 // Loads `file` as load_scenario() does with every override set first (in order; a later one wins).
 // Errors name the file and, for an override that cannot be applied, the --set argument.
 Scenario load_scenario_with_overrides(const std::filesystem::path& file,

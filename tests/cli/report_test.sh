@@ -85,7 +85,16 @@ PY
 done
 printf 'cementation_percent,peak_stress_kpa,strain_at_peak_percent\n20,1029.66,12\n35,1837.05,10\n70,2590.87,7.5\n' >ucs_lab.csv
 
-"$micpdem" report run sweep calibration ucs1 ucs2 --experiment heap_lab.csv --experiment ucs_lab.csv --out report.html >report.log 2>&1 || { cat report.log; exit 1; }
+# Real runs that differ only by their seed (--set simulation.seed), and one with another
+# restitution: the first two are one ensemble (summary.json's scenario_without_seed_hash), the
+# third is not in it.
+for k in 1 2; do
+  "$micpdem" run impact.toml --out "seed$k" --quiet --set simulation.seed=$k >>run.log 2>&1 || { cat run.log; exit 1; }
+done
+"$micpdem" run impact.toml --out other --quiet --set simulation.seed=3 \
+  --set material.grain.normal_restitution=0.5 >>run.log 2>&1 || { cat run.log; exit 1; }
+
+"$micpdem" report run sweep calibration ucs1 ucs2 seed1 seed2 other --experiment heap_lab.csv --experiment ucs_lab.csv --out report.html >report.log 2>&1 || { cat report.log; exit 1; }
 [ -s report.html ] || fail "no report.html"
 grep -q "<svg" report.html || fail "no inline SVG"
 ! grep -Eq '(src|href)="(https?:)?//' report.html || fail "the page loads something from the network"
@@ -111,6 +120,8 @@ svg = html[html.index("ucs-made-up: unconfined compression"):]
 svg = svg[:svg.index("</svg>")]
 need(0 <= svg.find('<g opacity="0.60">') < svg.find("<g>"), "the lab data is drawn over the model")
 need("slump profile (repose angle = 21" in html, "the slump title lacks the repose angle")
+need("Seed ensemble: impact (2 seeds)" in html and "Seed ensemble: impact (3 seeds)" not in html,
+     "the --set seed runs are not one ensemble of 2")
 # The sweep over two restitutions x two seeds: one ensemble per restitution.
 need("Seed ensemble: material.grain.normal_restitution = 0.3 (2 seeds)" in html, "no sweep ensemble")
 need("bulging profile (membrane) (radius change: mid-height +2.00 %" in html, "no bulging profile plot")
