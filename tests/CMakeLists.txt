@@ -23,6 +23,9 @@ add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/relia
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
+# The study's prediction templates load for any level and pressure.
+add_test(NAME study_templates COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_templates_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study_templates PROPERTIES LABELS unit)
 # [bonds.table_scale]: multipliers on a level table's columns.
 add_test(NAME cli_table_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/table_scale_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_table_scale PROPERTIES LABELS unit)

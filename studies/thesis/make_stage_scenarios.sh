@@ -81,6 +81,7 @@ TOML
 }
 
 written="Written by make_stage_scenarios.sh $*."
+samples_written="Written by make_stage_scenarios.sh $1 $2 $3."  # the multipliers do not enter
 for level in 20 35 55 70 88; do
   {
     cat <<TOML
@@ -88,8 +89,8 @@ for level in 20 35 55 70 88; do
 # triaxial stage (docs/reproduction.md). The loose calibration sample (3 000 grains, 50 x 100 mm,
 # 40 % porosity) with the loose stage's calibrated grain parameters, bonded where grains touch
 # (homogeneous level $level %) with the unit cell's level table; the calibration
-# (triaxial_cemented_calibration.toml) multiplies the table's cohesions, modulus and rolling limit.
-# $written
+# (triaxial_cemented_calibration.toml) multiplies the table's cohesions and modulus.
+# $samples_written
 [simulation]
 name = "triaxial-cemented-$level"
 seed = 1
@@ -138,8 +139,9 @@ fi
 #   triaxial.confining_pressure  Pa
 #   simulation.seed              the sample; run 3 seeds for a mean and a scatter
 #   micpdem run studies/thesis/predict/triaxial.toml --out DIR --set cementation.level=50 --set triaxial.confining_pressure=3e5
-# The calibrated sets: grains from the loose stage, multipliers from the cemented stage
-# (data/calibrated/). 3 000 grains of 0.2-0.8 mm scaled to the 50 x 100 mm column.
+# Grains from the loose stage; cohesions x $cohesion_mult, bond modulus x $modulus_mult, rolling limit
+# x $rolling_mult on the unit cell's table ([bonds.table_scale]; where they come from and how well they
+# match: docs/reproduction.md). 3 000 grains of 0.2-0.8 mm scaled to the 50 x 100 mm column.
 # $written
 [simulation]
 name = "predict-triaxial"

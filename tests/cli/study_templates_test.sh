@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The study's prediction templates (studies/thesis/predict/, docs/reproduction.md) are valid
+# scenarios for any level and pressure a user sets, and the stage files they feed load too.
+# Usage: study_templates_test.sh MICPDEM SOURCE_DIR
+set -u
+micpdem="$1"
+study="$2/studies/thesis"
+fail() { echo "FAIL: $*"; exit 1; }
+for level in 0 20 50 100; do
+  for pressure in 5e4 3e5; do
+    out=$("$micpdem" check "$study/predict/triaxial.toml" --set cementation.level=$level \
+          --set triaxial.confining_pressure=$pressure 2>&1) || fail "triaxial $level % $pressure Pa: $out"
+  done
+  out=$("$micpdem" check "$study/predict/ucs.toml" --set cementation.level=$level 2>&1) \
+    || fail "ucs $level %: $out"
+done
+# A level outside 0-100 % is refused with one line.
+err=$("$micpdem" check "$study/predict/ucs.toml" --set cementation.level=120 2>&1)
+[ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || fail "level 120 accepted: $err"
+for level in 20 35 55 70 88; do
+  "$micpdem" check "$study/triaxial/cemented/triaxial_$level.toml" >/dev/null 2>&1 \
+    || fail "triaxial/cemented/triaxial_$level.toml does not load"
+done
+echo PASS
