@@ -354,19 +354,24 @@ int run_command(const RunOptions& options) {
   };
   const StopSignals stop_signals;
   std::vector<std::string> health_warned;  // checks that have warned once already
-  auto check_health_now = [&] {
-    const std::optional<HealthProblem> problem =
-        check_health(sim, HealthLimits{}, health_warned);
-    if (!problem) return;
-    const auto& warn_only = scenario.health_warn_only;
-    if (std::find(warn_only.begin(), warn_only.end(), problem->check) != warn_only.end()) {
+  EnergyMonitor energy_monitor;
+  auto check_health_now = [&](bool energy_only = false) {
+    // A check that only warns is skipped from then on; the others are still made this time.
+    for (;;) {
+      std::vector<std::string> skip = health_warned;
+      if (energy_only) skip.insert(skip.end(), {"non_finite", "speed", "overlap"});
+      const std::optional<HealthProblem> problem =
+          check_health(sim, HealthLimits{}, skip, &energy_monitor);
+      if (!problem) return;
+      const auto& warn_only = scenario.health_warn_only;
+      if (std::find(warn_only.begin(), warn_only.end(), problem->check) == warn_only.end()) {
+        health_failure = problem->check;
+        throw std::runtime_error("health check '" + problem->check + "': " + problem->message);
+      }
       fmt::print(stderr, "warning: health check '{}': {} (warned once; [simulation] "
                  "health_warn_only)\n", problem->check, problem->message);
       health_warned.push_back(problem->check);
-      return;
     }
-    health_failure = problem->check;
-    throw std::runtime_error("health check '" + problem->check + "': " + problem->message);
   };
   try {
     create_bonds_when_due();
@@ -409,6 +414,10 @@ int run_command(const RunOptions& options) {
         stop_reason = g_stop_signal == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM";
         break;
       }
+      // The energy balance also at steps 1, 2, 4, ... of the first check interval: its baseline
+      // after the first force evaluation (initial overlaps counted), and a time step far above
+      // the critical one, whose energy multiplies every step, is stopped before it overflows.
+      if (step < stop.check_interval && (step & (step - 1)) == 0) check_health_now(true);
       if (step % stop.check_interval == 0) {
         check_health_now();
         progress.update(step, sim.time());

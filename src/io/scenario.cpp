@@ -753,10 +753,11 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
         "must be a number in (0, 1] (fraction of the critical time step)");
     s.allow_time_step_above_critical = r.boolean("allow_time_step_above_critical", false);
     const std::string health_valid =
-        "must be an array of health checks that only warn: \"non_finite\", \"speed\", \"overlap\"";
+        "must be an array of health checks that only warn: \"non_finite\", \"energy\", "
+        "\"speed\", \"overlap\"";
     s.health_warn_only = r.string_list("health_warn_only", health_valid);
     for (const std::string& check : s.health_warn_only) {
-      if (check != "non_finite" && check != "speed" && check != "overlap") {
+      if (check != "non_finite" && check != "energy" && check != "speed" && check != "overlap") {
         r.fail("health_warn_only", "\"" + check + "\"", health_valid);
       }
     }

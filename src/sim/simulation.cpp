@@ -31,6 +31,10 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   for (const Material& m : materials_.materials()) {
     if (m.rolling_stiffness_coefficient > 0 || m.twist_stiffness_coefficient > 0) moments_ = true;
   }
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.fixed[i]) fixed_ids_.push_back(particles_.id[i]);
+  }
+  std::sort(fixed_ids_.begin(), fixed_ids_.end());
 }
 
 namespace {
@@ -437,6 +441,18 @@ void Simulation::integrate() {
     integrate_clumps(clumps_, particles_, settings_.time_step, settings_.gravity,
                      settings_.local_damping);
   }
+  // Work from outside in this step, for the energy check: external forces on the grains they
+  // moved, and driven spheres on the grains (minus the work of the contact forces on them). Both
+  // lists are short (membrane grains, fixed spheres); the sum does not feed back into the motion.
+  const double dt = settings_.time_step;
+  for (const ExternalForce& e : external_forces_) {
+    boundary_work_ += dt * e.force.dot(particles_.velocity[particles_.index_of(e.id)]);
+  }
+  for (const ParticleId id : fixed_ids_) {
+    const std::uint32_t i = particles_.index_of(id);
+    boundary_work_ -= dt * (particles_.force[i].dot(particles_.velocity[i]) +
+                            particles_.torque[i].dot(particles_.angular_velocity[i]));
+  }
 }
 
 std::size_t Simulation::add_clump(const std::vector<ParticleId>& members) {
@@ -537,6 +553,7 @@ void Simulation::advance_walls() {
     const Vec3 step = dt * w.velocity;
     w.origin += step;
     w.displacement += step;
+    boundary_work_ -= w.force.dot(step);  // w.force: what the grains exert on the wall
   }
 }
 

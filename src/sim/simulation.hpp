@@ -193,6 +193,10 @@ class Simulation {
   // Throws std::invalid_argument for an unknown or free sphere.
   void set_prescribed_motion(ParticleId id, VectorPath velocity, VectorPath angular_velocity);
 
+  // Work done on the grains since the start by moving walls, external forces and kinematically
+  // driven (fixed) spheres, J: the energy the grains may gain from outside (health check "energy").
+  double boundary_work() const { return boundary_work_; }
+
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
   const std::vector<double>& grain_levels() const { return grain_level_; }
@@ -281,6 +285,8 @@ class Simulation {
   std::vector<double> grain_level_;
   ClumpStore clumps_;
   double radius_growth_since_build_ = 0;  // m, largest radius increase since the last build
+  double boundary_work_ = 0;              // J, see boundary_work()
+  std::vector<ParticleId> fixed_ids_;     // fixed spheres (they may be driven), ascending ids
   bool moments_ = false;                  // some material pair has rolling or twisting stiffness
 };
 

@@ -209,4 +209,60 @@ assert s["stop_reason"] == "interrupted by SIGTERM", s["stop_reason"]
 rows = open(os.path.join(sys.argv[1], "history.csv")).read().splitlines()
 assert len(rows) > 2, len(rows)
 PY
+
+# Energy from nowhere: a bonded cluster at about 0.9 x the bonds' estimated critical time step
+# (bonds made at a gap start in tension) blows up and reaches NaN by step 100. The energy check
+# stops it at step 4; with that check only warning, non_finite fails it at step 100.
+cat >"$work/unstable.toml" <<'TOML'
+[simulation]
+gravity = [0, 0, 0]
+time_step = 3e-5
+allow_time_step_above_critical = true
+[stop]
+max_steps = 2000
+[output]
+particles_vtk = false
+contacts_vtk = false
+plots = false
+[[material]]
+name = "sand"
+density = 2650.0
+contact_modulus = 1e7
+[[particles]]
+type = "lattice"
+material = "sand"
+lower = [0, 0, 0]
+upper = [0.0041, 0.0041, 0.0041]
+spacing = 0.00205
+jitter = 0.00002
+radius = 0.001
+[bonds]
+parameters = "explicit"
+normal_cohesion = 1e300
+shear_cohesion = 1e300
+contact_modulus = 1e7
+stiffness_ratio = 0.3
+interaction_distance_factor = 1.1
+reference = "yade"
+TOML
+failed_check() {  # $1 result folder: prints "check steps"
+  python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); print(s.get("failed_health_check"), s["steps"])' "$1/summary.json"
+}
+"$micpdem" run "$work/unstable.toml" --out "$work/unstable" --quiet >/dev/null 2>"$work/stderr"
+code=$?
+[ "$code" -eq 1 ] || fail "unstable cluster: exit code $code, expected 1"
+read -r check_e steps_e < <(failed_check "$work/unstable")
+[ "$check_e" = "energy" ] || fail "unstable cluster: failed by '$check_e', expected energy"
+grep -q "health check 'energy': step $steps_e: the grains gained" "$work/stderr" ||
+  fail "unstable cluster: message: $(cat "$work/stderr")"
+sed 's/^allow_time_step_above_critical = true/&\nhealth_warn_only = ["energy"]/' "$work/unstable.toml" \
+  >"$work/unstable_warn.toml"
+"$micpdem" run "$work/unstable_warn.toml" --out "$work/unstable_warn" --quiet >/dev/null 2>"$work/stderr"
+code=$?
+[ "$code" -eq 1 ] || fail "unstable cluster, energy warning: exit code $code, expected 1"
+read -r check_n steps_n < <(failed_check "$work/unstable_warn")
+[ "$check_n" = "non_finite" ] || fail "unstable cluster, energy warning: failed by '$check_n'"
+grep -q "warning: health check 'energy'" "$work/stderr" || fail "unstable cluster: no energy warning"
+[ "$steps_e" -lt "$steps_n" ] ||
+  fail "the energy check (step $steps_e) was not earlier than non_finite (step $steps_n)"
 echo "reliability_test: ok"
