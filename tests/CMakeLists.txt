@@ -21,6 +21,14 @@ add_test(NAME cli_bad_scenario COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_
 set_tests_properties(cli_bad_scenario PROPERTIES LABELS unit)
 add_test(NAME cli_reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/reliability_test.sh $<TARGET_FILE:micpdem>)
 set_tests_properties(cli_reliability PROPERTIES LABELS unit)
+# Checkpoint and restart (docs/reliability.md): one CTest per case, each under a minute.
+foreach(case ucs triaxial heap refusals signal)
+  add_test(NAME cli_restart_${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_test.sh $<TARGET_FILE:micpdem>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli ${case})
+  set_tests_properties(cli_restart_${case} PROPERTIES LABELS unit TIMEOUT 300
+                       ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+endforeach()
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
 # Seeded mutation fuzz of the scenario loader: crashes, hangs, exit codes, files after exit 2.

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--overwrite", run.overwrite,
                     "Delete the previous run's result files in --out (those listed in its "
                     "run_files.txt, nothing else) before running");
+  run_cmd->add_flag("--resume", run.resume,
+                    "Continue the run in --out from its checkpoint.bin (same scenario file, same "
+                    "micpdem build), bit for bit as if it had not stopped; files written after "
+                    "the checkpoint are replaced");
   run_cmd
       ->add_option("--threads,-j", run.threads,
                    "OpenMP threads (results are bit-identical for any count)")

@@ -15,8 +15,11 @@
 #include "bonds/bond_weight_check.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/state_archive.hpp"
+#include "core/state_hash.hpp"
 #include "damage/damage_tracker.hpp"
 #include "io/build.hpp"
+#include "io/checkpoint.hpp"
 #include "io/output.hpp"
 #include "io/result_folder.hpp"
 #include "sim/health.hpp"
@@ -139,14 +142,38 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
   return p;
 }
 
+// The scenario file and the files it names that shape the run (particle files, bond table): a
+// checkpoint belongs to these contents.
+std::uint64_t scenario_inputs_hash(const Scenario& s, const std::filesystem::path& file) {
+  StateHash h;
+  auto add = [&](const std::filesystem::path& f) {
+    const std::uint64_t v = file_content_hash(f);
+    h.add_bytes(&v, sizeof v);
+  };
+  add(file);
+  for (const ParticleSourceConfig& src : s.particles) {
+    if (src.kind == ParticleSourceConfig::Kind::kFile) add(src.file);
+  }
+  if (s.bonds.enabled && !s.bonds.explicit_parameters) add(s.bonds.table);
+  return h.value();
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
   Scenario scenario;
   BuiltScenario built;
+  CheckpointHeader checkpoint_header;  // this run's: what a checkpoint it writes says
+  CheckpointHeader resumed_header;     // --resume: what the checkpoint read says
+  std::string resume_payload;
   try {
     scenario = load_scenario(options.scenario);
-    check_result_folder(options.out, options.overwrite);
+    if (options.resume && options.overwrite) {
+      throw InputError(
+          "--resume and --overwrite exclude each other: --resume continues the run in --out, "
+          "--overwrite deletes it");
+    }
+    if (!options.resume) check_result_folder(options.out, options.overwrite);
     if (options.max_steps) scenario.stop.max_steps = *options.max_steps;
     const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (options.threads < 1 || (options.threads > hardware && !options.oversubscribe)) {
@@ -156,9 +183,21 @@ int run_command(const RunOptions& options) {
                  options.threads, hardware);
       return 2;
     }
+    checkpoint_header.version = kVersion;
+    checkpoint_header.git_revision = kGitRevision;
+    checkpoint_header.scenario_hash = scenario_inputs_hash(scenario, options.scenario);
+    if (options.resume) {
+      resume_payload = read_checkpoint(options.out, checkpoint_header, resumed_header);
+    }
     // Before the build: a [sample] packing is generated there, with these threads.
     omp_set_num_threads(options.threads);
     built = build_simulation(scenario);
+    checkpoint_header.initial_hash = initial_state_hash(*built.simulation);
+    if (options.resume && resumed_header.initial_hash != checkpoint_header.initial_hash) {
+      throw InputError(fmt::format(
+          "--resume: {}: the scenario builds other grains than the run that wrote the checkpoint",
+          (options.out / kCheckpointName).string()));
+    }
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
@@ -219,23 +258,26 @@ int run_command(const RunOptions& options) {
 
   if (options.overwrite) remove_previous_results(options.out);
   std::error_code ec;
-  std::filesystem::create_directories(options.out, ec);
+  if (!options.resume) std::filesystem::create_directories(options.out, ec);
   if (ec) {
     fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
                ec.message());
     return 2;
   }
   // From here on the folder holds this run's results: run_files.txt lists them (--overwrite).
+  // A resumed run restores the list of the user's files from the checkpoint and writes it then.
   RunFileList run_files(options.out);
-  try {
-    run_files.write();
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: --out {}: {}\n", options.out.string(), e.what());
-    return 1;
+  if (!options.resume) {
+    try {
+      run_files.write();
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: --out {}: {}\n", options.out.string(), e.what());
+      return 1;
+    }
   }
 
   const SampleReport& sample = built.sample;
-  if (sample.generated) {
+  if (sample.generated && !options.resume) {
     fmt::print(
         "  sample: {} grains in a {} ({}, grain scale x{:.4g}, container / d50 = {:.3g}); porosity "
         "{:.4f} (target {:.4f}), coordination {:.3g}, grading within {:.2g} % passing; {} template "
@@ -373,12 +415,96 @@ int run_command(const RunOptions& options) {
       health_warned.push_back(problem->check);
     }
   };
+
+  // Checkpoints (io/checkpoint.hpp): the state at the end of a loop iteration, so that a resumed
+  // run enters the loop exactly where this one would have gone on.
+  std::uint64_t resumes = 0;
+  double seconds_before = 0, output_seconds_before = 0;  // of the runs before a resume
+  std::uint64_t one_thread_steps_before = 0;
+  std::set<std::string> files_at_checkpoint;
+  std::optional<std::uint64_t> checkpoint_step;  // step of the checkpoint.bin in the folder
+  auto state_fields = [&](StateArchive& a) {
+    a(sim);
+    bool has[4] = {heap != nullptr, compression != nullptr, triaxial != nullptr,
+                   damage != nullptr};
+    const bool expected[4] = {has[0], has[1], has[2], has[3]};
+    a(has[0], has[1], has[2], has[3]);
+    if (!std::equal(has, has + 4, expected)) {
+      throw CheckpointError("the checkpoint was written for other lab tests");
+    }
+    if (heap) a(*heap);
+    if (compression) a(*compression);
+    if (triaxial) a(*triaxial);
+    if (damage) a(*damage);
+    a(history, vtk, run_files, energy_monitor, health_warned, bonded, bonds_created);
+    a(bond_weight.threshold, bond_weight.bonds, bond_weight.weak, bond_weight.min_ratio,
+      bond_weight.median_ratio, bond_weight.surface_min_ratio);
+    a(resumes, seconds_before, output_seconds_before, one_thread_steps_before,
+      files_at_checkpoint);
+  };
+  auto last_checkpoint_clock = clock();
+  auto write_checkpoint_now = [&] {
+    history.flush();
+    run_files.write();
+    files_at_checkpoint = folder_files(options.out);
+    files_at_checkpoint.insert(kCheckpointName);
+    // The totals so far, as the resumed run will count on from them.
+    const double seconds = std::chrono::duration<double>(clock() - loop_start).count();
+    const double saved_seconds = seconds_before, saved_output = output_seconds_before;
+    const std::uint64_t saved_one_thread = one_thread_steps_before;
+    seconds_before += seconds;
+    output_seconds_before += output_seconds;
+    one_thread_steps_before += governor ? governor->steps_on_one_thread() : 0;
+    StateArchive archive = StateArchive::writer();
+    state_fields(archive);
+    seconds_before = saved_seconds;
+    output_seconds_before = saved_output;
+    one_thread_steps_before = saved_one_thread;
+    CheckpointHeader header = checkpoint_header;
+    header.step = sim.step_count();
+    header.time = sim.time();
+    write_checkpoint(options.out, header, archive.bytes());
+    run_files.write();
+    checkpoint_step = sim.step_count();
+    last_checkpoint_clock = clock();
+  };
+  const bool checkpoints = out.checkpoint_interval > 0 || out.checkpoint_wall_minutes > 0;
+  const auto checkpoint_wall =
+      std::chrono::duration<double>(60.0 * out.checkpoint_wall_minutes);
+
+  if (options.resume) {
+    const std::string where = (options.out / kCheckpointName).string();
+    try {
+      StateArchive archive = StateArchive::reader(resume_payload);
+      state_fields(archive);
+      if (!archive.at_end()) throw CheckpointError("the checkpoint is inconsistent (bytes left)");
+      history.truncate_to_written();
+      remove_files_written_after(options.out, files_at_checkpoint);
+      ++resumes;
+      run_files.write();
+    } catch (const CheckpointError& e) {
+      fmt::print(stderr, "error: --resume: {}: {}\n", where, e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "error: --resume: {}: {}\n", where, e.what());
+      return 1;
+    }
+    resume_payload.clear();
+    resume_payload.shrink_to_fit();
+    checkpoint_step = sim.step_count();  // the checkpoint in the folder until the next one
+    fmt::print("  resumed from {} at step {}, t = {:.6g} s\n", kCheckpointName, sim.step_count(),
+               sim.time());
+  }
+
+  bool interrupted = false;
   try {
-    create_bonds_when_due();
-    timed([&] {
-      history.record(sim);
-      vtk.snapshot(sim);
-    });
+    if (!options.resume) {
+      create_bonds_when_due();
+      timed([&] {
+        history.record(sim);
+        vtk.snapshot(sim);
+      });
+    }
     while (stop_reason.empty()) {
       create_bonds_when_due();
       if (governor && governor->threads() != governed_threads) {
@@ -410,10 +536,6 @@ int run_command(const RunOptions& options) {
       if (damage) observe_loading(*damage, sim, compression.get(), triaxial.get());
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
-      if (g_stop_signal != 0) {
-        stop_reason = g_stop_signal == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM";
-        break;
-      }
       // The energy balance also at steps 1, 2, 4, ... of the first check interval: its baseline
       // after the first force evaluation (initial overlaps counted), and a time step far above
       // the critical one, whose energy multiplies every step, is stopped before it overflows.
@@ -432,13 +554,28 @@ int run_command(const RunOptions& options) {
           }
         }
       }
+      if (!stop_reason.empty()) break;
+      // A signal stops the run here, after this step's checks, with a checkpoint of this state.
+      if (g_stop_signal != 0) {
+        interrupted = true;
+        stop_reason = g_stop_signal == SIGINT ? "interrupted by SIGINT" : "interrupted by SIGTERM";
+        write_checkpoint_now();
+        break;
+      }
+      if (checkpoints && ((out.checkpoint_interval > 0 && step % out.checkpoint_interval == 0) ||
+                          (out.checkpoint_wall_minutes > 0 &&
+                           clock() - last_checkpoint_clock >= checkpoint_wall))) {
+        timed(write_checkpoint_now);
+      }
     }
     check_health_now();  // the last steps since the last check interval
   } catch (const std::exception& e) {
     error = e.what();
     stop_reason = "error";
   }
-  const double loop_seconds = std::chrono::duration<double>(clock() - loop_start).count();
+  const double loop_seconds =
+      seconds_before + std::chrono::duration<double>(clock() - loop_start).count();
+  output_seconds += output_seconds_before;
   progress.finish(sim.step_count(), sim.time());
   const std::uint64_t steps = sim.step_count() - first_step;
   const double stepping_seconds = loop_seconds - output_seconds;
@@ -481,14 +618,14 @@ int run_command(const RunOptions& options) {
     summary["git_revision"] = kGitRevision;
     summary["scenario"] = options.scenario.string();
     summary["name"] = scenario.name;
-    summary["status"] =
-        !error.empty() ? "failed" : (g_stop_signal != 0 ? "interrupted" : "completed");
+    summary["status"] = !error.empty() ? "failed" : (interrupted ? "interrupted" : "completed");
     if (!error.empty()) summary["error"] = error;
     if (!health_failure.empty()) summary["failed_health_check"] = health_failure;
     summary["stop_reason"] = stop_reason;
     summary["seed"] = scenario.seed;
     summary["threads"] = options.threads;
-    summary["steps_on_one_thread"] = governor ? governor->steps_on_one_thread() : 0;
+    summary["steps_on_one_thread"] =
+        one_thread_steps_before + (governor ? governor->steps_on_one_thread() : 0);
     summary["steps"] = steps;
     summary["simulated_time"] = sim.time();
     summary["particles"] = sim.particles().size();
@@ -501,6 +638,10 @@ int run_command(const RunOptions& options) {
             ? static_cast<double>(sim.particles().size() * steps) / stepping_seconds
             : 0.0;
     summary["neighbor_list_builds"] = sim.neighbors().build_count();
+    summary["resumes"] = resumes;  // times this run was continued from a checkpoint
+    if (checkpoint_step) {
+      summary["checkpoint"] = {{"file", kCheckpointName}, {"step", *checkpoint_step}};
+    }
     summary["state_hash"] = sim.state_hash();
     summary["state_hash_algorithm"] =
         "FNV-1a 64 over the IEEE-754 bytes of position, velocity, angular velocity (x,y,z each) "
@@ -664,9 +805,10 @@ int run_command(const RunOptions& options) {
     fmt::print(stderr, "error: the run stopped at step {}: {}\n", sim.step_count(), error);
     return 1;
   }
-  if (g_stop_signal != 0) {
-    fmt::print(stderr, "{} at step {}: results written to {} (status \"interrupted\")\n",
-               stop_reason, sim.step_count(), options.out.string());
+  if (interrupted) {
+    fmt::print(stderr,
+               "{} at step {}: results written to {} (status \"interrupted\"; {} for --resume)\n",
+               stop_reason, sim.step_count(), options.out.string(), kCheckpointName);
     return 128 + g_stop_signal;
   }
   fmt::print("  stopped by {} after {} steps, t = {:.6g} s; {:.3g} particle-steps/s\n", stop_reason,

@@ -14,6 +14,7 @@ struct RunOptions {
   bool oversubscribe = false;  // allow more threads than hardware threads
   bool fixed_threads = false;  // every step on `threads` (no fallback to one on a busy machine)
   bool overwrite = false;      // delete a previous run's results in `out` first
+  bool resume = false;         // continue from out/checkpoint.bin
 };
 
 // `micpdem run`: returns the process exit code (0 ok, 1 failed during the run, 2 bad input).

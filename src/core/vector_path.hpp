@@ -7,6 +7,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // A vector quantity given at increasing times, linear in between and held at the end values
 // outside [first time, last time]: a prescribed velocity or angular velocity.
 class VectorPath {
@@ -18,6 +20,7 @@ class VectorPath {
   bool empty() const { return times_.empty(); }
   const std::vector<double>& times() const { return times_; }
   const std::vector<Vec3>& values() const { return values_; }
+  void checkpoint(StateArchive& archive);  // io/checkpoint.cpp
 
   Vec3 at(double t) const {
     if (t <= times_.front()) return values_.front();

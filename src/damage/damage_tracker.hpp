@@ -16,6 +16,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // Drives the damage analysis from the run loop. The reference state is taken at the first row of
 // the lab test (the start of loading; for a triaxial test the start of shearing): positions, the
 // intact bonds, the strain neighbourhoods, the surface layouts. Afterwards the positions are kept
@@ -40,6 +42,8 @@ class DamageTracker {
   // should not fail the run (gnuplot missing) are appended to `warnings`.
   nlohmann::json finish(const Simulation& sim, const std::filesystem::path& folder,
                         std::vector<std::string>& warnings) const;
+  // The reference and the kept states (io/checkpoint.cpp); the config comes from the scenario.
+  void checkpoint(StateArchive& archive);
 
  private:
   struct Snapshot {
@@ -47,6 +51,7 @@ class DamageTracker {
     double time = 0, load = 0, axial_strain = 0;
     std::size_t cracks = 0;  // sim.cracks() so far (they are appended in time order)
     std::vector<Vec3> position;
+    void checkpoint(StateArchive& archive);
   };
   Snapshot take(const Simulation& sim, std::size_t row, double load, double strain) const;
   FailureMetrics metrics(const Simulation& sim, const std::vector<Vec3>& position,

@@ -80,6 +80,7 @@ void HistoryWriter::flush() {
     // The header and the first rows appear at once (a reader never sees an empty file).
     write_file_atomically(file_, pending_);
     created_ = true;
+    bytes_written_ = pending_.size();
     pending_.clear();
     return;
   }
@@ -95,6 +96,7 @@ void HistoryWriter::flush() {
     throw std::runtime_error(
         fmt::format("cannot append to {}: {}", file_.string(), std::strerror(errno)));
   }
+  bytes_written_ += pending_.size();
   pending_.clear();
 }
 

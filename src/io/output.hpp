@@ -8,6 +8,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // history.csv: one row per record, the unit of every column in its header. Walls give their force
 // and torque (about their origin); `tracked` particles (ids) the force and torque on them.
 // Rows are streamed: flush() appends the rows recorded since the last flush to `file` (the first
@@ -20,12 +22,20 @@ class HistoryWriter {
   void record(const Simulation& sim);
   void flush();
   std::size_t rows() const { return rows_; }
+  // Bytes in the file after the last flush (header included).
+  std::uint64_t bytes_written() const { return bytes_written_; }
+  // After a restore from a checkpoint: cuts the file back to the bytes written up to the
+  // checkpoint, so that the rows continue as if the run had not stopped. Throws CheckpointError
+  // when the file is shorter than that (not the file of this run).
+  void truncate_to_written() const;
+  void checkpoint(StateArchive& archive);  // flush() first: the pending rows must be empty
 
  private:
   std::filesystem::path file_;
   std::string pending_;  // text not yet in the file
   bool created_ = false;
   std::size_t rows_ = 0;
+  std::uint64_t bytes_written_ = 0;
   std::vector<ParticleId> tracked_;
 };
 
@@ -43,6 +53,8 @@ class VtkWriter {
   VtkWriter(std::filesystem::path folder, bool particles, bool contacts);
   void snapshot(const Simulation& sim);
   std::size_t count() const { return times_.size(); }
+  // The snapshots written so far (their collections); the sources are set up by the caller.
+  void checkpoint(StateArchive& archive);
   // Arrays added to every particles snapshot from now on.
   void add_point_arrays(std::function<std::vector<PointArray>(const Simulation&)> source) {
     point_sources_.push_back(std::move(source));

@@ -34,8 +34,9 @@ bool all_digits(const std::string& s) {
 
 // Names only micpdem run writes, whatever the scenario: see remove_previous_results().
 bool written_only_by_micpdem(const std::string& name) {
-  static const std::set<std::string> fixed = {"summary.json", "history.csv", "final_particles.txt",
-                                              kRunFilesName,  "cracks.csv",  "cracks.vtu"};
+  static const std::set<std::string> fixed = {"summary.json",  "history.csv", "final_particles.txt",
+                                              kRunFilesName,   "cracks.csv",  "cracks.vtu",
+                                              "checkpoint.bin"};
   if (fixed.count(name)) return true;
   static const std::vector<std::string> collections = {"particles", "contacts", "bonds",
                                                        "damage_pairs"};
@@ -84,7 +85,16 @@ void check_result_folder(const std::filesystem::path& folder, bool overwrite) {
       folder.string(), marker));
 }
 
+std::set<std::string> folder_files(const std::filesystem::path& folder) {
+  return plain_files(folder);
+}
+
 std::size_t remove_previous_results(const std::filesystem::path& folder) {
+  return remove_files_written_after(folder, {});
+}
+
+std::size_t remove_files_written_after(const std::filesystem::path& folder,
+                                       const std::set<std::string>& kept) {
   std::set<std::string> listed;
   std::ifstream list(folder / kRunFilesName);
   for (std::string line; std::getline(list, line);) {
@@ -94,7 +104,7 @@ std::size_t remove_previous_results(const std::filesystem::path& folder) {
   }
   std::size_t removed = 0;
   for (const std::string& name : plain_files(folder)) {
-    if (!listed.count(name) && !written_only_by_micpdem(name)) continue;
+    if (kept.count(name) || (!listed.count(name) && !written_only_by_micpdem(name))) continue;
     std::error_code ec;
     if (std::filesystem::remove(folder / name, ec)) ++removed;
   }

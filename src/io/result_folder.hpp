@@ -5,6 +5,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // The --out folder of `micpdem run`: one run's results only (docs/reliability.md).
 //
 // A run lists every file it writes in run_files.txt (at the start, at each snapshot and at the
@@ -26,6 +28,15 @@ void check_result_folder(const std::filesystem::path& folder, bool overwrite);
 // path outside `folder`. Returns the number of files deleted.
 std::size_t remove_previous_results(const std::filesystem::path& folder);
 
+// The plain files directly in `folder` (names only); empty when it does not exist.
+std::set<std::string> folder_files(const std::filesystem::path& folder);
+
+// For --resume: deletes the files of this run (listed in run_files.txt, or names only micpdem
+// writes) that are not in `kept`, the folder's files when the checkpoint was written, so that
+// snapshots and final files written after the checkpoint do not outlive it. Returns the count.
+std::size_t remove_files_written_after(const std::filesystem::path& folder,
+                                       const std::set<std::string>& kept);
+
 // Keeps run_files.txt of the current run: the plain files of the folder that were not there
 // when the run started (plus summary.json and history.csv, which a run always owns).
 class RunFileList {
@@ -33,6 +44,8 @@ class RunFileList {
   explicit RunFileList(std::filesystem::path folder);
   // Rewrites run_files.txt atomically from what the folder holds now.
   void write() const;
+  // The user's files (there before the run started), io/checkpoint.cpp.
+  void checkpoint(StateArchive& archive);
 
  private:
   std::filesystem::path folder_;

@@ -807,6 +807,14 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
     s.output.particles_vtk = r.boolean("particles_vtk", true);
     s.output.contacts_vtk = r.boolean("contacts_vtk", true);
     s.output.plots = r.boolean("plots", true);
+    s.output.checkpoint_interval = r.count(
+        "checkpoint_interval", 0,
+        "must be an integer >= 0 (steps between checkpoints for --resume; 0: none)");
+    // Minutes: 1e6 (about two years) bounds it well inside a steady_clock duration.
+    s.output.checkpoint_wall_minutes = r.number(
+        "checkpoint_wall_minutes", 0.0, [](double v) { return v >= 0.0 && v <= 1e6; },
+        "must be a number from 0 to 1e6 (wall-clock minutes between checkpoints for --resume; 0: "
+        "none)");
     if (const toml::node* node = r.get("track_particles")) {
       const std::string valid = "must be an array of particle ids (integers >= 0, in the order "
                                 "the particles are made)";

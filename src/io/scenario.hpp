@@ -64,6 +64,10 @@ struct OutputConfig {
   bool particles_vtk = true;
   bool contacts_vtk = true;
   bool plots = true;  // PNG/SVG plots with gnuplot at the end of the run (docs/plots.md)
+  // checkpoint.bin for --resume (docs/reliability.md): every this many steps (0: never) and/or
+  // when this many wall-clock minutes have passed since the last one (0: never).
+  std::uint64_t checkpoint_interval = 0;
+  double checkpoint_wall_minutes = 0;
   // Particle ids whose contact + bond force and torque go into history.csv (fixed spheres of
   // [[particles]] type = "sphere" are always there).
   std::vector<std::uint64_t> track_particles;

@@ -7,6 +7,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 struct CompressionRecord {
   double time = 0;
   double axial_strain = 0;        // (H0 - H) / H0
@@ -50,6 +52,8 @@ class CompressionTest {
   std::string csv() const;
   const std::string& end_reason() const { return end_reason_; }
   bool started() const { return started_; }
+  // Every member that update() changes (io/checkpoint.cpp); the config comes from the scenario.
+  void checkpoint(StateArchive& archive);
 
  private:
   void start(Simulation& sim);

@@ -9,6 +9,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // One measurement of the heap at a rest threshold.
 struct HeapMeasurement {
   double threshold = 0;  // unbalanced-force ratio at the measurement
@@ -41,6 +43,8 @@ class HeapTest {
   double bin_width() const { return bin_width_; }
   double lift_time() const { return lift_time_; }
   std::string convergence_csv() const;
+  // Every member that update() changes (io/checkpoint.cpp); the config comes from the scenario.
+  void checkpoint(StateArchive& archive);
 
  private:
   enum class Phase { kSettle, kLift, kRest, kDone };

@@ -7,6 +7,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // A flexible lateral boundary for a column: a confining pressure applied as forces on the
 // column's outermost grains (docs/triaxial.md). The column between two heights is cut into
 // `slices` horizontal slices and each slice into `sectors` equal angular sectors about the
@@ -45,6 +47,7 @@ class PressureMembrane {
   const Eigen::Matrix3d& love_weber_term() const { return love_weber_term_; }
   int slices() const { return slices_; }
   int sectors() const { return sectors_; }
+  void checkpoint(StateArchive& archive);  // every member (io/checkpoint.cpp)
 
   static constexpr double kSoftness = 0.1;  // tau / R of the bin's outermost grain
   static constexpr double kCandidateDepth = 6.0;  // candidates reach within this x tau

@@ -9,6 +9,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 struct TriaxialRecord {
   double time = 0;
   double axial_strain = 0;        // (H0 - H) / H0, from the consolidated state
@@ -60,6 +62,8 @@ class TriaxialTest {
   const std::string& end_reason() const { return end_reason_; }
   // Slice radii (m, bottom to top) at the start of shearing and now, for the bulging profile.
   std::string radius_profile_csv() const;
+  // Every member that update() changes (io/checkpoint.cpp); the config comes from the scenario.
+  void checkpoint(StateArchive& archive);
 
  private:
   enum class Stage { kWaiting, kConsolidating, kShearing, kDone };

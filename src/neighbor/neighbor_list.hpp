@@ -8,6 +8,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // Verlet lists built from a uniform cell grid, O(N).
 //
 // Pair entries: every pair of spheres closer than r_i + r_j + skin appears once, oriented so that
@@ -44,6 +46,8 @@ class NeighborList {
   static std::vector<std::uint32_t> spatial_order(const ParticleStore& particles, double cell_size);
   double skin() const { return skin_; }
   std::uint64_t build_count() const { return build_count_; }
+  // The lists and the build's reference positions, as they are (io/checkpoint.cpp).
+  void checkpoint(StateArchive& archive);
 
  private:
   double skin_ = 0;

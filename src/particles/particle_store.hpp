@@ -7,6 +7,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 inline constexpr std::int32_t kNoClump = -1;
 
 // Spheres in structure-of-arrays form. The storage index changes when the store is re-sorted for
@@ -41,6 +43,8 @@ class ParticleStore {
   // Reorders storage: new index i holds what was at old index order[i]. In place: the arrays'
   // addresses do not change (only add() may move them).
   void permute(const std::vector<std::uint32_t>& order);
+  // Every array and the id -> index map (io/checkpoint.cpp).
+  void checkpoint(StateArchive& archive);
 
  private:
   std::vector<std::uint32_t> index_of_id_;

@@ -6,6 +6,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // Cheap checks of a running simulation for states that no physics produces: a non-finite
 // quantity, a grain that moves a large part of its radius in one step (the time step is too large,
 // or it was shot out), an overlap that the contact law cannot have made. The run loop calls them
@@ -36,6 +38,7 @@ struct HealthProblem {
 class EnergyMonitor {
  public:
   std::optional<HealthProblem> check(const Simulation& sim, double max_gain);
+  void checkpoint(StateArchive& archive);  // the baseline (io/checkpoint.cpp)
 
  private:
   bool baseline_ = false;

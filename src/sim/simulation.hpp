@@ -17,6 +17,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 struct SimulationSettings {
   double time_step = 1e-6;           // s
   Vec3 gravity = Vec3(0, 0, -9.81);  // m/s^2
@@ -196,6 +198,10 @@ class Simulation {
   // Work done on the grains since the start by moving walls, external forces and kinematically
   // driven (fixed) spheres, J: the energy the grains may gain from outside (health check "energy").
   double boundary_work() const { return boundary_work_; }
+
+  // Reads (restoring) or writes every member that stepping changes, storage order included, so
+  // that a restored simulation continues bit for bit (io/checkpoint.cpp, docs/reliability.md).
+  void checkpoint(StateArchive& archive);
 
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }

@@ -208,6 +208,8 @@ assert s["status"] == "interrupted", s["status"]
 assert s["stop_reason"] == "interrupted by SIGTERM", s["stop_reason"]
 rows = open(os.path.join(sys.argv[1], "history.csv")).read().splitlines()
 assert len(rows) > 2, len(rows)
+assert os.path.getsize(os.path.join(sys.argv[1], "checkpoint.bin")) > 0
+assert s["checkpoint"]["step"] == s["steps"], (s["checkpoint"], s["steps"])
 PY
 
 # Energy from nowhere: a bonded cluster at about 0.9 x the bonds' estimated critical time step
