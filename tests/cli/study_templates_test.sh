@@ -14,6 +14,10 @@ for level in 0 20 50 100; do
   out=$("$micpdem" check "$study/predict/ucs.toml" --set cementation.level=$level 2>&1) \
     || fail "ucs $level %: $out"
 done
+for fraction in 0 0.13 0.5; do
+  out=$("$micpdem" check "$study/predict/heap.toml" --set sample.clumps.fraction=$fraction 2>&1) \
+    || fail "heap, clumping fraction $fraction: $out"
+done
 # A level outside 0-100 % is refused with one line.
 err=$("$micpdem" check "$study/predict/ucs.toml" --set cementation.level=120 2>&1)
 [ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || fail "level 120 accepted: $err"
