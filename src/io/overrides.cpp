@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "io/sweep.hpp"
+#include "io/toml_reader.hpp"
 
 namespace micpdem {
 
@@ -41,14 +42,7 @@ toml::table value_holder(const KeyOverride& o) {
 
 toml::table scenario_table_with_overrides(const std::filesystem::path& file,
                                           const std::vector<KeyOverride>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(),
-                                 e.source().begin.line, e.source().begin.column,
-                                 std::string(e.description())));
-  }
+  toml::table root = parse_toml_file(file);
   for (const KeyOverride& o : overrides) {
     const toml::table holder = value_holder(o);
     try {

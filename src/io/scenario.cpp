@@ -13,225 +13,11 @@
 
 #include "core/error.hpp"
 #include "io/overrides.hpp"
+#include "io/toml_reader.hpp"
 
 namespace micpdem {
 
 namespace {
-
-std::string describe(const toml::node& node) {
-  std::ostringstream out;
-  if (node.is_string()) {
-    out << '"' << node.as_string()->get() << '"';
-  } else if (node.is_table()) {
-    out << "a table";
-  } else if (node.is_array_of_tables()) {
-    out << "an array of tables";
-  } else {
-    node.visit([&](auto&& n) { out << n; });
-  }
-  std::string s = out.str();
-  for (char& c : s) {
-    if (static_cast<unsigned char>(c) < 0x20) c = ' ';  // one line, whatever the value holds
-  }
-  return s;
-}
-
-// Reads one TOML table; every key read is remembered so that finish() can reject the unknown ones.
-class TableReader {
- public:
-  TableReader(const toml::table& table, std::string file, std::string where)
-      : table_(table), file_(std::move(file)), where_(std::move(where)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& value,
-                         const std::string& valid) const {
-    throw InputError(fmt::format("{}: {} key '{}' = {}: {}", file_, where_, key, value, valid));
-  }
-  [[noreturn]] void fail_missing(const std::string& key, const std::string& valid) const {
-    // A missing key is most often a misspelt one: point at the unknown key that looks like it.
-    std::string hint;
-    for (const auto& [present, node] : table_) {
-      const std::string k(present.str());
-      if (!known_.count(k) && edit_distance(k, key) <= 2) {
-        hint = fmt::format(" (found unknown key '{}': misspelt?)", k);
-      }
-    }
-    throw InputError(
-        fmt::format("{}: {} is missing key '{}': {}{}", file_, where_, key, valid, hint));
-  }
-  static std::size_t edit_distance(const std::string& a, const std::string& b) {
-    std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= a.size(); ++i) {
-      std::size_t diagonal = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= b.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        diagonal = up;
-      }
-    }
-    return row[b.size()];
-  }
-
-  const toml::node* get(const std::string& key) {
-    known_.insert(key);
-    return table_.get(key);
-  }
-  bool has(const std::string& key) {
-    known_.insert(key);
-    return table_.contains(key);
-  }
-
-  // A number (integer or float) satisfying `ok`; `valid` says what is accepted.
-  template <typename Ok>
-  double number(const std::string& key, double fallback, Ok ok, const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    return number_of(key, *node, ok, valid);
-  }
-  template <typename Ok>
-  double required_number(const std::string& key, Ok ok, const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) fail_missing(key, valid);
-    return number_of(key, *node, ok, valid);
-  }
-  template <typename Ok>
-  double number_of(const std::string& key, const toml::node& node, Ok ok,
-                   const std::string& valid) {
-    double value;
-    if (auto f = node.as_floating_point()) {
-      value = f->get();
-    } else if (auto i = node.as_integer()) {
-      value = static_cast<double>(i->get());
-    } else {
-      fail(key, describe(node), valid);
-    }
-    if (!std::isfinite(value) || !ok(value)) fail(key, describe(node), valid);
-    return value;
-  }
-
-  std::uint64_t count(const std::string& key, std::uint64_t fallback, const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    auto i = node->as_integer();
-    if (!i || i->get() < 0) fail(key, describe(*node), valid);
-    return static_cast<std::uint64_t>(i->get());
-  }
-
-  bool boolean(const std::string& key, bool fallback) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    auto b = node->as_boolean();
-    if (!b) fail(key, describe(*node), "must be true or false");
-    return b->get();
-  }
-
-  std::string string(const std::string& key, const std::string& fallback,
-                     const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    auto s = node->as_string();
-    if (!s || s->get().empty()) fail(key, describe(*node), valid);
-    return s->get();
-  }
-  std::string required_string(const std::string& key, const std::string& valid) {
-    if (!has(key)) fail_missing(key, valid);
-    return string(key, "", valid);
-  }
-
-  // A name that other keys and the output refer to (wall, material): letters, digits, '_', '-'
-  // and '.' only, because it becomes part of history.csv column names and of file names.
-  std::string name(const std::string& key, const std::string& fallback, const std::string& what) {
-    const std::string valid = "must be a name of 1 to 64 letters, digits, '_', '-' or '.' (" +
-                              what + ")";
-    const toml::node* node = get(key);
-    const std::string value = node ? string(key, "", valid) : fallback;
-    if (!is_safe_name(value)) fail(key, node ? describe(*node) : "\"" + value + "\"", valid);
-    return value;
-  }
-  static bool is_safe_name(const std::string& name) {
-    if (name.empty() || name.size() > 64) return false;
-    return std::all_of(name.begin(), name.end(), [](unsigned char c) {
-      return std::isalnum(c) != 0 || c == '_' || c == '-' || c == '.';
-    });
-  }
-
-  // An array of non-empty strings (empty array when absent).
-  std::vector<std::string> string_list(const std::string& key, const std::string& valid) {
-    std::vector<std::string> out;
-    const toml::node* node = get(key);
-    if (node == nullptr) return out;
-    auto array = node->as_array();
-    if (!array) fail(key, describe(*node), valid);
-    for (const toml::node& e : *array) {
-      auto str = e.as_string();
-      if (!str || str->get().empty()) fail(key, describe(*node), valid);
-      out.push_back(str->get());
-    }
-    return out;
-  }
-
-  Vec3 vec3(const std::string& key, const Vec3& fallback, const std::string& unit) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    return vec3_of(key, *node, unit);
-  }
-  Vec3 required_vec3(const std::string& key, const std::string& unit) {
-    const toml::node* node = get(key);
-    if (node == nullptr) fail_missing(key, "an array of 3 numbers (" + unit + ")");
-    return vec3_of(key, *node, unit);
-  }
-  Vec3 vec3_of(const std::string& key, const toml::node& node, const std::string& unit) {
-    const std::string valid = "must be an array of 3 finite numbers (" + unit + ")";
-    auto array = node.as_array();
-    if (!array || array->size() != 3) fail(key, describe(node), valid);
-    Vec3 v;
-    for (int c = 0; c < 3; ++c) {
-      const toml::node& e = *array->get(static_cast<std::size_t>(c));
-      if (auto f = e.as_floating_point()) {
-        v[c] = f->get();
-      } else if (auto i = e.as_integer()) {
-        v[c] = static_cast<double>(i->get());
-      } else {
-        fail(key, describe(node), valid);
-      }
-      if (!std::isfinite(v[c])) fail(key, describe(node), valid);
-    }
-    return v;
-  }
-  Vec3 unit_vec3(const std::string& key, const Vec3& fallback) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    const Vec3 v = vec3_of(key, *node, "direction");
-    if (v.norm() == 0.0) fail(key, describe(*node), "must be a non-zero direction");
-    return v.normalized();
-  }
-
-  // Rejects keys that were never asked for, listing the valid ones.
-  void finish() const {
-    for (const auto& [key, node] : table_) {
-      const std::string k(key.str());
-      if (known_.count(k)) continue;
-      std::string valid;
-      for (const std::string& name : known_) valid += (valid.empty() ? "" : ", ") + name;
-      throw InputError(fmt::format("{}: {} has unknown key '{}' = {}: valid keys are {}", file_,
-                                   where_, k, describe(node), valid));
-    }
-  }
-
-  const std::string& file() const { return file_; }
-  const std::string& where() const { return where_; }
-
- private:
-  const toml::table& table_;
-  std::string file_;
-  std::string where_;
-  std::set<std::string> known_;
-};
-
-const auto positive = [](double v) { return v > 0.0; };
-const auto non_negative = [](double v) { return v >= 0.0; };
-const auto any_value = [](double) { return true; };
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 // A lattice that large would take hours to make and more memory than a machine has; above
@@ -445,30 +231,6 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
       [&](double v) { return v > w.activation_time; }, "must be a number > activation_time (s)");
   r.finish();
   return c;
-}
-
-const toml::table* subtable(const toml::table& root, const std::string& key,
-                            const std::string& file) {
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return nullptr;
-  if (!node->is_table()) {
-    throw InputError(
-        fmt::format("{}: key '{}' = {}: must be a table [{}]", file, key, describe(*node), key));
-  }
-  return node->as_table();
-}
-
-std::vector<const toml::table*> table_array(const toml::table& root, const std::string& key,
-                                            const std::string& file) {
-  std::vector<const toml::table*> out;
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return out;
-  if (!node->is_array_of_tables()) {
-    throw InputError(fmt::format("{}: key '{}' = {}: must be an array of tables [[{}]]", file, key,
-                                 describe(*node), key));
-  }
-  for (const toml::node& e : *node->as_array()) out.push_back(e.as_table());
-  return out;
 }
 
 }  // namespace
@@ -1334,31 +1096,15 @@ static Scenario scenario_from_table(const toml::table& root, const std::filesyst
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
-  const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) {
-    throw InputError(
-        fmt::format("{}: scenario file not found (give the path to a .toml file)", file));
+    throw InputError(fmt::format("{}: scenario file not found (give the path to a .toml file)",
+                                 path.string()));
   }
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
-                                 e.source().begin.column, std::string(e.description())));
-  }
-  return scenario_from_table(root, path);
+  return scenario_from_table(parse_toml_file(path), path);
 }
 
 Scenario load_scenario_text(const std::string& text, const std::filesystem::path& path) {
-  const std::string file = path.string();
-  toml::table root;
-  try {
-    root = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
-                                 e.source().begin.column, std::string(e.description())));
-  }
-  return scenario_from_table(root, path);
+  return scenario_from_table(parse_toml_text(text, path), path);
 }
 
 Scenario load_scenario_table(const toml::table& root, const std::filesystem::path& path) {

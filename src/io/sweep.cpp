@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/toml_reader.hpp"
 #include "core/temporary_folder.hpp"
 #include "io/scenario.hpp"
 
@@ -266,13 +267,7 @@ SweepPlan load_sweep(const std::filesystem::path& path) {
                     "with a [sweep] table)",
                     file));
   }
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
-                                 e.source().begin.column, std::string(e.description())));
-  }
+  toml::table root = parse_toml_file(file);
   const toml::node* sweep = root.get("sweep");
   if (sweep == nullptr) {
     throw InputError(fmt::format(
