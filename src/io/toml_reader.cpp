@@ -242,8 +242,7 @@ Vec3 TableReader::required_vec3(const std::string& key, const std::string& unit)
   return vec3_of(key, *node, unit);
 }
 
-Vec3 TableReader::vec3_of(const std::string& key, const toml::node& node,
-                          const std::string& unit) {
+Vec3 TableReader::vec3_of(const std::string& key, const toml::node& node, const std::string& unit) {
   const std::string valid = "must be an array of 3 finite numbers (" + unit + ")";
   auto array = node.as_array();
   if (!array || array->size() != 3) fail(key, describe(node), valid);

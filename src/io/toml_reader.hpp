@@ -86,8 +86,7 @@ class TableReader {
                        const std::string& valid);
   bool boolean(const std::string& key, bool fallback);
   // A non-empty string.
-  std::string string(const std::string& key, const std::string& fallback,
-                     const std::string& valid);
+  std::string string(const std::string& key, const std::string& fallback, const std::string& valid);
   std::string required_string(const std::string& key, const std::string& valid);
 
   // An enum-like key: one of the texts of `choices`. `valid` is the message's explanation; by

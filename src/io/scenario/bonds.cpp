@@ -1,0 +1,158 @@
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "io/scenario/sections.hpp"
+
+namespace micpdem::scenario_sections {
+
+namespace {
+
+// parameters = "table": a level -> parameter CSV, how it is read, and its column multipliers.
+void read_bond_table(TableReader& r, const toml::table& t, const std::filesystem::path& folder,
+                     BondConfig& b) {
+  const std::string& file = r.file();
+  const std::string table = r.required_string("table",
+                                              "must be the path of a level -> bond parameter "
+                                              "CSV (e.g. data/cementation_bond_params.csv)");
+  b.table = folder / table;
+  if (!std::filesystem::is_regular_file(b.table)) {
+    r.fail("table", "\"" + table + "\"", "file not found at " + b.table.string());
+  }
+  const std::string interpolation =
+      r.string("interpolation", "linear", "must be \"linear\" or \"logarithmic\"");
+  if (interpolation != "linear" && interpolation != "logarithmic") {
+    r.fail("interpolation", "\"" + interpolation + "\"", "must be \"linear\" or \"logarithmic\"");
+  }
+  b.interpolation =
+      interpolation == "linear" ? LevelInterpolation::kLinear : LevelInterpolation::kLogarithmic;
+  const std::string friction = r.string("friction", "sliding_coefficient",
+                                        "must be \"sliding_coefficient\" or \"friction_angle\"");
+  if (friction != "sliding_coefficient" && friction != "friction_angle") {
+    r.fail("friction", "\"" + friction + "\"",
+           "must be \"sliding_coefficient\" or \"friction_angle\" (table column to use)");
+  }
+  b.friction_from_angle = friction == "friction_angle";
+  b.bond_zero_level = r.boolean("bond_zero_level", false);
+  if (r.has("table_scale")) {
+    const toml::table* scale = t.get("table_scale")->as_table();
+    const std::string valid =
+        fmt::format("must be a table of column = multiplier (> 0), columns: {}",
+                    fmt::join(BondTable::scalable_columns(), ", "));
+    if (scale == nullptr) r.fail("table_scale", "(not a table)", valid);
+    for (const auto& [key, node] : *scale) {
+      const std::string name(key.str());
+      const auto& names = BondTable::scalable_columns();
+      const std::optional<double> v = node.value<double>();
+      if (std::find(names.begin(), names.end(), name) == names.end() || !v || !std::isfinite(*v) ||
+          *v <= 0) {
+        throw InputError(fmt::format("{}: [bonds.table_scale] key '{}' = {}: {}", file, name,
+                                     describe(node), valid));
+      }
+      b.table_scale.emplace_back(name, *v);
+    }
+  }
+}
+
+// parameters = "explicit": one set of bond parameters for every bond.
+void read_explicit_bond_parameters(TableReader& r, BondConfig& b) {
+  b.explicit_parameters = true;
+  b.normal_cohesion = r.required_number(
+      "normal_cohesion", non_negative, "must be a number >= 0 (Pa; tensile strength C_n min(R)^2)");
+  b.shear_cohesion = r.required_number("shear_cohesion", non_negative,
+                                       "must be a number >= 0 (Pa; C_s min(R)^2 + F_n tan(phi))");
+  b.contact_modulus =
+      r.required_number("contact_modulus", positive, "must be a number > 0 (Pa; k_n = E_c R)");
+  b.stiffness_ratio = r.number("stiffness_ratio", 0.25, non_negative, "must be a number >= 0");
+  b.friction_angle = kDegree * r.number(
+                                   "friction_angle_deg", 0.5 / kDegree,
+                                   [](double v) { return v >= 0.0 && v < 90.0; },
+                                   "must be a number in [0, 90) (degrees)");
+  b.rolling_friction_coefficient =
+      r.number("rolling_friction_coefficient", std::numeric_limits<double>::infinity(),
+               non_negative, "must be a number >= 0 (plastic moment eta R |F_n|; omit: elastic)");
+}
+
+}  // namespace
+
+// [bonds]: when and which pairs are bonded, and where their parameters come from.
+BondConfig read_bonds(const toml::table& t, const std::string& file,
+                      const std::filesystem::path& folder) {
+  TableReader r(t, file, "[bonds]");
+  BondConfig b;
+  b.enabled = true;
+  b.create_at_time = r.number("create_at_time", 0.0, non_negative, "must be a number >= 0 (s)");
+  // Stiff bonds (e.g. from the unit cell) need a step far below what the loose grains need
+  // while they are poured; this lets the pour run at the grains' step.
+  const std::string valid_step =
+      "must be a number > 0 (s): the time step from the creation of the bonds on, or \"auto\" "
+      "([simulation] time_step_safety x the smaller of the grains' and the bonds' critical step)";
+  const toml::node* step = r.get("time_step");
+  if (step != nullptr && step->is_string()) {
+    const std::string text = step->value_or(std::string());
+    if (text != "auto") r.fail("time_step", "\"" + text + "\"", valid_step);
+    b.time_step_auto = true;
+  } else {
+    b.time_step = r.number(
+        "time_step", 0.0, [](double v) { return v > 0.0; }, valid_step);
+  }
+  b.distance_factor = r.number(
+      "interaction_distance_factor", 1.0, [](double v) { return v >= 1.0 && v <= 3.0; },
+      "must be a number in [1, 3] (pairs closer than factor * (R1 + R2) are bonded)");
+  const std::string valid_reference = "must be \"keep_compression\", \"stress_free\" or \"yade\"";
+  b.reference = r.string("reference", "keep_compression", valid_reference);
+  if (b.reference != "keep_compression" && b.reference != "stress_free" && b.reference != "yade") {
+    r.fail("reference", "\"" + b.reference + "\"", valid_reference);
+  }
+  b.moment_breakage = r.boolean("moment_breakage", false);
+  const std::string valid_scaling =
+      "must be \"stress\" (cohesions kept when grains are scaled) or \"bond_number\" "
+      "(cohesions times the grain scale factor)";
+  const std::string scaling = r.string("cohesion_scaling", "stress", valid_scaling);
+  if (scaling != "stress" && scaling != "bond_number") {
+    r.fail("cohesion_scaling", "\"" + scaling + "\"", valid_scaling);
+  }
+  b.cohesion_scaling_bond_number = scaling == "bond_number";
+  b.walls = r.string_list("walls",
+                          "must be an array of wall names (grains touching them are bonded to "
+                          "them); [] or absent: no wall bonds");
+  const std::string rule = r.string("level_rule", "min", "must be \"min\", \"mean\" or \"max\"");
+  if (rule == "min") {
+    b.level_rule = LevelRule::kMin;
+  } else if (rule == "mean") {
+    b.level_rule = LevelRule::kMean;
+  } else if (rule == "max") {
+    b.level_rule = LevelRule::kMax;
+  } else {
+    r.fail("level_rule", "\"" + rule + "\"", "must be \"min\", \"mean\" or \"max\"");
+  }
+  b.rolling_stiffness_given = r.has("rolling_stiffness_coefficient");
+  b.twist_stiffness_given = r.has("twist_stiffness_coefficient");
+  b.rolling_stiffness_coefficient =
+      r.number("rolling_stiffness_coefficient", 0.0, non_negative,
+               "must be a number >= 0 (k_r = coeff * k_s * R1 * R2 on bonds)");
+  b.twist_stiffness_coefficient =
+      r.number("twist_stiffness_coefficient", 0.0, non_negative,
+               "must be a number >= 0 (k_tw = coeff * k_s * R1 * R2 on bonds)");
+  b.twist_friction_given = r.has("twist_friction_coefficient");
+  b.twist_friction_coefficient = r.number(
+      "twist_friction_coefficient", std::numeric_limits<double>::infinity(), non_negative,
+      "must be a number >= 0 (plastic twisting moment eta_tw min(R) |F_n|; omit: elastic)");
+  const std::string parameters =
+      r.string("parameters", "table", "must be \"table\" or \"explicit\"");
+  if (parameters == "table") {
+    read_bond_table(r, t, folder, b);
+  } else if (parameters == "explicit") {
+    read_explicit_bond_parameters(r, b);
+  } else {
+    r.fail("parameters", "\"" + parameters + "\"", "must be \"table\" or \"explicit\"");
+  }
+  r.finish();
+  return b;
+}
+
+}  // namespace micpdem::scenario_sections
