@@ -515,11 +515,17 @@ BuiltScenario build_simulation(const Scenario& s) {
     built.bond_time_step_auto = s.bonds.time_step_auto;
     built.bond_time_step_safety = s.time_step_safety;
     built.bond_creation.distance_factor = s.bonds.distance_factor;
-    built.bond_creation.reference =
-        s.bonds.reference == "stress_free"
-            ? BondCreation::Reference::kStressFree
-            : (s.bonds.reference == "yade" ? BondCreation::Reference::kYade
-                                           : BondCreation::Reference::kKeepCompression);
+    switch (s.bonds.reference) {
+      case BondConfig::Reference::kKeepCompression:
+        built.bond_creation.reference = BondCreation::Reference::kKeepCompression;
+        break;
+      case BondConfig::Reference::kStressFree:
+        built.bond_creation.reference = BondCreation::Reference::kStressFree;
+        break;
+      case BondConfig::Reference::kYade:
+        built.bond_creation.reference = BondCreation::Reference::kYade;
+        break;
+    }
     const std::vector<Wall>& all_walls = built.simulation->walls();
     for (const std::string& name : s.bonds.walls) {
       for (std::size_t w = 0; w < all_walls.size(); ++w) {

@@ -76,7 +76,9 @@ struct BondConfig {
   double time_step = 0.0;       // s: the time step from bond creation on; 0 keeps [simulation]'s
   bool time_step_auto = false;  // "auto": time_step_safety x min(grains', bonds' critical step)
   double distance_factor = 1.0;
-  std::string reference = "keep_compression";  // or "stress_free" or "yade" (BondCreation)
+  // How a new bond's reference state is set (BondCreation::Reference, docs/bonds.md).
+  enum class Reference { kKeepCompression, kStressFree, kYade };
+  Reference reference = Reference::kKeepCompression;
   bool moment_breakage = false;
   std::vector<std::string> walls;  // names of walls that grains are bonded to (default none)
   LevelRule level_rule = LevelRule::kMin;

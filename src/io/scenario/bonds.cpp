@@ -23,20 +23,15 @@ void read_bond_table(TableReader& r, const toml::table& t, const std::filesystem
   if (!std::filesystem::is_regular_file(b.table)) {
     r.fail("table", "\"" + table + "\"", "file not found at " + b.table.string());
   }
-  const std::string interpolation =
-      r.string("interpolation", "linear", "must be \"linear\" or \"logarithmic\"");
-  if (interpolation != "linear" && interpolation != "logarithmic") {
-    r.fail("interpolation", "\"" + interpolation + "\"", "must be \"linear\" or \"logarithmic\"");
-  }
-  b.interpolation =
-      interpolation == "linear" ? LevelInterpolation::kLinear : LevelInterpolation::kLogarithmic;
-  const std::string friction = r.string("friction", "sliding_coefficient",
-                                        "must be \"sliding_coefficient\" or \"friction_angle\"");
-  if (friction != "sliding_coefficient" && friction != "friction_angle") {
-    r.fail("friction", "\"" + friction + "\"",
-           "must be \"sliding_coefficient\" or \"friction_angle\" (table column to use)");
-  }
-  b.friction_from_angle = friction == "friction_angle";
+  b.interpolation = r.choice(
+      "interpolation", LevelInterpolation::kLinear,
+      {{"linear", LevelInterpolation::kLinear}, {"logarithmic", LevelInterpolation::kLogarithmic}});
+  // A value that is not a string keeps its shorter message of before choice() (messages are
+  // kept byte for byte).
+  r.string("friction", "", "must be \"sliding_coefficient\" or \"friction_angle\"");
+  b.friction_from_angle =
+      r.choice("friction", false, {{"sliding_coefficient", false}, {"friction_angle", true}},
+               "must be \"sliding_coefficient\" or \"friction_angle\" (table column to use)");
   b.bond_zero_level = r.boolean("bond_zero_level", false);
   if (r.has("table_scale")) {
     const toml::table* scale = t.get("table_scale")->as_table();
@@ -60,7 +55,6 @@ void read_bond_table(TableReader& r, const toml::table& t, const std::filesystem
 
 // parameters = "explicit": one set of bond parameters for every bond.
 void read_explicit_bond_parameters(TableReader& r, BondConfig& b) {
-  b.explicit_parameters = true;
   b.normal_cohesion = r.required_number(
       "normal_cohesion", non_negative, "must be a number >= 0 (Pa; tensile strength C_n min(R)^2)");
   b.shear_cohesion = r.required_number("shear_cohesion", non_negative,
@@ -103,33 +97,23 @@ BondConfig read_bonds(const toml::table& t, const std::string& file,
   b.distance_factor = r.number(
       "interaction_distance_factor", 1.0, [](double v) { return v >= 1.0 && v <= 3.0; },
       "must be a number in [1, 3] (pairs closer than factor * (R1 + R2) are bonded)");
-  const std::string valid_reference = "must be \"keep_compression\", \"stress_free\" or \"yade\"";
-  b.reference = r.string("reference", "keep_compression", valid_reference);
-  if (b.reference != "keep_compression" && b.reference != "stress_free" && b.reference != "yade") {
-    r.fail("reference", "\"" + b.reference + "\"", valid_reference);
-  }
+  using Reference = BondConfig::Reference;
+  b.reference = r.choice("reference", Reference::kKeepCompression,
+                         {{"keep_compression", Reference::kKeepCompression},
+                          {"stress_free", Reference::kStressFree},
+                          {"yade", Reference::kYade}});
   b.moment_breakage = r.boolean("moment_breakage", false);
   const std::string valid_scaling =
       "must be \"stress\" (cohesions kept when grains are scaled) or \"bond_number\" "
       "(cohesions times the grain scale factor)";
-  const std::string scaling = r.string("cohesion_scaling", "stress", valid_scaling);
-  if (scaling != "stress" && scaling != "bond_number") {
-    r.fail("cohesion_scaling", "\"" + scaling + "\"", valid_scaling);
-  }
-  b.cohesion_scaling_bond_number = scaling == "bond_number";
+  b.cohesion_scaling_bond_number = r.choice(
+      "cohesion_scaling", false, {{"stress", false}, {"bond_number", true}}, valid_scaling);
   b.walls = r.string_list("walls",
                           "must be an array of wall names (grains touching them are bonded to "
                           "them); [] or absent: no wall bonds");
-  const std::string rule = r.string("level_rule", "min", "must be \"min\", \"mean\" or \"max\"");
-  if (rule == "min") {
-    b.level_rule = LevelRule::kMin;
-  } else if (rule == "mean") {
-    b.level_rule = LevelRule::kMean;
-  } else if (rule == "max") {
-    b.level_rule = LevelRule::kMax;
-  } else {
-    r.fail("level_rule", "\"" + rule + "\"", "must be \"min\", \"mean\" or \"max\"");
-  }
+  b.level_rule =
+      r.choice("level_rule", LevelRule::kMin,
+               {{"min", LevelRule::kMin}, {"mean", LevelRule::kMean}, {"max", LevelRule::kMax}});
   b.rolling_stiffness_given = r.has("rolling_stiffness_coefficient");
   b.twist_stiffness_given = r.has("twist_stiffness_coefficient");
   b.rolling_stiffness_coefficient =
@@ -142,14 +126,11 @@ BondConfig read_bonds(const toml::table& t, const std::string& file,
   b.twist_friction_coefficient = r.number(
       "twist_friction_coefficient", std::numeric_limits<double>::infinity(), non_negative,
       "must be a number >= 0 (plastic twisting moment eta_tw min(R) |F_n|; omit: elastic)");
-  const std::string parameters =
-      r.string("parameters", "table", "must be \"table\" or \"explicit\"");
-  if (parameters == "table") {
-    read_bond_table(r, t, folder, b);
-  } else if (parameters == "explicit") {
+  b.explicit_parameters = r.choice("parameters", false, {{"table", false}, {"explicit", true}});
+  if (b.explicit_parameters) {
     read_explicit_bond_parameters(r, b);
   } else {
-    r.fail("parameters", "\"" + parameters + "\"", "must be \"table\" or \"explicit\"");
+    read_bond_table(r, t, folder, b);
   }
   r.finish();
   return b;

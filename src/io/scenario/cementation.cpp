@@ -45,16 +45,17 @@ CementationConfig read_cementation(const toml::table& t, const std::string& file
                                    const std::filesystem::path& folder) {
   TableReader r(t, file, "[cementation]");
   CementationConfig c;
-  const std::string model =
-      r.string("model", "homogeneous", "must be \"homogeneous\", \"binary\" or \"graded\"");
+  using Model = CementationConfig::Model;
+  c.model = r.choice("model", Model::kHomogeneous,
+                     {{"homogeneous", Model::kHomogeneous},
+                      {"binary", Model::kBinary},
+                      {"graded", Model::kGraded}});
   const auto level_ok = [](double v) { return v >= 0.0 && v <= 100.0; };
   const std::string level_valid = "must be a level in [0, 100] (% of the pore space)";
-  if (model == "homogeneous") {
-    c.model = CementationConfig::Model::kHomogeneous;
+  if (c.model == Model::kHomogeneous) {
     c.level = r.required_number("level", level_ok, level_valid);
     c.source = fmt::format("homogeneous {} %", c.level);
-  } else if (model == "binary") {
-    c.model = CementationConfig::Model::kBinary;
+  } else if (c.model == Model::kBinary) {
     c.level = r.required_number("level", level_ok, level_valid);
     c.cemented_fraction = r.required_number(
         "cemented_fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
@@ -62,8 +63,7 @@ CementationConfig read_cementation(const toml::table& t, const std::string& file
     c.groups = {{c.cemented_fraction, c.level}};
     c.source = fmt::format("binary: {} of the grains at {} %, the rest loose", c.cemented_fraction,
                            c.level);
-  } else if (model == "graded") {
-    c.model = CementationConfig::Model::kGraded;
+  } else {  // Model::kGraded
     if (r.has("groups")) {
       read_cementation_groups(r, c);
     } else {
@@ -80,8 +80,6 @@ CementationConfig read_cementation(const toml::table& t, const std::string& file
       c.groups = read_graded_model(path, static_cast<int>(number));
       c.source = fmt::format("graded model {} of {}", number, path.string());
     }
-  } else {
-    r.fail("model", "\"" + model + "\"", "must be \"homogeneous\", \"binary\" or \"graded\"");
   }
   r.finish();
   return c;

@@ -39,9 +39,8 @@ CompressionConfig read_compression(const toml::table& t, const std::string& file
   const std::string valid_peak =
       "must be \"max\" (the largest platen stress) or \"quasi_static\" (the largest where the "
       "Love-Weber stress agrees with the platen's and the inertial number is low)";
-  const std::string peak = r.string("peak", "max", valid_peak);
-  if (peak != "max" && peak != "quasi_static") r.fail("peak", "\"" + peak + "\"", valid_peak);
-  c.peak_quasi_static = peak == "quasi_static";
+  c.peak_quasi_static =
+      r.choice("peak", false, {{"max", false}, {"quasi_static", true}}, valid_peak);
   c.quasi_static_tolerance = r.number(
       "quasi_static_tolerance", c.quasi_static_tolerance, [](double v) { return v > 0 && v < 1; },
       "must be a number in (0, 1): |Love-Weber - platen| / platen of a quasi-static row");

@@ -20,20 +20,11 @@ DamageConfig read_damage(const toml::table& t, const std::string& file) {
           "levels", e, [](double v) { return v > 0 && v <= 1; }, valid));
     }
   }
-  const std::string branch =
-      r.string("branch", "before",
-               "must be \"before\" (rising branch), \"after\" (post-peak) or "
-               "\"both\"");
-  if (branch == "before") {
-    d.branch = DamageConfig::Branch::kBefore;
-  } else if (branch == "after") {
-    d.branch = DamageConfig::Branch::kAfter;
-  } else if (branch == "both") {
-    d.branch = DamageConfig::Branch::kBoth;
-  } else {
-    r.fail("branch", "\"" + branch + "\"",
-           "must be \"before\" (rising branch), \"after\" (post-peak) or \"both\"");
-  }
+  using Branch = DamageConfig::Branch;
+  d.branch =
+      r.choice("branch", Branch::kBefore,
+               {{"before", Branch::kBefore}, {"after", Branch::kAfter}, {"both", Branch::kBoth}},
+               "must be \"before\" (rising branch), \"after\" (post-peak) or \"both\"");
   d.separation_fraction =
       r.number("separation_fraction", d.separation_fraction, positive,
                "must be a number > 0 (fraction of the mean initial inter-grain distance)");

@@ -15,12 +15,14 @@ constexpr double kMaxLatticeSites = 1e8;
 
 ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path& folder) {
   ParticleSourceConfig s;
-  const std::string type = r.string("type", "file", "must be \"file\", \"sphere\" or \"lattice\"");
   s.material = r.required_string("material", "must name a [[material]]");
   s.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
   s.angular_velocity = r.vec3("angular_velocity", Vec3::Zero(), "rad/s");
-  if (type == "file") {
-    s.kind = ParticleSourceConfig::Kind::kFile;
+  using Kind = ParticleSourceConfig::Kind;
+  s.kind =
+      r.choice("type", Kind::kFile,
+               {{"file", Kind::kFile}, {"sphere", Kind::kSphere}, {"lattice", Kind::kLattice}});
+  if (s.kind == Kind::kFile) {
     const std::string valid = "must be a path to a text file of 'x y z r' lines (m)";
     const std::string file = r.required_string("file", valid);
     s.file = folder / file;
@@ -30,8 +32,7 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
     s.max_overlap = r.number(
         "max_overlap", 0.5, [](double v) { return v >= 0 && v <= 1; },
         "must be a number in [0, 1] (overlap of two spheres relative to the smaller radius)");
-  } else if (type == "sphere") {
-    s.kind = ParticleSourceConfig::Kind::kSphere;
+  } else if (s.kind == Kind::kSphere) {
     s.center = r.required_vec3("center", "m");
     s.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
     s.fixed = r.boolean("fixed", false);
@@ -53,8 +54,7 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
                "give either 'angular_velocity' or 'motion_angular_velocity'");
       }
     }
-  } else if (type == "lattice") {
-    s.kind = ParticleSourceConfig::Kind::kLattice;
+  } else {  // Kind::kLattice
     s.lower = r.required_vec3("lower", "m");
     s.upper = r.required_vec3("upper", "m");
     s.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
@@ -82,8 +82,6 @@ ParticleSourceConfig read_particles(TableReader& r, const std::filesystem::path&
                          "{:.0e}; give a larger spacing or a smaller box",
                          sites, kMaxLatticeSites));
     }
-  } else {
-    r.fail("type", "\"" + type + "\"", "must be \"file\", \"sphere\" or \"lattice\"");
   }
   r.finish();
   return s;

@@ -13,8 +13,9 @@ namespace {
 void read_distribution(const toml::table& t, const std::string& file,
                        const std::filesystem::path& folder, SampleConfig& c) {
   TableReader d(t, file, "[sample.distribution]");
-  const std::string valid = "must be \"mono\", \"uniform\", \"mixture\" or \"sieve\"";
-  c.distribution_type = d.required_string("type", valid);
+  c.distribution_type = d.required_choice<std::string_view>(
+      "type",
+      {{"mono", "mono"}, {"uniform", "uniform"}, {"mixture", "mixture"}, {"sieve", "sieve"}});
   if (c.distribution_type == "mono") {
     c.diameter = d.required_number("diameter", positive, "must be a number > 0 (m)");
   } else if (c.distribution_type == "uniform") {
@@ -38,7 +39,7 @@ void read_distribution(const toml::table& t, const std::string& file,
       d.fail("mass_fractions", fmt::format("{} values", c.mass_fractions.size()),
              fmt::format("must have one value per diameter ({})", c.diameters.size()));
     }
-  } else if (c.distribution_type == "sieve") {
+  } else {  // "sieve"
     const std::string name =
         d.required_string("file",
                           "must be the path of a sieve CSV (sieve_mm, percent_passing), e.g. "
@@ -47,8 +48,6 @@ void read_distribution(const toml::table& t, const std::string& file,
     if (!std::filesystem::is_regular_file(c.sieve_file)) {
       d.fail("file", "\"" + name + "\"", "file not found at " + c.sieve_file.string());
     }
-  } else {
-    d.fail("type", "\"" + c.distribution_type + "\"", valid);
   }
   d.finish();
 }
@@ -62,11 +61,7 @@ void read_clumps(TableReader& r, const toml::table& t, SampleConfig& c) {
   c.clump_fraction = k.required_number(
       "fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
       "must be a number in [0, 1] (fraction of the grains that end up in clumps)");
-  const std::string kind = k.string("kind", "triad", "must be \"dyad\" or \"triad\"");
-  if (kind != "dyad" && kind != "triad") {
-    k.fail("kind", "\"" + kind + "\"", "must be \"dyad\" or \"triad\"");
-  }
-  c.clump_size = kind == "dyad" ? 2 : 3;
+  c.clump_size = k.choice("kind", 3, {{"dyad", 2}, {"triad", 3}});
   c.touching_gap = k.number("touching_gap", 0.05, non_negative,
                             "must be a number >= 0 (gap / smaller radius below which two grains "
                             "touch)");
@@ -82,10 +77,8 @@ void read_templates(TableReader& r, const toml::table& t, SampleConfig& c) {
   c.template_fraction = k.required_number(
       "fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
       "must be a number in [0, 1] (fraction of the inserted grains made of the template)");
-  c.template_shape = k.string("shape", "row", "must be \"row\" or \"triangle\"");
-  if (c.template_shape != "row" && c.template_shape != "triangle") {
-    k.fail("shape", "\"" + c.template_shape + "\"", "must be \"row\" or \"triangle\"");
-  }
+  c.template_shape =
+      k.choice<std::string_view>("shape", "row", {{"row", "row"}, {"triangle", "triangle"}});
   c.template_spheres = static_cast<int>(
       k.count("spheres", 3, "must be an integer from 2 to 10 (spheres in the row)"));
   if (c.template_spheres < 2 || c.template_spheres > 10) {
@@ -127,13 +120,13 @@ SampleConfig read_sample(const toml::table& t, const std::string& file,
   c.enabled = true;
   TableReader r(t, file, "[sample]");
   c.material = r.required_string("material", "must name a [[material]] for the grains");
-  const std::string shape = r.string("shape", "cylinder", "must be \"cylinder\" or \"box\"");
-  if (shape == "cylinder") {
-    c.container.shape = Container::Shape::kCylinder;
+  using Shape = Container::Shape;
+  c.container.shape =
+      r.choice("shape", Shape::kCylinder, {{"cylinder", Shape::kCylinder}, {"box", Shape::kBox}});
+  if (c.container.shape == Shape::kCylinder) {
     c.container.diameter = r.required_number("diameter", positive, "must be a number > 0 (m)");
     c.container.height = r.required_number("height", positive, "must be a number > 0 (m)");
-  } else if (shape == "box") {
-    c.container.shape = Container::Shape::kBox;
+  } else {  // Shape::kBox
     c.container.size = r.required_vec3("size", "m");
     if (c.container.size.minCoeff() <= 0) {
       r.fail("size",
@@ -141,24 +134,16 @@ SampleConfig read_sample(const toml::table& t, const std::string& file,
                          c.container.size.z()),
              "must be three numbers > 0 (m)");
     }
-  } else {
-    r.fail("shape", "\"" + shape + "\"", "must be \"cylinder\" or \"box\"");
   }
   c.porosity = r.required_number(
       "porosity", [](double v) { return v > 0.0 && v < 1.0; },
       "must be a number in (0, 1) (void volume / container volume)");
   c.packing.target_porosity = c.porosity;
-  const std::string scaling_valid = "must be \"none\", \"grain_size\" or \"sample_size\"";
-  const std::string scaling = r.string("scaling", "none", scaling_valid);
-  if (scaling == "none") {
-    c.scaling = SampleConfig::Scaling::kNone;
-  } else if (scaling == "grain_size") {
-    c.scaling = SampleConfig::Scaling::kGrainSize;
-  } else if (scaling == "sample_size") {
-    c.scaling = SampleConfig::Scaling::kSampleSize;
-  } else {
-    r.fail("scaling", "\"" + scaling + "\"", scaling_valid);
-  }
+  using Scaling = SampleConfig::Scaling;
+  c.scaling = r.choice("scaling", Scaling::kNone,
+                       {{"none", Scaling::kNone},
+                        {"grain_size", Scaling::kGrainSize},
+                        {"sample_size", Scaling::kSampleSize}});
   const bool has_grains = r.has("grains");
   c.grains = static_cast<std::size_t>(r.count("grains", 0, "must be an integer >= 1"));
   if (has_grains && c.grains == 0) r.fail("grains", "0", "must be an integer >= 1");

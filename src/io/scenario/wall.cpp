@@ -14,14 +14,13 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
   Wall& w = c.wall;
   w.name = r.name("name", fmt::format("wall{}", index), "the wall's name, used in history.csv");
   c.material = r.required_string("material", "must name a [[material]]");
-  const std::string type =
-      r.required_string("type", "must be \"plane\", \"plate\" or \"cylinder\"");
-  if (type == "plane") {
-    w.shape = WallShape::kPlane;
+  w.shape = r.required_choice<WallShape>("type", {{"plane", WallShape::kPlane},
+                                                  {"plate", WallShape::kPlate},
+                                                  {"cylinder", WallShape::kCylinder}});
+  if (w.shape == WallShape::kPlane) {
     w.origin = r.required_vec3("point", "m");
     w.normal = r.unit_vec3("normal", Vec3::UnitZ());
-  } else if (type == "plate") {
-    w.shape = WallShape::kPlate;
+  } else if (w.shape == WallShape::kPlate) {
     w.origin = r.required_vec3("center", "m");
     w.normal = r.unit_vec3("normal", Vec3::UnitZ());
     Vec3 u = r.unit_vec3("axis_u", std::abs(w.normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY());
@@ -36,14 +35,11 @@ WallConfig read_wall(TableReader& r, std::size_t index) {
     }
     w.half_extent_u = size.x();
     w.half_extent_v = size.y();
-  } else if (type == "cylinder") {
-    w.shape = WallShape::kCylinder;
+  } else {  // WallShape::kCylinder
     w.origin = r.required_vec3("base_center", "m");
     w.normal = r.unit_vec3("axis", Vec3::UnitZ());
     w.radius = r.required_number("radius", positive, "must be a number > 0 (m)");
     w.height = r.required_number("height", positive, "must be a number > 0 (m)");
-  } else {
-    r.fail("type", "\"" + type + "\"", "must be \"plane\", \"plate\" or \"cylinder\"");
   }
   w.velocity = r.vec3("velocity", Vec3::Zero(), "m/s");
   w.velocity_path = read_motion(r, {"motion_velocity"}, "m/s")[0];
