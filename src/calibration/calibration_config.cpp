@@ -16,144 +16,11 @@
 #include "core/temporary_folder.hpp"
 #include "io/scenario.hpp"
 #include "io/sweep.hpp"
+#include "io/toml_reader.hpp"
 
 namespace micpdem {
 
 namespace {
-
-std::string describe(const toml::node& node) {
-  std::string s = toml_value_text(node);
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  return s;
-}
-
-// Reads one table of the calibration file; unknown keys are rejected by finish(), listing the
-// valid ones (the scenario reader's behaviour, so that both files answer alike).
-class Reader {
- public:
-  Reader(const toml::table& table, std::string file, std::string where)
-      : table_(table), file_(std::move(file)), where_(std::move(where)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& value,
-                         const std::string& valid) const {
-    throw InputError(fmt::format("{}: {} key '{}' = {}: {}", file_, where_, key, value, valid));
-  }
-  [[noreturn]] void fail_node(const std::string& key, const std::string& valid) {
-    fail(key, describe(*get(key)), valid);
-  }
-  [[noreturn]] void fail_missing(const std::string& key, const std::string& valid) const {
-    throw InputError(fmt::format("{}: {} is missing key '{}': {}", file_, where_, key, valid));
-  }
-  const toml::node* get(const std::string& key) {
-    known_.insert(key);
-    return table_.get(key);
-  }
-  bool has(const std::string& key) {
-    known_.insert(key);
-    return table_.contains(key);
-  }
-  template <typename Ok>
-  double number(const std::string& key, double fallback, Ok ok, const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    double v;
-    if (auto f = node->as_floating_point()) {
-      v = f->get();
-    } else if (auto i = node->as_integer()) {
-      v = static_cast<double>(i->get());
-    } else {
-      fail(key, describe(*node), valid);
-    }
-    if (!std::isfinite(v) || !ok(v)) fail(key, describe(*node), valid);
-    return v;
-  }
-  template <typename Ok>
-  double required_number(const std::string& key, Ok ok, const std::string& valid) {
-    if (!has(key)) fail_missing(key, valid);
-    return number(key, 0.0, ok, valid);
-  }
-  std::int64_t integer(const std::string& key, std::int64_t fallback, std::int64_t minimum,
-                       const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    auto i = node->as_integer();
-    if (!i || i->get() < minimum) fail(key, describe(*node), valid);
-    return i->get();
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    auto b = node->as_boolean();
-    if (!b) fail(key, describe(*node), "must be true or false");
-    return b->get();
-  }
-  std::string string(const std::string& key, const std::string& fallback,
-                     const std::string& valid) {
-    const toml::node* node = get(key);
-    if (node == nullptr) return fallback;
-    auto s = node->as_string();
-    if (!s || s->get().empty()) fail(key, describe(*node), valid);
-    return s->get();
-  }
-  std::string required_string(const std::string& key, const std::string& valid) {
-    if (!has(key)) fail_missing(key, valid);
-    return string(key, "", valid);
-  }
-  // A string or an array of non-empty strings.
-  std::vector<std::string> strings(const std::string& key, const std::string& valid) {
-    std::vector<std::string> out;
-    const toml::node* node = get(key);
-    if (node == nullptr) return out;
-    if (auto s = node->as_string()) {
-      if (s->get().empty()) fail(key, describe(*node), valid);
-      out.push_back(s->get());
-      return out;
-    }
-    auto a = node->as_array();
-    if (!a || a->empty()) fail(key, describe(*node), valid);
-    for (const toml::node& e : *a) {
-      auto s = e.as_string();
-      if (!s || s->get().empty()) fail(key, describe(*node), valid);
-      out.push_back(s->get());
-    }
-    return out;
-  }
-  void finish() const {
-    for (const auto& [key, node] : table_) {
-      const std::string k(key.str());
-      if (known_.count(k)) continue;
-      std::string valid;
-      for (const std::string& name : known_) valid += (valid.empty() ? "" : ", ") + name;
-      throw InputError(fmt::format("{}: {} has unknown key '{}' = {}: valid keys are {}", file_,
-                                   where_, k, describe(node), valid));
-    }
-  }
-  const std::string& where() const { return where_; }
-
- private:
-  const toml::table& table_;
-  std::string file_;
-  std::string where_;
-  std::set<std::string> known_;
-};
-
-const auto positive = [](double v) { return v > 0.0; };
-const auto any_value = [](double) { return true; };
-
-// The tables of an array of tables `key` of the root (an error when it is something else).
-std::vector<const toml::table*> tables_of(const toml::table& root, const std::string& key,
-                                          const std::string& file) {
-  std::vector<const toml::table*> out;
-  const toml::node* node = root.get(key);
-  if (node == nullptr) return out;
-  const toml::array* a = node->as_array();
-  if (a == nullptr || !a->is_array_of_tables()) {
-    throw InputError(fmt::format("{}: key '{}' = {}: must be an array of tables [[{}]]", file,
-                                 key, describe(*node), key));
-  }
-  for (const toml::node& e : *a) out.push_back(e.as_table());
-  return out;
-}
 
 bool valid_name(const std::string& name) {
   if (name.empty()) return false;
@@ -170,9 +37,10 @@ void read_curve_data(Target& t, const std::string& written, const std::string& f
                      const std::string& where) {
   std::ifstream in(t.data);
   if (!in) {
-    throw InputError(fmt::format("{}: {} key 'data' = \"{}\": file not found (a CSV of the "
-                                 "measured curve, relative to the calibration file)",
-                                 file, where, written));
+    throw InputError(
+        fmt::format("{}: {} key 'data' = \"{}\": file not found (a CSV of the "
+                    "measured curve, relative to the calibration file)",
+                    file, where, written));
   }
   std::string line;
   std::vector<std::pair<double, double>> rows;
@@ -202,7 +70,6 @@ void read_curve_data(Target& t, const std::string& written, const std::string& f
     t.data_y.push_back(y);
   }
 }
-
 
 // Loads the scenario of one experiment at `values`; the error without the temporary file name.
 std::string scenario_error(const CalibrationPlan& plan, std::size_t e,
@@ -246,43 +113,21 @@ std::size_t experiment_index(const CalibrationPlan& plan, const std::string& nam
   return plan.experiments.size();
 }
 
-CalibrationPlan load_calibration(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  if (!std::filesystem::is_regular_file(path)) {
-    throw InputError(fmt::format(
-        "{}: calibration file not found (give the path to a .toml file with [calibration], "
-        "[[experiment]], [[parameter]] and [[target]], see docs/calibration.md)",
-        file));
-  }
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid TOML: {}", file, e.source().begin.line,
-                                 e.source().begin.column, std::string(e.description())));
-  }
-  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
-  CalibrationPlan plan;
-  plan.file = path;
-  for (const auto& [key, node] : root) {
-    const std::string k(key.str());
-    if (k != "calibration" && k != "experiment" && k != "parameter" && k != "target") {
-      throw InputError(fmt::format(
-          "{}: unknown table or key '{}' = {}: valid are [calibration], [[experiment]], "
-          "[[parameter]], [[target]]",
-          file, k, describe(node)));
-    }
-  }
+namespace {
 
-  // [calibration]
-  CalibrationSettings& s = plan.settings;
-  s.name = path.stem().string();
+bool every_parameter_has_a_start(const CalibrationPlan& plan) {
+  return std::all_of(plan.parameters.begin(), plan.parameters.end(),
+                     [](const FreeParameter& p) { return p.start.has_value(); });
+}
+
+// [calibration]: the name, the seeds, the design and the optimiser's settings.
+void read_settings(const toml::table& root, const std::string& file, CalibrationSettings& s) {
   if (const toml::node* node = root.get("calibration")) {
     if (!node->is_table()) {
       throw InputError(fmt::format("{}: key 'calibration' = {}: must be a table [calibration]",
                                    file, describe(*node)));
     }
-    Reader r(*node->as_table(), file, "[calibration]");
+    TableReader r(*node->as_table(), file, "[calibration]");
     s.name = r.string("name", s.name, "must be a non-empty string");
     s.seed_key = r.string("seed_key", s.seed_key,
                           "must be the scenario key path of the seed, e.g. \"simulation.seed\"");
@@ -301,36 +146,36 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
     }
     s.design_points = static_cast<int>(r.integer(
         "design_points", -1, 0, "must be an integer >= 0 (Latin hypercube points; 0: none)"));
-    s.design_seed = static_cast<std::uint64_t>(
-        r.integer("design_seed", 1, 0, "must be an integer >= 0"));
-    s.local_method = r.string("local_method", s.local_method,
-                              "must be \"bobyqa\", \"sbplx\" or \"none\"");
-    if (s.local_method != "bobyqa" && s.local_method != "sbplx" && s.local_method != "none") {
-      r.fail("local_method", "\"" + s.local_method + "\"",
-             "must be \"bobyqa\", \"sbplx\" or \"none\"");
-    }
+    s.design_seed =
+        static_cast<std::uint64_t>(r.integer("design_seed", 1, 0, "must be an integer >= 0"));
+    s.local_method =
+        r.choice<std::string_view>("local_method", s.local_method,
+                                   {{"bobyqa", "bobyqa"}, {"sbplx", "sbplx"}, {"none", "none"}});
     s.max_evaluations = static_cast<int>(
         r.integer("max_evaluations", s.max_evaluations, 1, "must be an integer >= 1"));
-    s.max_wall_seconds = r.number("max_wall_seconds", 0.0, [](double v) { return v >= 0; },
-                                  "must be a number of seconds >= 0 (0: no limit)");
-    s.parameter_tolerance =
-        r.number("parameter_tolerance", s.parameter_tolerance,
-                 [](double v) { return v > 0 && v < 0.5; },
-                 "must be a step in the [0, 1] parameter space, > 0 and < 0.5");
-    s.initial_step = r.number("initial_step", s.initial_step,
-                              [](double v) { return v > 0 && v <= 0.5; },
-                              "must be a step in the [0, 1] parameter space, > 0 and <= 0.5");
-    s.sensitivity_step = r.number("sensitivity_step", s.sensitivity_step,
-                                  [](double v) { return v > 0 && v <= 0.25; },
-                                  "must be a step in the [0, 1] parameter space, > 0 and <= 0.25");
+    s.max_wall_seconds = r.number(
+        "max_wall_seconds", 0.0, [](double v) { return v >= 0; },
+        "must be a number of seconds >= 0 (0: no limit)");
+    s.parameter_tolerance = r.number(
+        "parameter_tolerance", s.parameter_tolerance, [](double v) { return v > 0 && v < 0.5; },
+        "must be a step in the [0, 1] parameter space, > 0 and < 0.5");
+    s.initial_step = r.number(
+        "initial_step", s.initial_step, [](double v) { return v > 0 && v <= 0.5; },
+        "must be a step in the [0, 1] parameter space, > 0 and <= 0.5");
+    s.sensitivity_step = r.number(
+        "sensitivity_step", s.sensitivity_step, [](double v) { return v > 0 && v <= 0.25; },
+        "must be a step in the [0, 1] parameter space, > 0 and <= 0.25");
     s.keep_runs = r.boolean("keep_runs", true);
     r.finish();
   }
+}
 
-  // [[experiment]]
-  for (const toml::table* t : tables_of(root, "experiment", file)) {
+// Every [[experiment]]: a name and its base scenario, parsed, with paths made absolute.
+void read_experiments(const toml::table& root, const std::string& file,
+                      const std::filesystem::path& folder, CalibrationPlan& plan) {
+  for (const toml::table* t : table_array(root, "experiment", file)) {
     const std::string where = fmt::format("[[experiment]] {}", plan.experiments.size());
-    Reader r(*t, file, where);
+    TableReader r(*t, file, where);
     Experiment e;
     e.name = r.required_string("name", "a name (letters, digits, _ - .), e.g. \"ucs20\"");
     if (!valid_name(e.name)) {
@@ -374,12 +219,16 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
     throw InputError(fmt::format(
         "{}: no [[experiment]]: add one with name and scenario (the base scenario it runs)", file));
   }
+}
 
-  // [[parameter]]
+// Every [[parameter]]: the keys or table columns it sets, its bounds, scale and start; then the
+// design's size, which depends on whether every parameter has a start.
+void read_parameters(const toml::table& root, const std::string& file, CalibrationPlan& plan) {
+  CalibrationSettings& s = plan.settings;
   std::set<std::string> names;
-  for (const toml::table* t : tables_of(root, "parameter", file)) {
+  for (const toml::table* t : table_array(root, "parameter", file)) {
     const std::string where = fmt::format("[[parameter]] {}", plan.parameters.size());
-    Reader r(*t, file, where);
+    TableReader r(*t, file, where);
     FreeParameter p;
     p.name = r.required_string("name", "a name (letters, digits, _ - .), e.g. \"cohesion\"");
     if (!valid_name(p.name)) {
@@ -388,14 +237,15 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
     if (!names.insert(p.name).second) {
       r.fail("name", "\"" + p.name + "\"", "is given twice: name each parameter once");
     }
-    p.keys = r.strings("keys", "must be a scenario key path or an array of them, e.g. "
-                               "[\"bonds.normal_cohesion\", \"bonds.shear_cohesion\"]");
-    const std::vector<std::string> columns = r.strings(
-        "table_columns",
-        "must be a column name of the level table or an array of them, e.g. "
-        "[\"normal_cohesion_pa\", \"shear_cohesion_pa\"]");
-    const std::string table_key = r.string("table_key", "bonds.table",
-                                           "must be the scenario key path naming the table");
+    p.keys = r.strings("keys",
+                       "must be a scenario key path or an array of them, e.g. "
+                       "[\"bonds.normal_cohesion\", \"bonds.shear_cohesion\"]");
+    const std::vector<std::string> columns =
+        r.strings("table_columns",
+                  "must be a column name of the level table or an array of them, e.g. "
+                  "[\"normal_cohesion_pa\", \"shear_cohesion_pa\"]");
+    const std::string table_key =
+        r.string("table_key", "bonds.table", "must be the scenario key path naming the table");
     if (p.keys.empty() == columns.empty()) {
       throw InputError(fmt::format(
           "{}: {} must have either 'keys' (the value is set at these key paths) or "
@@ -410,11 +260,8 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
         r.fail_node("experiments", fmt::format("names no [[experiment]] ('{}')", e));
       }
     }
-    const std::string scale = r.string("scale", "linear", "must be \"linear\" or \"log\"");
-    if (scale != "linear" && scale != "log") {
-      r.fail("scale", "\"" + scale + "\"", "must be \"linear\" or \"log\"");
-    }
-    p.scale = scale == "log" ? ParameterScale::kLog : ParameterScale::kLinear;
+    p.scale = r.choice("scale", ParameterScale::kLinear,
+                       {{"linear", ParameterScale::kLinear}, {"log", ParameterScale::kLog}});
     p.lower = r.required_number("lower", any_value, "the lower bound (a number)");
     p.upper = r.required_number("upper", any_value, "the upper bound (a number)");
     if (!(p.upper > p.lower)) {
@@ -425,8 +272,9 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
     }
     if (p.table && p.lower <= 0) r.fail_node("lower", "must be > 0 for a table multiplier");
     if (r.has("start")) {
-      p.start = r.number("start", 0.0, [&](double v) { return v >= p.lower && v <= p.upper; },
-                         fmt::format("must be within the bounds [{}, {}]", p.lower, p.upper));
+      p.start = r.number(
+          "start", 0.0, [&](double v) { return v >= p.lower && v <= p.upper; },
+          fmt::format("must be within the bounds [{}, {}]", p.lower, p.upper));
     }
     r.finish();
     plan.parameters.push_back(std::move(p));
@@ -459,17 +307,19 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
         "design must have at least 1 point",
         file));
   }
+}
 
-  // [[target]]
-  names.clear();
-  for (const toml::table* t : tables_of(root, "target", file)) {
+// Every [[target]]: a summary feature, a curve point or a measured curve, with its tolerance.
+void read_targets(const toml::table& root, const std::string& file,
+                  const std::filesystem::path& folder, CalibrationPlan& plan) {
+  std::set<std::string> names;
+  for (const toml::table* t : table_array(root, "target", file)) {
     const std::string where = fmt::format("[[target]] {}", plan.targets.size());
-    Reader r(*t, file, where);
+    TableReader r(*t, file, where);
     Target g;
-    g.experiment = r.string("experiment", plan.experiments.size() == 1
-                                              ? plan.experiments.front().name
-                                              : std::string(),
-                            "must name an [[experiment]]");
+    g.experiment = r.string(
+        "experiment", plan.experiments.size() == 1 ? plan.experiments.front().name : std::string(),
+        "must name an [[experiment]]");
     if (g.experiment.empty()) {
       r.fail_missing("experiment", "the [[experiment]] whose results it reads");
     }
@@ -485,8 +335,9 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
     }
     if (has_feature) {
       g.kind = TargetKind::kSummary;
-      g.feature = r.string("feature", "", "must be a dotted summary.json path, e.g. "
-                                          "\"compression.peak_stress\"");
+      g.feature = r.string("feature", "",
+                           "must be a dotted summary.json path, e.g. "
+                           "\"compression.peak_stress\"");
     } else {
       g.kind = has_at ? TargetKind::kCurvePoint : TargetKind::kCurve;
       g.csv = r.required_string("csv", "the result CSV, e.g. \"triaxial.csv\"");
@@ -504,16 +355,19 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
         "tolerance", positive,
         "the experimental scatter (> 0, in the unit of the value): misfit = (model - "
         "measured) / tolerance");
-    g.weight = r.number("weight", 1.0, [](double v) { return v >= 0; }, "must be a number >= 0");
+    g.weight = r.number(
+        "weight", 1.0, [](double v) { return v >= 0; }, "must be a number >= 0");
     if (has_data) {
       const std::string written = r.string("data", "", "the measured curve's CSV");
       g.data = (folder / written).lexically_normal();
       g.data_x_column = static_cast<int>(r.integer("data_x_column", 1, 1, "a 1-based column"));
       g.data_y_column = static_cast<int>(r.integer("data_y_column", 2, 1, "a 1-based column"));
-      g.data_x_scale = r.number("data_x_scale", 1.0, [](double v) { return v != 0; },
-                                "must be a non-zero factor into the result CSV's x unit");
-      g.data_y_scale = r.number("data_y_scale", 1.0, [](double v) { return v != 0; },
-                                "must be a non-zero factor into the result CSV's y unit");
+      g.data_x_scale = r.number(
+          "data_x_scale", 1.0, [](double v) { return v != 0; },
+          "must be a non-zero factor into the result CSV's x unit");
+      g.data_y_scale = r.number(
+          "data_y_scale", 1.0, [](double v) { return v != 0; },
+          "must be a non-zero factor into the result CSV's y unit");
       g.points = static_cast<int>(r.integer("points", 40, 2, "must be an integer >= 2"));
       read_curve_data(g, written, file, where);
       const toml::node* range = r.get("range");
@@ -533,9 +387,10 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
         g.range_lower = g.data_x.front();
         g.range_upper = g.data_x.back();
         if (!(g.range_lower < g.range_upper)) {
-          throw InputError(fmt::format("{}: {} key 'data': the measured x values are all {}: "
-                                       "a curve needs a range of x",
-                                       file, where, g.range_lower));
+          throw InputError(
+              fmt::format("{}: {} key 'data': the measured x values are all {}: "
+                          "a curve needs a range of x",
+                          file, where, g.range_lower));
         }
       }
     }
@@ -554,8 +409,11 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
     throw InputError(fmt::format(
         "{}: no [[target]]: add one with feature (or at, or data), value and tolerance", file));
   }
+}
 
-  // Every experiment's scenario must load with the parameters at both bounds (and at the start).
+// Every experiment's scenario must load with the parameters at both bounds (and at the start).
+void check_corners(const CalibrationPlan& plan, const std::string& file) {
+  const bool all_start = every_parameter_has_a_start(plan);
   TemporaryFolder temporary("micpdem-calibration");
   std::vector<std::vector<double>> corners(2);
   for (const FreeParameter& p : plan.parameters) {
@@ -579,6 +437,38 @@ CalibrationPlan load_calibration(const std::filesystem::path& path) {
       }
     }
   }
+}
+
+}  // namespace
+
+CalibrationPlan load_calibration(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(fmt::format(
+        "{}: calibration file not found (give the path to a .toml file with [calibration], "
+        "[[experiment]], [[parameter]] and [[target]], see docs/calibration.md)",
+        file));
+  }
+  const toml::table root = parse_toml_file(path);
+  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
+  CalibrationPlan plan;
+  plan.file = path;
+  for (const auto& [key, node] : root) {
+    const std::string k(key.str());
+    if (k != "calibration" && k != "experiment" && k != "parameter" && k != "target") {
+      throw InputError(fmt::format(
+          "{}: unknown table or key '{}' = {}: valid are [calibration], [[experiment]], "
+          "[[parameter]], [[target]]",
+          file, k, describe(node)));
+    }
+  }
+
+  plan.settings.name = path.stem().string();
+  read_settings(root, file, plan.settings);
+  read_experiments(root, file, folder, plan);
+  read_parameters(root, file, plan);
+  read_targets(root, file, folder, plan);
+  check_corners(plan, file);
   return plan;
 }
 
