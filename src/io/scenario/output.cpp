@@ -5,7 +5,7 @@
 
 namespace micpdem::scenario_sections {
 
-// [output]: intervals, ParaView files, plots, tracked particles.
+// [output]: intervals, ParaView files, plots, checkpoints, tracked particles.
 OutputConfig read_output(const toml::table& t, const std::string& file) {
   TableReader r(t, file, "[output]");
   OutputConfig c;
@@ -18,6 +18,14 @@ OutputConfig read_output(const toml::table& t, const std::string& file) {
   c.particles_vtk = r.boolean("particles_vtk", true);
   c.contacts_vtk = r.boolean("contacts_vtk", true);
   c.plots = r.boolean("plots", true);
+  c.checkpoint_interval =
+      r.count("checkpoint_interval", 0,
+              "must be an integer >= 0 (steps between checkpoints for --resume; 0: none)");
+  // Minutes: 1e6 (about two years) bounds it well inside a steady_clock duration.
+  c.checkpoint_wall_minutes = r.number(
+      "checkpoint_wall_minutes", 0.0, [](double v) { return v >= 0.0 && v <= 1e6; },
+      "must be a number from 0 to 1e6 (wall-clock minutes between checkpoints for --resume; 0: "
+      "none)");
   if (const toml::node* node = r.get("track_particles")) {
     const std::string valid =
         "must be an array of particle ids (integers >= 0, in the order "
