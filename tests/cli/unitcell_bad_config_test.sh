@@ -21,6 +21,9 @@ check '[levels]
 mapping = "volume"' '"volume"'
 check '[cement]
 yung_modulus = 1e9' "yung_modulus"
+check '[cement]
+yung_modulus = 1e9' "valid keys are .*young_modulus"
+check '[geometry' "not valid TOML"
 check '[levels]
 percent = [40, 20]' "percent"
 check '[load]
