@@ -357,6 +357,116 @@ void check_overlaps(const std::vector<SphereRecord>& records, const ParticleSour
   warnings.push_back(what);
 }
 
+// Adds [output] track_particles, checked against the `grain_count` particles made, to `tracked`
+// (which holds the fixed spheres); sorted, without repeats.
+void add_tracked_particles(const Scenario& s, std::size_t grain_count, const std::string& file,
+                           std::vector<ParticleId>& tracked) {
+  for (const std::uint64_t id : s.output.track_particles) {
+    if (id >= grain_count) {
+      throw InputError(fmt::format(
+          "{}: [output] key 'track_particles' = {}: must name particle ids 0-{} (the scenario "
+          "makes {} particles)",
+          file, id, grain_count == 0 ? 0 : grain_count - 1, grain_count));
+    }
+    tracked.push_back(static_cast<ParticleId>(id));
+  }
+  std::sort(tracked.begin(), tracked.end());
+  tracked.erase(std::unique(tracked.begin(), tracked.end()), tracked.end());
+}
+
+// [bonds] and [cementation]: when and how bonds are made, and each bond's parameters.
+void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& built) {
+  built.bonds = true;
+  built.bond_time = s.bonds.create_at_time;
+  built.bond_time_step = s.bonds.time_step;
+  built.bond_time_step_auto = s.bonds.time_step_auto;
+  built.bond_time_step_safety = s.time_step_safety;
+  built.bond_creation.distance_factor = s.bonds.distance_factor;
+  switch (s.bonds.reference) {
+    case BondConfig::Reference::kKeepCompression:
+      built.bond_creation.reference = BondCreation::Reference::kKeepCompression;
+      break;
+    case BondConfig::Reference::kStressFree:
+      built.bond_creation.reference = BondCreation::Reference::kStressFree;
+      break;
+    case BondConfig::Reference::kYade:
+      built.bond_creation.reference = BondCreation::Reference::kYade;
+      break;
+  }
+  const std::vector<Wall>& all_walls = built.simulation->walls();
+  for (const std::string& name : s.bonds.walls) {
+    for (std::size_t w = 0; w < all_walls.size(); ++w) {
+      if (all_walls[w].name == name) {
+        built.bond_creation.walls.push_back(static_cast<std::uint16_t>(w));
+      }
+    }
+  }
+  const BondConfig config = s.bonds;
+  // [bonds] cohesion_scaling = "bond_number": every strength per r^2 (and per r^3) times the
+  // grain scale factor s, so that strength / weight is that of the real-size grains.
+  const double cohesion_factor =
+      config.cohesion_scaling_bond_number ? built.sample.grain_scale_factor : 1.0;
+  auto scale_cohesions = [cohesion_factor](BondTableRow row) {
+    row.normal_cohesion *= cohesion_factor;
+    row.shear_cohesion *= cohesion_factor;
+    row.rolling_cohesion *= cohesion_factor;  // NaN (absent) stays NaN
+    row.twist_cohesion *= cohesion_factor;
+    return row;
+  };
+  const Simulation* sim = built.simulation.get();
+  auto radius_of = [sim](ParticleId id) {
+    return sim->particles().radius[sim->particles().index_of(id)];
+  };
+  if (config.explicit_parameters) {
+    BondTableRow row;
+    row.level = 100.0;
+    row.normal_cohesion = config.normal_cohesion;
+    row.shear_cohesion = config.shear_cohesion;
+    row.elastic_modulus = config.contact_modulus;
+    row.stiffness_ratio = config.stiffness_ratio;
+    row.sliding_friction_coeff = std::tan(config.friction_angle);
+    row.rolling_resistance = config.rolling_friction_coefficient;
+    row = scale_cohesions(row);
+    BondConfig c = config;
+    c.friction_from_angle = false;
+    built.bond_factory = [row, c, radius_of](ParticleId a, ParticleId b) {
+      return std::optional<BondParameters>(
+          bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
+    };
+  } else {
+    BondTable read = BondTable::read_csv(config.table);
+    try {
+      read = read.scaled(config.table_scale);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: [bonds.table_scale] {}", config.table.string(), e.what()));
+    }
+    const auto table = std::make_shared<BondTable>(std::move(read));
+    built.bond_table_range = {table->min_level(), table->max_level()};
+    std::vector<double> levels;
+    const CementationConfig& cem = s.cementation;
+    if (cem.model == CementationConfig::Model::kHomogeneous) {
+      levels.assign(grain_count, cem.level);
+    } else {
+      // A separate stream from the lattice jitter, so that changing one does not reshuffle the
+      // other.
+      levels = assign_grain_levels(grain_count, cem.groups, 0.0, s.seed ^ 0x9e3779b97f4a7c15ULL);
+    }
+    built.simulation->set_grain_levels(levels);
+    const auto shared_levels = std::make_shared<std::vector<double>>(std::move(levels));
+    built.bond_factory = [table, shared_levels, config, radius_of, scale_cohesions](
+                             ParticleId a, ParticleId b) {
+      const double level =
+          bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
+      if (level <= 0.0 && !config.bond_zero_level) return std::optional<BondParameters>();
+      BondParameters p =
+          bond_parameters_from_row(scale_cohesions(table->at(level, config.interpolation)),
+                                   radius_of(a), radius_of(b), config);
+      p.level = level;  // the bond's own level, also where the table clamps
+      return std::optional<BondParameters>(p);
+    };
+  }
+}
+
 }  // namespace
 
 BuiltScenario build_simulation(const Scenario& s) {
@@ -481,19 +591,7 @@ BuiltScenario build_simulation(const Scenario& s) {
   settings.skin = s.verlet_skin;
   settings.sort_interval = s.sort_interval;
   const std::size_t grain_count = particles.size();
-  for (const std::uint64_t id : s.output.track_particles) {
-    if (id >= grain_count) {
-      throw InputError(fmt::format(
-          "{}: [output] key 'track_particles' = {}: must name particle ids 0-{} (the scenario "
-          "makes {} particles)",
-          file, id, grain_count == 0 ? 0 : grain_count - 1, grain_count));
-    }
-    built.tracked_particles.push_back(static_cast<ParticleId>(id));
-  }
-  std::sort(built.tracked_particles.begin(), built.tracked_particles.end());
-  built.tracked_particles.erase(
-      std::unique(built.tracked_particles.begin(), built.tracked_particles.end()),
-      built.tracked_particles.end());
+  add_tracked_particles(s, grain_count, file, built.tracked_particles);
   built.simulation = std::make_unique<Simulation>(std::move(materials), std::move(particles),
                                                   std::move(walls), settings);
   for (Motion& m : motions) {
@@ -508,97 +606,7 @@ BuiltScenario build_simulation(const Scenario& s) {
                                    fmt::join(group, ", "), e.what()));
     }
   }
-  if (s.bonds.enabled) {
-    built.bonds = true;
-    built.bond_time = s.bonds.create_at_time;
-    built.bond_time_step = s.bonds.time_step;
-    built.bond_time_step_auto = s.bonds.time_step_auto;
-    built.bond_time_step_safety = s.time_step_safety;
-    built.bond_creation.distance_factor = s.bonds.distance_factor;
-    switch (s.bonds.reference) {
-      case BondConfig::Reference::kKeepCompression:
-        built.bond_creation.reference = BondCreation::Reference::kKeepCompression;
-        break;
-      case BondConfig::Reference::kStressFree:
-        built.bond_creation.reference = BondCreation::Reference::kStressFree;
-        break;
-      case BondConfig::Reference::kYade:
-        built.bond_creation.reference = BondCreation::Reference::kYade;
-        break;
-    }
-    const std::vector<Wall>& all_walls = built.simulation->walls();
-    for (const std::string& name : s.bonds.walls) {
-      for (std::size_t w = 0; w < all_walls.size(); ++w) {
-        if (all_walls[w].name == name) {
-          built.bond_creation.walls.push_back(static_cast<std::uint16_t>(w));
-        }
-      }
-    }
-    const BondConfig config = s.bonds;
-    // [bonds] cohesion_scaling = "bond_number": every strength per r^2 (and per r^3) times the
-    // grain scale factor s, so that strength / weight is that of the real-size grains.
-    const double cohesion_factor =
-        config.cohesion_scaling_bond_number ? built.sample.grain_scale_factor : 1.0;
-    auto scale_cohesions = [cohesion_factor](BondTableRow row) {
-      row.normal_cohesion *= cohesion_factor;
-      row.shear_cohesion *= cohesion_factor;
-      row.rolling_cohesion *= cohesion_factor;  // NaN (absent) stays NaN
-      row.twist_cohesion *= cohesion_factor;
-      return row;
-    };
-    const Simulation* sim = built.simulation.get();
-    auto radius_of = [sim](ParticleId id) {
-      return sim->particles().radius[sim->particles().index_of(id)];
-    };
-    if (config.explicit_parameters) {
-      BondTableRow row;
-      row.level = 100.0;
-      row.normal_cohesion = config.normal_cohesion;
-      row.shear_cohesion = config.shear_cohesion;
-      row.elastic_modulus = config.contact_modulus;
-      row.stiffness_ratio = config.stiffness_ratio;
-      row.sliding_friction_coeff = std::tan(config.friction_angle);
-      row.rolling_resistance = config.rolling_friction_coefficient;
-      row = scale_cohesions(row);
-      BondConfig c = config;
-      c.friction_from_angle = false;
-      built.bond_factory = [row, c, radius_of](ParticleId a, ParticleId b) {
-        return std::optional<BondParameters>(
-            bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
-      };
-    } else {
-      BondTable read = BondTable::read_csv(config.table);
-      try {
-        read = read.scaled(config.table_scale);
-      } catch (const InputError& e) {
-        throw InputError(fmt::format("{}: [bonds.table_scale] {}", config.table.string(), e.what()));
-      }
-      const auto table = std::make_shared<BondTable>(std::move(read));
-      built.bond_table_range = {table->min_level(), table->max_level()};
-      std::vector<double> levels;
-      const CementationConfig& cem = s.cementation;
-      if (cem.model == CementationConfig::Model::kHomogeneous) {
-        levels.assign(grain_count, cem.level);
-      } else {
-        // A separate stream from the lattice jitter, so that changing one does not reshuffle the
-        // other.
-        levels = assign_grain_levels(grain_count, cem.groups, 0.0, s.seed ^ 0x9e3779b97f4a7c15ULL);
-      }
-      built.simulation->set_grain_levels(levels);
-      const auto shared_levels = std::make_shared<std::vector<double>>(std::move(levels));
-      built.bond_factory = [table, shared_levels, config, radius_of, scale_cohesions](
-                               ParticleId a, ParticleId b) {
-        const double level =
-            bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
-        if (level <= 0.0 && !config.bond_zero_level) return std::optional<BondParameters>();
-        BondParameters p =
-            bond_parameters_from_row(scale_cohesions(table->at(level, config.interpolation)),
-                                     radius_of(a), radius_of(b), config);
-        p.level = level;  // the bond's own level, also where the table clamps
-        return std::optional<BondParameters>(p);
-      };
-    }
-  }
+  if (s.bonds.enabled) set_up_bonds(s, grain_count, built);
   return built;
 }
 
