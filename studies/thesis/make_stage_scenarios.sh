@@ -25,6 +25,42 @@ cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
 here="$(cd "$(dirname "$0")" && pwd)"
 mkdir -p "$here/triaxial/cemented" "$here/predict" "$here/ucs"
 
+simulation_block() {  # $1 name
+  cat <<TOML
+[simulation]
+name = "$1"
+seed = 1
+gravity = [0, 0, -9.81]
+local_damping = 0.4
+time_step_safety = 0.5
+
+TOML
+}
+
+output_block() {
+  cat <<TOML
+[output]
+history_interval = 1000
+snapshot_interval = 0
+
+TOML
+}
+
+triaxial_block() {  # $1 a comment after max_axial_strain
+  cat <<TOML
+[triaxial]
+top = "top"
+bottom = "bottom"
+remove_at_start = ["mould"]
+confining_pressure = 1e5
+pressure_ramp_time = 0.01
+strain_rate = 1.0
+max_axial_strain = 0.20$1
+stop_after_drop = 0.3
+record_interval = 200
+TOML
+}
+
 # The grains and the sample of the triaxial stage (thesis section 4.3: 50 x 100 mm, 0.2-0.8 mm).
 grains_block() {  # $1 grains
   cat <<TOML
@@ -91,18 +127,9 @@ for level in 20 35 55 70 88; do
 # (homogeneous level $level %) with the unit cell's level table; the calibration
 # (triaxial_cemented_calibration.toml) multiplies the table's cohesions and modulus.
 # $samples_written
-[simulation]
-name = "triaxial-cemented-$level"
-seed = 1
-gravity = [0, 0, -9.81]
-local_damping = 0.4
-time_step_safety = 0.5
-
-[output]
-history_interval = 1000
-snapshot_interval = 0
-
 TOML
+    simulation_block "triaxial-cemented-$level"
+    output_block
     grains_block 3000
     echo
     cohesion_mult="" bonds_block "../../../.."
@@ -112,17 +139,8 @@ TOML
 model = "homogeneous"
 level = $level
 
-[triaxial]
-top = "top"
-bottom = "bottom"
-remove_at_start = ["mould"]
-confining_pressure = 1e5
-pressure_ramp_time = 0.01
-strain_rate = 1.0
-max_axial_strain = 0.20   # the measured peaks of 35-88 % lie at 15-19 % strain
-stop_after_drop = 0.3
-record_interval = 200
 TOML
+    triaxial_block "   # the measured peaks of 35-88 % lie at 15-19 % strain"
   } >"$here/triaxial/cemented/triaxial_$level.toml"
 done
 
@@ -143,18 +161,9 @@ fi
 # x $rolling_mult on the unit cell's table ([bonds.table_scale]; where they come from and how well they
 # match: docs/reproduction.md). 3 000 grains of 0.2-0.8 mm scaled to the 50 x 100 mm column.
 # $written
-[simulation]
-name = "predict-triaxial"
-seed = 1
-gravity = [0, 0, -9.81]
-local_damping = 0.4
-time_step_safety = 0.5
-
-[output]
-history_interval = 1000
-snapshot_interval = 0
-
 TOML
+  simulation_block "predict-triaxial"
+  output_block
   grains_block 3000
   echo
   bonds_block "../../.."
@@ -164,16 +173,9 @@ TOML
 model = "homogeneous"
 level = 50
 
-[triaxial]
-top = "top"
-bottom = "bottom"
-remove_at_start = ["mould"]
-confining_pressure = 1e5
-pressure_ramp_time = 0.01
-strain_rate = 1.0
-max_axial_strain = 0.20
-stop_after_drop = 0.3
-record_interval = 200
+TOML
+  triaxial_block ""
+  cat <<TOML
 
 [damage]
 levels = [0.1, 0.2, 0.5, 0.75, 1.0]
@@ -181,12 +183,7 @@ TOML
 } >"$here/predict/triaxial.toml"
 
 ucs_body() {
-  cat <<TOML
-[output]
-history_interval = 1000
-snapshot_interval = 0
-
-TOML
+  output_block
   grains_block 3000
   echo
   bonds_block "../../.."
@@ -221,14 +218,8 @@ TOML
 #   simulation.seed    the sample; run 3 seeds for a mean and a scatter
 #   micpdem run studies/thesis/predict/ucs.toml --out DIR --set cementation.level=60
 # $written
-[simulation]
-name = "predict-ucs"
-seed = 1
-gravity = [0, 0, -9.81]
-local_damping = 0.4
-time_step_safety = 0.5
-
 TOML
+  simulation_block "predict-ucs"
   ucs_body
 } >"$here/predict/ucs.toml"
 
@@ -239,14 +230,8 @@ TOML
 # predict/ucs.toml, swept.
 #   micpdem sweep studies/thesis/ucs/ucs_stage.toml --out DIR/ucs --jobs 2
 # $written
-[simulation]
-name = "thesis-ucs"
-seed = 1
-gravity = [0, 0, -9.81]
-local_damping = 0.4
-time_step_safety = 0.5
-
 TOML
+  simulation_block "thesis-ucs"
   ucs_body
   cat <<TOML
 
