@@ -28,43 +28,8 @@ std::string quoted(const std::string& s) {
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
 }
-}  // namespace
 
-std::string map_gnuplot_script(const SurfaceLayout& layout, const std::vector<MapPlot>& plots) {
-  const ImageSize size = map_image_size(layout);
-  std::string s = fmt::format(
-      "# micpdem surface maps (docs/damage.md); run: gnuplot this_file\n"
-      "set terminal pngcairo size {},{} font 'sans,11'\n"
-      "set datafile separator ','\n"
-      "set size ratio -1\n"
-      "set xrange [{}:{}]\nset yrange [{}:{}]\n"
-      "set xlabel '{} [mm]'\nset ylabel 'height z [mm]'\n"
-      "set palette defined (0 '#30123b', 0.25 '#4686fb', 0.5 '#1ae4b6', 0.75 '#faba39', "
-      "1 '#7a0403')\n"
-      "set style fill solid 1.0 noborder\nunset key\n",
-      size.width, size.height, layout.u_min * 1e3, layout.u_max * 1e3, layout.z_min * 1e3,
-      layout.z_max * 1e3,
-      layout.view == SurfaceView::kUnrolled ? "arc length R theta" : "x (camera on -y)");
-  const double du = 0.5e3 * layout.cell_u(), dz = 0.5e3 * layout.cell_z();
-  for (const MapPlot& p : plots) {
-    // A flat range would make gnuplot refuse the colour bar; widen it symmetrically.
-    double low = p.low, high = p.high;
-    if (!(high > low)) {
-      const double pad = std::max(1e-12, 1e-6 * std::abs(low));
-      low -= pad;
-      high += pad;
-    }
-    s += fmt::format(
-        "set output {}\nset title {} noenhanced\nset cblabel {} noenhanced\nset cbrange [{}:{}]\n"
-        "plot {} skip 1 using ($1*1e3):($2*1e3):({}):({}):3 with boxxyerror fillcolor palette\n",
-        quoted(p.png.string()), quoted(p.title), quoted(p.colour_label), low, high,
-        quoted(p.csv.string()), du, dz);
-  }
-  s += "unset output\n";
-  return s;
-}
-
-namespace {
+// The start of every map and network script: terminal, equal axes in mm, the palette.
 std::string view_header(const SurfaceLayout& layout, const char* what) {
   const ImageSize size = map_image_size(layout);
   return fmt::format(
@@ -81,17 +46,36 @@ std::string view_header(const SurfaceLayout& layout, const char* what) {
       layout.z_max * 1e3,
       layout.view == SurfaceView::kUnrolled ? "arc length R theta" : "x (camera on -y)");
 }
+
+// The colour bar's range; a flat one would make gnuplot refuse the colour bar, so it is widened
+// symmetrically.
+std::pair<double, double> colour_range(const MapPlot& p) {
+  if (p.high > p.low) return {p.low, p.high};
+  const double pad = std::max(1e-12, 1e-6 * std::abs(p.low));
+  return {p.low - pad, p.high + pad};
+}
 }  // namespace
+
+std::string map_gnuplot_script(const SurfaceLayout& layout, const std::vector<MapPlot>& plots) {
+  std::string s = view_header(layout, "surface maps") + "set style fill solid 1.0 noborder\n";
+  const double du = 0.5e3 * layout.cell_u(), dz = 0.5e3 * layout.cell_z();
+  for (const MapPlot& p : plots) {
+    const auto [low, high] = colour_range(p);
+    s += fmt::format(
+        "set output {}\nset title {} noenhanced\nset cblabel {} noenhanced\nset cbrange [{}:{}]\n"
+        "plot {} skip 1 using ($1*1e3):($2*1e3):({}):({}):3 with boxxyerror fillcolor palette\n",
+        quoted(p.png.string()), quoted(p.title), quoted(p.colour_label), low, high,
+        quoted(p.csv.string()), du, dz);
+  }
+  s += "unset output\n";
+  return s;
+}
+
 
 std::string network_gnuplot_script(const SurfaceLayout& layout, const std::vector<MapPlot>& plots) {
   std::string s = view_header(layout, "inter-grain networks");
   for (const MapPlot& p : plots) {
-    double low = p.low, high = p.high;
-    if (!(high > low)) {
-      const double pad = std::max(1e-12, 1e-6 * std::abs(low));
-      low -= pad;
-      high += pad;
-    }
+    const auto [low, high] = colour_range(p);
     // Separated pairs (column 6) drawn again, thicker, so that the cracks stand out as in the
     // study; filtered on x (an undefined colour column would drop the palette of the whole plot).
     s += fmt::format(
