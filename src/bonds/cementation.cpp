@@ -193,33 +193,57 @@ const std::vector<std::string>& BondTable::scalable_columns() {
   return names;
 }
 
-BondTable BondTable::scaled(const std::vector<std::pair<std::string, double>>& multipliers) const {
+namespace {
+double BondTableRow::*scalable_member(const std::string& name) {
+  if (name == "normal_cohesion_pa") return &BondTableRow::normal_cohesion;
+  if (name == "shear_cohesion_pa") return &BondTableRow::shear_cohesion;
+  if (name == "elastic_modulus_pa") return &BondTableRow::elastic_modulus;
+  if (name == "rolling_resistance_coeff") return &BondTableRow::rolling_resistance;
+  if (name == "twist_resistance_coeff") return &BondTableRow::twist_resistance;
+  if (name == "rolling_stiffness_coeff") return &BondTableRow::rolling_stiffness_coeff;
+  if (name == "twist_stiffness_coeff") return &BondTableRow::twist_stiffness_coeff;
+  if (name == "rolling_cohesion_pa") return &BondTableRow::rolling_cohesion;
+  if (name == "twist_cohesion_pa") return &BondTableRow::twist_cohesion;
+  throw InputError(fmt::format("'{}' is not a column that can be scaled (valid: {})", name,
+                               fmt::join(BondTable::scalable_columns(), ", ")));
+}
+}  // namespace
+
+BondTable BondTable::scaled(const std::vector<std::pair<std::string, double>>& multipliers,
+                            const std::vector<std::pair<std::string, double>>& level_exponents) const {
   BondTable out = *this;
-  for (const auto& [name, factor] : multipliers) {
-    double BondTableRow::*member = nullptr;
-    if (name == "normal_cohesion_pa") member = &BondTableRow::normal_cohesion;
-    if (name == "shear_cohesion_pa") member = &BondTableRow::shear_cohesion;
-    if (name == "elastic_modulus_pa") member = &BondTableRow::elastic_modulus;
-    if (name == "rolling_resistance_coeff") member = &BondTableRow::rolling_resistance;
-    if (name == "twist_resistance_coeff") member = &BondTableRow::twist_resistance;
-    if (name == "rolling_stiffness_coeff") member = &BondTableRow::rolling_stiffness_coeff;
-    if (name == "twist_stiffness_coeff") member = &BondTableRow::twist_stiffness_coeff;
-    if (name == "rolling_cohesion_pa") member = &BondTableRow::rolling_cohesion;
-    if (name == "twist_cohesion_pa") member = &BondTableRow::twist_cohesion;
-    if (member == nullptr) {
-      throw InputError(fmt::format("'{}' is not a column that can be scaled (valid: {})", name,
-                                   fmt::join(scalable_columns(), ", ")));
-    }
-    if (!(std::isfinite(factor) && factor > 0)) {
-      throw InputError(fmt::format("'{}' = {}: the multiplier must be a number > 0", name, factor));
-    }
-    // The stiffnesses follow the modulus (k_n = 2 E_c R1 R2 / (R1 + R2)), their ratio is kept;
-    // a column the table does not have (NaN) or an elastic twist (+inf) stays as it is.
+  // The stiffnesses follow the modulus (k_n = 2 E_c R1 R2 / (R1 + R2)), their ratio is kept;
+  // a column the table does not have (NaN) is an error, an elastic twist (+inf) stays as it is.
+  const auto member_of = [&](const std::string& name) {
+    double BondTableRow::*member = scalable_member(name);
     if (std::all_of(out.rows_.begin(), out.rows_.end(),
                     [&](const BondTableRow& row) { return std::isnan(row.*member); })) {
       throw InputError(fmt::format("'{}': the table has no such column to scale", name));
     }
+    return member;
+  };
+  for (const auto& [name, factor] : multipliers) {
+    double BondTableRow::*member = member_of(name);
+    if (!(std::isfinite(factor) && factor > 0)) {
+      throw InputError(fmt::format("'{}' = {}: the multiplier must be a number > 0", name, factor));
+    }
     for (BondTableRow& row : out.rows_) row.*member *= factor;
+  }
+  for (const auto& [name, exponent] : level_exponents) {
+    double BondTableRow::*member = member_of(name);
+    if (!std::isfinite(exponent)) {
+      throw InputError(fmt::format("'{}' = {}: the level exponent must be a finite number", name,
+                                   exponent));
+    }
+    if (exponent == 0.0) continue;
+    for (BondTableRow& row : out.rows_) {
+      if (row.level <= 0.0) {
+        throw InputError(fmt::format(
+            "'{}' = {}: a level exponent needs every row's level > 0 (the table has a row at {} %)",
+            name, exponent, row.level));
+      }
+      row.*member *= std::pow(row.level / kScaleReferenceLevel, exponent);
+    }
   }
   return out;
 }

@@ -41,8 +41,13 @@ class BondTable {
   BondTableRow at(double level, LevelInterpolation interpolation) const;
   const std::vector<BondTableRow>& rows() const { return rows_; }
   // The table with every value of the named columns multiplied (BondTable::kScalableColumns);
-  // throws InputError for another name or a multiplier that is not finite and > 0.
-  BondTable scaled(const std::vector<std::pair<std::string, double>>& multipliers) const;
+  // throws InputError for another name or a multiplier that is not finite and > 0. With
+  // `level_exponents` (column -> p) each row's value is also multiplied by
+  // (row level / kScaleReferenceLevel)^p, so one multiplier and one exponent change how a column
+  // grows with the level; a table with a row at level <= 0 cannot take an exponent.
+  BondTable scaled(const std::vector<std::pair<std::string, double>>& multipliers,
+                   const std::vector<std::pair<std::string, double>>& level_exponents = {}) const;
+  static constexpr double kScaleReferenceLevel = 50.0;  // %
   static const std::vector<std::string>& scalable_columns();
   double min_level() const { return rows_.front().level; }
   double max_level() const { return rows_.back().level; }

@@ -440,6 +440,12 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
     } catch (const InputError& e) {
       throw InputError(fmt::format("{}: [bonds.table_scale] {}", config.table.string(), e.what()));
     }
+    try {
+      read = read.scaled({}, config.table_scale_exponent);
+    } catch (const InputError& e) {
+      throw InputError(
+          fmt::format("{}: [bonds.table_scale_exponent] {}", config.table.string(), e.what()));
+    }
     const auto table = std::make_shared<BondTable>(std::move(read));
     built.bond_table_range = {table->min_level(), table->max_level()};
     std::vector<double> levels;

@@ -93,6 +93,9 @@ struct BondConfig {
   bool bond_zero_level = false;      // bond pairs whose level is 0 (with the table's 0 % row)
   // [bonds.table_scale]: column name -> multiplier on every row (a calibrated set's multipliers).
   std::vector<std::pair<std::string, double>> table_scale;
+  // [bonds.table_scale_exponent]: column name -> p; each row's value also times
+  // (row level / 50 %)^p (BondTable::scaled).
+  std::vector<std::pair<std::string, double>> table_scale_exponent;
   double rolling_stiffness_coefficient = 0;  // k_r = coeff k_s R1 R2 on bonds
   double twist_stiffness_coefficient = 0;
   // Given in [bonds]: then they override a table's rolling/twist_stiffness_coeff columns.

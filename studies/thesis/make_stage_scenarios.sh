@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Writes the cemented stages' scenarios from the calibrated sets (docs/reproduction.md): the
 # loose stage's grain parameters (data/calibrated/triaxial_loose.toml) and the cemented stage's
-# multipliers on the unit cell's level table (cohesions, bond modulus, rolling limit). Run again
-# when a calibration changes; the files name the values they were written with.
+# multipliers on the unit cell's level table (cohesions, bond modulus, rolling limit) and their
+# level exponents (cohesions, bond modulus: each row times (level / 50 %)^p). Run again when a
+# calibration changes; the files name the values they were written with.
 #   studies/thesis/make_stage_scenarios.sh FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS \
-#       [COHESION_MULTIPLIER MODULUS_MULTIPLIER ROLLING_LIMIT_MULTIPLIER]
+#       [COHESION_MULTIPLIER MODULUS_MULTIPLIER ROLLING_LIMIT_MULTIPLIER \
+#        [COHESION_LEVEL_EXPONENT MODULUS_LEVEL_EXPONENT]]
 # Writes:
 #   triaxial/cemented/triaxial_{20,35,55,70,88}.toml  the cemented calibration samples (3 000
 #       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
@@ -12,16 +14,21 @@
 #       inputs cementation.level and triaxial.confining_pressure (micpdem run --set)
 #   ucs/ucs_stage.toml  the UCS stage: the template at 20, 35, 70 % x 3 seeds (micpdem sweep)
 set -euo pipefail
-if [ $# != 3 ] && [ $# != 6 ]; then
-  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT]" >&2
+if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ]; then
+  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP]]" >&2
   exit 2
 fi
-for v in "$@"; do
+for v in "${@:1:6}"; do
   python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>0 else 1)" "$v" 2>/dev/null \
     || { echo "error: '$v' is not a number > 0" >&2; exit 2; }
 done
+for v in "${@:7:2}"; do
+  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and abs(x)<=10 else 1)" "$v" 2>/dev/null \
+    || { echo "error: level exponent '$v' is not a number from -10 to 10" >&2; exit 2; }
+done
 friction=$1 rolling=$2 modulus=$3
 cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
+cohesion_exp=${7:-0} modulus_exp=${8:-0}
 here="$(cd "$(dirname "$0")" && pwd)"
 mkdir -p "$here/triaxial/cemented" "$here/predict" "$here/ucs"
 
@@ -112,6 +119,13 @@ rolling_cohesion_pa = $cohesion_mult
 twist_cohesion_pa = $cohesion_mult
 elastic_modulus_pa = $modulus_mult
 rolling_resistance_coeff = $rolling_mult
+
+[bonds.table_scale_exponent]       # times (level / 50 %)^p on every row
+normal_cohesion_pa = $cohesion_exp
+shear_cohesion_pa = $cohesion_exp
+rolling_cohesion_pa = $cohesion_exp
+twist_cohesion_pa = $cohesion_exp
+elastic_modulus_pa = $modulus_exp
 TOML
   fi
 }
@@ -157,9 +171,10 @@ fi
 #   triaxial.confining_pressure  Pa
 #   simulation.seed              the sample; run 3 seeds for a mean and a scatter
 #   micpdem run studies/thesis/predict/triaxial.toml --out DIR --set cementation.level=50 --set triaxial.confining_pressure=3e5
-# Grains from the loose stage; cohesions x $cohesion_mult, bond modulus x $modulus_mult, rolling limit
-# x $rolling_mult on the unit cell's table ([bonds.table_scale]; where they come from and how well they
-# match: docs/reproduction.md). 3 000 grains of 0.2-0.8 mm scaled to the 50 x 100 mm column.
+# Grains from the loose stage; cohesions x $cohesion_mult (level exponent $cohesion_exp), bond modulus
+# x $modulus_mult (level exponent $modulus_exp), rolling limit x $rolling_mult on the unit cell's table
+# ([bonds.table_scale], [bonds.table_scale_exponent]; where they come from and how well they match:
+# docs/reproduction.md). 3 000 grains of 0.2-0.8 mm scaled to the 50 x 100 mm column.
 # $written
 TOML
   simulation_block "predict-triaxial"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # [bonds.table_scale] (docs/scenario-format.md): multipliers on a level table's columns, as a
 # calibration's best values are stored. A run with the multipliers gives the same bits as a run
-# on a copy of the table with those columns multiplied; a bad column or multiplier is one line,
-# exit code 2, nothing written.
+# on a copy of the table with those columns multiplied, and [bonds.table_scale_exponent] the same
+# bits as a copy whose rows are also multiplied by (level / 50 %)^p; a bad column, multiplier or
+# exponent is one line, exit code 2, nothing written.
 # Usage: table_scale_test.sh MICPDEM DATA_DIR
 set -u
 micpdem="$1"
@@ -82,7 +83,43 @@ done
 [ "$(hash "$work/by_scale/summary.json")" != "$(hash "$work/plain/summary.json")" ] \
   || fail "table_scale has no effect"
 
-for bad in $'[bonds.table_scale]\nnormal_cohesion = 0.5' $'[bonds.table_scale]\nnormal_cohesion_pa = 0' \
+# Level exponents: each row times (level / 50)^p, after the multipliers.
+python3 - "$table" "$work/scaled_exp.csv" <<'PY'
+import csv, sys
+# The stiffness columns stay: their ratio, read as k_s / k_n, is then the same bits.
+factors = {"normal_cohesion_pa": 0.5, "elastic_modulus_pa": 1e-3}
+exponents = {"normal_cohesion_pa": -1.5, "elastic_modulus_pa": 0.7, "shear_cohesion_pa": 2.0}
+with open(sys.argv[1]) as f:
+    lines = [l for l in f if not l.startswith("#")]
+rows = list(csv.reader(lines))
+header = rows[0]
+out = [header]
+for r in rows[1:]:
+    level = float(r[header.index("cementation_percent")])
+    row = []
+    for h, v in zip(header, r):
+        if h in factors or h in exponents:
+            x = float(v) * factors.get(h, 1.0)
+            x *= (level / 50.0) ** exponents.get(h, 0.0)
+            row.append(repr(x))
+        else:
+            row.append(v)
+    out.append(row)
+csv.writer(open(sys.argv[2], "w", newline="")).writerows(out)
+PY
+write_scenario "$work/by_exp.toml" "$table" $'[bonds.table_scale]\nnormal_cohesion_pa = 0.5\nelastic_modulus_pa = 1e-3\n[bonds.table_scale_exponent]\nnormal_cohesion_pa = -1.5\nelastic_modulus_pa = 0.7\nshear_cohesion_pa = 2.0'
+write_scenario "$work/by_exp_copy.toml" "$work/scaled_exp.csv" ""
+for c in by_exp by_exp_copy; do
+  "$micpdem" run "$work/$c.toml" --out "$work/$c" -q >/dev/null 2>"$work/$c.err" \
+    || fail "$c run failed: $(cat "$work/$c.err")"
+done
+[ "$(hash "$work/by_exp/summary.json")" = "$(hash "$work/by_exp_copy/summary.json")" ] \
+  || fail "table_scale_exponent and a level-scaled copy of the table differ"
+[ "$(hash "$work/by_exp/summary.json")" != "$(hash "$work/by_scale/summary.json")" ] \
+  || fail "table_scale_exponent has no effect"
+
+for bad in $'[bonds.table_scale]\nnormal_cohesion = 0.5' $'[bonds.table_scale_exponent]\nnormal_cohesion_pa = 11' \
+           $'[bonds.table_scale_exponent]\nnormal_cohesion = 1' $'[bonds.table_scale]\nnormal_cohesion_pa = 0' \
            $'[bonds.table_scale]\nnormal_cohesion_pa = "x"'; do
   write_scenario "$work/bad.toml" "$table" "$bad"
   err=$("$micpdem" run "$work/bad.toml" --out "$work/bad" 2>&1 >/dev/null)
@@ -96,4 +133,10 @@ write_scenario "$work/bad.toml" "$data/cementation_bond_params.csv" $'[bonds.tab
 err=$("$micpdem" run "$work/bad.toml" --out "$work/bad" 2>&1 >/dev/null)
 [ $? = 2 ] && grep -q "no such column" <<<"$err" || fail "missing column accepted: $err"
 [ ! -e "$work/bad" ] || fail "missing column: wrote $work/bad"
+# A level exponent on a table with a 0 % row (the study's table) has no value there.
+write_scenario "$work/bad.toml" "$data/cementation_bond_params.csv" $'[bonds.table_scale_exponent]\nnormal_cohesion_pa = 0.5'
+err=$("$micpdem" run "$work/bad.toml" --out "$work/bad" 2>&1 >/dev/null)
+[ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q "table_scale_exponent.*level > 0" <<<"$err" \
+  || fail "exponent on a 0 % row accepted: $err"
+[ ! -e "$work/bad" ] || fail "exponent on a 0 % row: wrote $work/bad"
 echo PASS

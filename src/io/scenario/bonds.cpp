@@ -33,24 +33,31 @@ void read_bond_table(TableReader& r, const toml::table& t, const std::filesystem
       r.choice("friction", false, {{"sliding_coefficient", false}, {"friction_angle", true}},
                "must be \"sliding_coefficient\" or \"friction_angle\" (table column to use)");
   b.bond_zero_level = r.boolean("bond_zero_level", false);
-  if (r.has("table_scale")) {
-    const toml::table* scale = t.get("table_scale")->as_table();
-    const std::string valid =
-        fmt::format("must be a table of column = multiplier (> 0), columns: {}",
-                    fmt::join(BondTable::scalable_columns(), ", "));
-    if (scale == nullptr) r.fail("table_scale", "(not a table)", valid);
+  // Both sections list table columns: table_scale a multiplier (> 0), table_scale_exponent a
+  // level exponent (finite, |p| <= 10).
+  const auto read_column_numbers = [&](const char* section, const char* what, auto valid_value,
+                                       std::vector<std::pair<std::string, double>>& into) {
+    if (!r.has(section)) return;
+    const toml::table* scale = t.get(section)->as_table();
+    const std::string valid = fmt::format("must be a table of column = {}, columns: {}", what,
+                                          fmt::join(BondTable::scalable_columns(), ", "));
+    if (scale == nullptr) r.fail(section, "(not a table)", valid);
     for (const auto& [key, node] : *scale) {
       const std::string name(key.str());
       const auto& names = BondTable::scalable_columns();
-      const std::optional<double> v = node.value<double>();
+      const std::optional<double> v = node.template value<double>();
       if (std::find(names.begin(), names.end(), name) == names.end() || !v || !std::isfinite(*v) ||
-          *v <= 0) {
-        throw InputError(fmt::format("{}: [bonds.table_scale] key '{}' = {}: {}", file, name,
+          !valid_value(*v)) {
+        throw InputError(fmt::format("{}: [bonds.{}] key '{}' = {}: {}", file, section, name,
                                      describe(node), valid));
       }
-      b.table_scale.emplace_back(name, *v);
+      into.emplace_back(name, *v);
     }
-  }
+  };
+  read_column_numbers("table_scale", "multiplier (> 0)", [](double v) { return v > 0; },
+                      b.table_scale);
+  read_column_numbers("table_scale_exponent", "level exponent (-10 to 10)",
+                      [](double v) { return std::abs(v) <= 10.0; }, b.table_scale_exponent);
 }
 
 // parameters = "explicit": one set of bond parameters for every bond.
