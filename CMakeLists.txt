@@ -35,7 +35,7 @@ configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/micpdem/ver
 file(GLOB_RECURSE MICPDEM_CORE_SOURCES CONFIGURE_DEPENDS
      src/core/*.cpp src/particles/*.cpp src/materials/*.cpp src/walls/*.cpp src/neighbor/*.cpp
      src/contact/*.cpp src/bonds/*.cpp src/integrate/*.cpp src/sim/*.cpp src/io/*.cpp
-     src/clumps/*.cpp src/sample/*.cpp src/lab/*.cpp src/damage/*.cpp)
+     src/clumps/*.cpp src/sample/*.cpp src/lab/*.cpp src/damage/*.cpp src/run/*.cpp)
 add_library(micpdem_core STATIC ${MICPDEM_CORE_SOURCES})
 target_include_directories(micpdem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(micpdem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus

@@ -11,10 +11,8 @@
 
 #include "core/error.hpp"
 #include "io/build.hpp"
+#include "run/components.hpp"
 #include "io/overrides.hpp"
-#include "lab/compression_test.hpp"
-#include "lab/heap_test.hpp"
-#include "lab/triaxial_test.hpp"
 
 namespace micpdem {
 
@@ -151,11 +149,9 @@ int check_command(const CheckOptions& options) {
     Simulation& sim = *built.simulation;
     for (const std::string& w : built.warnings) fmt::print(stderr, "warning: {}\n", w);
     try {
-      // The lab tests find and check their walls as in the run (load_scenario did already).
-      if (scenario.heap.enabled) HeapTest heap(scenario.heap, sim);
-      if (scenario.slump.enabled) HeapTest slump(scenario.slump, sim);
-      if (scenario.compression.enabled) CompressionTest compression(scenario.compression, sim);
-      if (scenario.triaxial.enabled) TriaxialTest triaxial(scenario.triaxial, sim);
+      // The run's components find and check their walls as in the run.
+      RunContext context{scenario, built, sim, options.scenario};
+      make_run_components(context);
     } catch (const InputError& e) {
       fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
       return 2;

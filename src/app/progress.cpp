@@ -21,6 +21,7 @@ double Progress::fraction(std::uint64_t step, double time) const {
   double f = -1;
   if (max_steps_ > 0) f = static_cast<double>(step) / static_cast<double>(max_steps_);
   if (std::isfinite(max_time_)) f = std::max(f, time / max_time_);
+  if (component_ && std::isfinite(component_->fraction)) f = std::max(f, component_->fraction);
   return std::min(f, 1.0);
 }
 
@@ -39,16 +40,18 @@ void Progress::update(std::uint64_t step, double time, bool force) {
   std::string eta = "?";
   if (f > 0 && f < 1) eta = fmt::format("{:.0f} s", elapsed * (1.0 - f) / f);
   if (f >= 1) eta = "0 s";
+  const bool phased = component_ && !component_->phase.empty();
   if (terminal_) {
     const int width = 30;
     const int filled = f >= 0 ? static_cast<int>(f * width) : 0;
     std::string bar(static_cast<std::size_t>(filled), '#');
     bar.resize(width, '.');
-    fmt::print(stderr, "\r[{}] {:5.1f}%  step {}  t = {:.4g} s  {:.0f} steps/s  ETA {}   ", bar,
-               f >= 0 ? 100 * f : 0.0, step, time, rate, eta);
+    fmt::print(stderr, "\r[{}] {:5.1f}%  {}step {}  t = {:.4g} s  {:.0f} steps/s  ETA {}   ", bar,
+               f >= 0 ? 100 * f : 0.0, phased ? component_->phase + "  " : "", step, time, rate, eta);
   } else {
-    fmt::print(stderr, "progress: step {} t = {:.6g} s ({:.0f}%) {:.0f} steps/s ETA {}\n", step,
-               time, f >= 0 ? 100 * f : 0.0, rate, eta);
+    fmt::print(stderr, "progress: {}step {} t = {:.6g} s ({:.0f}%) {:.0f} steps/s ETA {}\n",
+               phased ? component_->phase + ", " : "",
+               step, time, f >= 0 ? 100 * f : 0.0, rate, eta);
     last_fraction_printed_ = f;
   }
   std::fflush(stderr);

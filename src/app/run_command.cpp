@@ -14,12 +14,10 @@
 
 #include "app/plot_command.hpp"
 #include "app/progress.hpp"
-#include "bonds/bond_weight_check.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/state_archive.hpp"
 #include "core/state_hash.hpp"
-#include "damage/damage_tracker.hpp"
 #include "io/build.hpp"
 #include "io/checkpoint.hpp"
 #include "io/output.hpp"
@@ -27,9 +25,7 @@
 #include "io/result_folder.hpp"
 #include "sim/health.hpp"
 #include "sim/thread_governor.hpp"
-#include "lab/compression_test.hpp"
-#include "lab/triaxial_test.hpp"
-#include "lab/heap_test.hpp"
+#include "run/components.hpp"
 #include "micpdem/version.hpp"
 
 namespace micpdem {
@@ -65,6 +61,16 @@ class StopSignals {
 };
 
 using json = nlohmann::json;
+
+// The progress line shows the last component that knows where it stands (a lab test).
+std::optional<ComponentProgress> component_progress(
+    const std::vector<std::unique_ptr<RunComponent>>& components) {
+  std::optional<ComponentProgress> shown;
+  for (const auto& c : components) {
+    if (std::optional<ComponentProgress> p = c->progress()) shown = std::move(p);
+  }
+  return shown;
+}
 
 json vec(const Vec3& v) {
   return json::array({v.x(), v.y(), v.z()});
@@ -266,40 +272,15 @@ int run_command(const RunOptions& options) {
                sim.time_step(), built.critical.value);
   }
 
-  // The lab tests resolve their walls before anything is written. The heap test, or the slump
-  // box (the same procedure in a box; they exclude each other): outputs
-  // <heap_name>_profile.csv, <heap_name>_convergence.csv and summary "<heap_name>".
-  std::unique_ptr<HeapTest> heap;
-  const bool slump = scenario.slump.enabled;
-  const std::string heap_name = slump ? "slump" : "heap";
-  if (scenario.heap.enabled || slump) {
-    const HeapConfig& config = slump ? scenario.slump : scenario.heap;
-    try {
-      heap = std::make_unique<HeapTest>(config, sim);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
-      return 2;
-    }
-  }
-
-  std::unique_ptr<CompressionTest> compression;
-  if (scenario.compression.enabled) {
-    try {
-      compression = std::make_unique<CompressionTest>(scenario.compression, sim);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
-      return 2;
-    }
-  }
-
-  std::unique_ptr<TriaxialTest> triaxial;
-  if (scenario.triaxial.enabled) {
-    try {
-      triaxial = std::make_unique<TriaxialTest>(scenario.triaxial, sim);
-    } catch (const InputError& e) {
-      fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
-      return 2;
-    }
+  // The run's components (run/components.hpp: bond creation, lab tests, damage) resolve their
+  // walls before anything is written.
+  RunContext context{scenario, built, sim, options.scenario};
+  std::vector<std::unique_ptr<RunComponent>> components;
+  try {
+    components = make_run_components(context);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());
+    return 2;
   }
 
   if (options.overwrite) remove_previous_results(options.out);
@@ -345,24 +326,14 @@ int run_command(const RunOptions& options) {
     }
   }
 
-  if (heap) {
-    const HeapConfig& config = slump ? scenario.slump : scenario.heap;
-    fmt::print("  {} test: settle in '{}', then {} it; profile bins {:.3g} mm\n", heap_name,
-               config.mould, config.lift_speed > 0 ? "lift" : "remove", heap->bin_width() * 1e3);
-  }
+  for (const auto& c : components) c->print_setup();
 
   const StopConfig& stop = scenario.stop;
   const OutputConfig& out = scenario.output;
   HistoryWriter history(sim, options.out / "history.csv", built.tracked_particles);
   VtkWriter vtk(options.out, out.particles_vtk, out.contacts_vtk);
   Progress progress(!options.quiet, stop.max_steps, stop.max_time);
-  // [damage]: strain and pair-distance arrays in the ParaView output, maps at load levels.
-  std::unique_ptr<DamageTracker> damage;
-  if (scenario.damage.enabled) {
-    damage = std::make_unique<DamageTracker>(scenario.damage);
-    vtk.add_point_arrays([&](const Simulation& s) { return damage->point_arrays(s); });
-    vtk.add_collection("damage_pairs", [&](const Simulation& s) { return damage->pairs_vtu(s); });
-  }
+  for (const auto& c : components) c->attach_outputs(vtk);
   std::string stop_reason;
   std::string error;
   std::string health_failure;  // the health check that stopped the run, if one did
@@ -379,67 +350,6 @@ int run_command(const RunOptions& options) {
   int governed_threads = options.threads;
   const std::uint64_t first_step = sim.step_count();
   const auto loop_start = clock();
-  bool bonded = !built.bonds;
-  std::size_t bonds_created = 0;
-  BondWeightCheck bond_weight;
-  auto create_bonds_when_due = [&] {
-    if (!bonded && sim.time() >= built.bond_time * (1 - 1e-12)) {
-      bonds_created = sim.create_bonds(built.bond_creation, built.bond_factory);
-      bonded = true;
-      fmt::print("  t = {:.6g} s: {} bonds created\n", sim.time(), bonds_created);
-      if (built.bond_time_step > 0) {
-        sim.set_time_step(built.bond_time_step);
-        fmt::print("  time step from now on {:.4g} s ([bonds] time_step)\n", sim.time_step());
-      }
-      const double bond_dt = estimate_bond_critical_time_step(sim);
-      if (built.bond_time_step_auto) {
-        const double step =
-            built.bond_time_step_safety * std::min(built.critical.value, bond_dt);
-        if (std::isfinite(step) && step > 0) sim.set_time_step(step);
-        fmt::print("  time step from now on {:.4g} s ([bonds] time_step = \"auto\": {:g} x the "
-                   "bonds' critical {:.4g} s and the grains' {:.4g} s)\n",
-                   sim.time_step(), built.bond_time_step_safety, bond_dt,
-                   built.critical.value);
-      }
-      if (sim.time_step() > bond_dt) {
-        const std::string message = fmt::format(
-            "{}: time step {:g} s is above the critical time step {:.4g} s of the bonds (stiffer "
-            "than the grain contacts); lower [simulation] time_step or set [bonds] time_step{}",
-            options.scenario.string(), sim.time_step(), bond_dt,
-            scenario.allow_time_step_above_critical ? " (allowed by allow_time_step_above_critical)"
-                                                    : "");
-        if (!scenario.allow_time_step_above_critical) throw InputError(message);
-        fmt::print(stderr, "warning: {}\n", message);
-      }
-      bond_weight = check_bonds_against_weight(sim.particles(), sim.bonds().id_1,
-                                               sim.bonds().id_2, sim.bonds().parameters,
-                                               sim.settings().gravity);
-      if (bond_weight.weak > 0) {
-        fmt::print(stderr,
-                   "warning: {} of {} bonds ({:.1f} %) are weaker than {:g} x the weight they "
-                   "carry (weakest {:.3g} x): they may break under the sample's own weight; a "
-                   "grain scaled up by s carries s x more weight per unit of bond strength "
-                   "(docs/bonds.md \"Bonds and gravity\")\n",
-                   bond_weight.weak, bond_weight.bonds,
-                   100.0 * static_cast<double>(bond_weight.weak) /
-                       static_cast<double>(bond_weight.bonds),
-                   bond_weight.threshold, bond_weight.min_ratio);
-      }
-      double max_level = 0, min_level = 100;
-      for (const BondParameters& b : sim.bonds().parameters) {
-        max_level = std::max(max_level, b.level);
-        min_level = std::min(min_level, b.level);
-      }
-      if (bonds_created &&
-          (max_level > built.bond_table_range.second || min_level < built.bond_table_range.first)) {
-        fmt::print(stderr,
-                   "warning: bond levels {}-{} % reach outside the table's {}-{} %: those bonds "
-                   "use the table's nearest row\n",
-                   min_level, max_level, built.bond_table_range.first,
-                   built.bond_table_range.second);
-      }
-    }
-  };
   const StopSignals stop_signals;
   std::vector<std::string> health_warned;  // checks that have warned once already
   EnergyMonitor energy_monitor;
@@ -471,20 +381,13 @@ int run_command(const RunOptions& options) {
   std::optional<std::uint64_t> checkpoint_step;  // step of the checkpoint.bin in the folder
   auto state_fields = [&](StateArchive& a) {
     a(sim);
-    bool has[4] = {heap != nullptr, compression != nullptr, triaxial != nullptr,
-                   damage != nullptr};
-    const bool expected[4] = {has[0], has[1], has[2], has[3]};
-    a(has[0], has[1], has[2], has[3]);
-    if (!std::equal(has, has + 4, expected)) {
-      throw CheckpointError("the checkpoint was written for other lab tests");
-    }
-    if (heap) a(*heap);
-    if (compression) a(*compression);
-    if (triaxial) a(*triaxial);
-    if (damage) a(*damage);
-    a(history, vtk, run_files, energy_monitor, health_warned, bonded, bonds_created);
-    a(bond_weight.threshold, bond_weight.bonds, bond_weight.weak, bond_weight.min_ratio,
-      bond_weight.median_ratio, bond_weight.surface_min_ratio);
+    std::vector<std::string> names;
+    for (const auto& c : components) names.push_back(c->name());
+    const std::vector<std::string> expected = names;
+    a(names);
+    if (names != expected) throw CheckpointError("the checkpoint was written for other lab tests");
+    for (const auto& c : components) c->checkpoint(a);
+    a(history, vtk, run_files, energy_monitor, health_warned);
     a(resumes, seconds_before, output_seconds_before, one_thread_steps_before,
       files_at_checkpoint);
   };
@@ -545,14 +448,14 @@ int run_command(const RunOptions& options) {
   bool interrupted = false;
   try {
     if (!options.resume) {
-      create_bonds_when_due();
+      for (const auto& c : components) c->before_step(sim);
       timed([&] {
         history.record(sim);
         vtk.snapshot(sim);
       });
     }
     while (stop_reason.empty()) {
-      create_bonds_when_due();
+      for (const auto& c : components) c->before_step(sim);
       if (governor && governor->threads() != governed_threads) {
         governed_threads = governor->threads();
         omp_set_num_threads(governed_threads);
@@ -568,18 +471,13 @@ int run_command(const RunOptions& options) {
         timed([&] {
           vtk.snapshot(sim);
           history.flush();
-          if (built.bonds) write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
+          for (const auto& c : components) c->snapshot(sim, options.out);
           run_files.write();
         });
       }
-      if (heap && heap->update(sim)) stop_reason = heap_name + " test: " + heap->end_reason();
-      if (compression && compression->update(sim)) {
-        stop_reason = "compression test: " + compression->end_reason();
+      for (const auto& c : components) {
+        if (std::optional<std::string> done = c->after_step(sim)) stop_reason = *done;
       }
-      if (triaxial && triaxial->update(sim)) {
-        stop_reason = "triaxial test: " + triaxial->end_reason();
-      }
-      if (damage) observe_loading(*damage, sim, compression.get(), triaxial.get());
       if (stop.max_steps > 0 && step >= stop.max_steps) stop_reason = "max_steps";
       if (sim.time() >= stop.max_time * (1 - 1e-12)) stop_reason = "max_time";
       // The energy balance also at steps 1, 2, 4, ... of the first check interval: its baseline
@@ -588,6 +486,7 @@ int run_command(const RunOptions& options) {
       if (step < stop.check_interval && (step & (step - 1)) == 0) check_health_now(true);
       if (step % stop.check_interval == 0) {
         check_health_now();
+        progress.set_component(component_progress(components));
         progress.update(step, sim.time());
         if (stop_reason.empty() && step >= stop.min_steps) {
           if (stop.kinetic_energy_below > 0 && sim.kinetic_energy() < stop.kinetic_energy_below) {
@@ -632,28 +531,6 @@ int run_command(const RunOptions& options) {
       vtk.snapshot(sim);
     }
     history.flush();
-    if (built.bonds) {
-      write_file_atomically(options.out / "cracks.csv", cracks_csv(sim));
-      write_file_atomically(options.out / "cracks.vtu", cracks_vtu(sim));
-    }
-    if (compression) {
-      write_file_atomically(options.out / "compression.csv", compression->csv());
-    }
-    if (triaxial) {
-      write_file_atomically(options.out / "triaxial.csv", triaxial->csv());
-      write_file_atomically(options.out / "triaxial_consolidation.csv",
-                            triaxial->consolidation_csv());
-      write_file_atomically(options.out / "triaxial_radius_profile.csv",
-                            triaxial->radius_profile_csv());
-    }
-    if (heap) {
-      if (!heap->measurements().empty()) {
-        write_file_atomically(options.out / (heap_name + "_profile.csv"),
-                              heap_profile_csv(heap->profile(), heap->measurements().back().fit));
-      }
-      write_file_atomically(options.out / (heap_name + "_convergence.csv"),
-                            heap->convergence_csv());
-    }
     write_file_atomically(options.out / "final_particles.txt",
                           particles_text(sim, "micpdem final state of scenario '" + scenario.name +
                                                   "' (" + options.scenario.string() + ")"));
@@ -701,38 +578,6 @@ int run_command(const RunOptions& options) {
                         {"contact_count", contacts.contact_count},
                         {"wall_contact_count", contacts.wall_contact_count},
                         {"mean_contact_force", contacts.mean_contact_force}};
-    if (built.bonds) {
-      std::size_t by_mode[4] = {0, 0, 0, 0};
-      for (const CrackRecord& c : sim.cracks()) ++by_mode[static_cast<int>(c.mode)];
-      std::size_t wall_broken = 0;
-      for (const CrackRecord& c : sim.cracks()) wall_broken += c.wall >= 0;
-      summary["bonds"] = {{"created", sim.bonds().size() + sim.wall_bonds().size()},
-                          {"created_on_walls", sim.wall_bonds().size()},
-                          {"broken_on_walls", wall_broken},
-                          {"intact", sim.intact_bond_count()},
-                          {"broken", sim.cracks().size()},
-                          {"broken_in_tension", by_mode[1]},
-                          {"broken_in_shear", by_mode[2]},
-                          {"broken_by_moment", by_mode[3]},
-                          {"sliding_after_break",
-                           static_cast<std::size_t>(std::count(sim.bonds().sliding.begin(),
-                                                               sim.bonds().sliding.end(), 1))},
-                          // null: the table's twist_resistance_coeff column, or elastic
-                          {"twist_friction_coefficient",
-                           scenario.bonds.twist_friction_given
-                               ? json(scenario.bonds.twist_friction_coefficient)
-                               : json(nullptr)},
-                          {"cementation", scenario.cementation.source}};
-      if (bond_weight.bonds > 0) {
-        summary["bonds"]["weight_check"] = {
-            {"threshold", bond_weight.threshold},
-            {"bonds_checked", bond_weight.bonds},
-            {"weaker_than_threshold", bond_weight.weak},
-            {"min_strength_to_carried_weight", bond_weight.min_ratio},
-            {"median_strength_to_carried_weight", bond_weight.median_ratio},
-            {"min_strength_to_grain_weight", bond_weight.surface_min_ratio}};
-      }
-    }
     if (sample.generated) {
       summary["sample"] = {
           {"container", sample.container.describe()},
@@ -761,83 +606,9 @@ int run_command(const RunOptions& options) {
           {"generation_seconds", sample.packing.seconds},
           {"saved_as", sample.save_name}};
     }
-    if (compression) {
-      const CompressionSummary c = compression->summary();
-      summary["compression"] = {
-          {"peak_stress", c.peak_stress},
-          {"strain_at_peak", c.strain_at_peak},
-          {"peak_found", c.peak_found},
-          {"initial_stiffness", c.initial_stiffness},
-          {"initial_stiffness_range", "0-30 % of the peak, rising branch"},
-          {"e50", c.e50},
-          {"max_inertial_number", c.max_inertial_number},
-          {"love_weber_max_relative_difference_20_90_percent_of_peak", c.love_weber_max_difference},
-          {"broken_bond_fraction", c.broken_fraction},
-          {"initial_height", c.initial_height},
-          {"area", c.area},
-          {"stress_definition", "top platen force / initial area"},
-          {"peak_detection", c.peak_quasi_static ? "quasi_static" : "max"},
-          {"quasi_static_rows", c.quasi_static_rows},
-          {"rows", c.rows},
-          {"inertial_number_at_peak", c.inertial_number_at_peak},
-          {"end", compression->end_reason()}};
-    }
-    if (triaxial) {
-      const TriaxialSummary t = triaxial->summary();
-      summary["triaxial"] = {
-          {"confining_pressure", scenario.triaxial.confining_pressure},
-          {"consolidated", t.consolidated},
-          {"consolidation_time", t.consolidation_time},
-          {"porosity_after_consolidation", t.porosity_after_consolidation},
-          {"peak_deviator", t.peak_deviator},
-          {"axial_strain_at_peak", t.axial_strain_at_peak},
-          {"peak_found", t.peak_found},
-          {"deviator_at_end", t.deviator_at_end},
-          {"axial_strain_at_end", t.axial_strain_at_end},
-          {"volumetric_strain_at_end", t.volumetric_strain_at_end},
-          {"initial_stiffness", t.initial_stiffness},
-          {"initial_stiffness_range", "0-30 % of the peak deviator, rising branch"},
-          {"e50", t.e50},
-          {"max_lateral_stress_relative_deviation", t.max_lateral_deviation},
-          {"max_love_weber_lateral_relative_deviation", t.max_love_weber_lateral_deviation},
-          {"max_inertial_number", t.max_inertial_number},
-          {"broken_bond_fraction", t.broken_fraction},
-          {"initial_height", t.initial_height},
-          {"initial_diameter", t.initial_diameter},
-          {"mid_height_radius_change", t.mid_height_radius_change},
-          {"end_radius_change", t.end_radius_change},
-          {"bulging", t.mid_height_radius_change > t.end_radius_change},
-          {"membrane_coverage", t.membrane_coverage},
-          {"stress_definition",
-           "axial: top platen force / (membrane volume / height); lateral: membrane radial force / "
-           "(2 pi R H), R = sqrt(V / (pi H))"},
-          {"end", triaxial->end_reason()}};
-    }
-    if (heap) {
-      json h = {{"converged", heap->converged()},
-                {"end", heap->end_reason()},
-                {"mould_removed_at", heap->lift_time()},
-                {"bin_width", heap->bin_width()},
-                {"measurements", heap->measurements().size()}};
-      if (!heap->measurements().empty()) {
-        const HeapMeasurement& m = heap->measurements().back();
-        h["theta_deg"] = m.fit.theta * 180.0 / M_PI;
-        h["eta"] = m.fit.eta;
-        h["mu"] = m.fit.mu;
-        h["base_half_width"] = m.fit.base_half_width;
-        h["height"] = m.fit.height;
-        h["fit_rmse"] = m.fit.rmse;
-        h["repose_angle_deg"] = m.fit.repose_angle * 180.0 / M_PI;
-        h["at_unbalanced_force"] = m.threshold;
-        h["at_time"] = m.time;
-      }
-      summary[heap_name] = h;
-    }
-    if (damage) {
-      std::vector<std::string> warnings;
-      summary["damage"] = damage->finish(sim, options.out, warnings);
-      for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-    }
+    std::vector<std::string> warnings;
+    for (const auto& c : components) c->finish(sim, options.out, summary, warnings);
+    for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
     summary["parameters"] = resolved_parameters(scenario, built);
     write_file_atomically(options.out / "summary.json", summary.dump(2) + "\n");
   } catch (const std::exception& e) {

@@ -520,20 +520,4 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
   return out;
 }
 
-void observe_loading(DamageTracker& damage, const Simulation& sim, const CompressionTest* ucs,
-                     const TriaxialTest* triaxial) {
-  if (ucs && !ucs->records().empty()) {
-    const CompressionRecord& r = ucs->records().back();
-    if (!damage.has_reference()) {
-      damage.set_load_name("UCS axial stress (top platen force / initial area) [Pa]");
-    }
-    damage.observe(sim, ucs->records().size(), r.axial_stress, r.axial_strain);
-  }
-  if (triaxial && !triaxial->records().empty()) {
-    const TriaxialRecord& r = triaxial->records().back();
-    if (!damage.has_reference()) damage.set_load_name("triaxial deviator stress q [Pa]");
-    damage.observe(sim, triaxial->records().size(), r.deviator, r.axial_strain);
-  }
-}
-
 }  // namespace micpdem

@@ -10,8 +10,6 @@
 #include "damage/pair_distance.hpp"
 #include "damage/surface_map.hpp"
 #include "io/output.hpp"
-#include "lab/compression_test.hpp"
-#include "lab/triaxial_test.hpp"
 #include "sim/simulation.hpp"
 
 namespace micpdem {
@@ -73,10 +71,5 @@ class DamageTracker {
   std::vector<Snapshot> snapshots_;
   Snapshot peak_;
 };
-
-// Feeds the tracker from whichever loading test runs (null: not in this scenario): the UCS axial
-// stress, or the triaxial deviator of the shearing rows.
-void observe_loading(DamageTracker& damage, const Simulation& sim, const CompressionTest* ucs,
-                     const TriaxialTest* triaxial);
 
 }  // namespace micpdem

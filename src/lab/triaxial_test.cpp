@@ -205,6 +205,20 @@ bool TriaxialTest::update(Simulation& sim) {
   return false;
 }
 
+std::string TriaxialTest::phase() const {
+  switch (stage_) {
+    case Stage::kWaiting:
+      return "waiting";
+    case Stage::kConsolidating:
+      return "consolidating";
+    case Stage::kShearing:
+      return "shearing";
+    case Stage::kDone:
+      break;
+  }
+  return "done";
+}
+
 TriaxialSummary TriaxialTest::summary() const {
   TriaxialSummary s;
   s.consolidated = consolidated_;

@@ -60,6 +60,7 @@ class TriaxialTest {
   std::string csv() const;
   std::string consolidation_csv() const;
   const std::string& end_reason() const { return end_reason_; }
+  std::string phase() const;  // "waiting", "consolidating", "shearing" or "done"
   // Slice radii (m, bottom to top) at the start of shearing and now, for the bulging profile.
   std::string radius_profile_csv() const;
   // Every member that update() changes (io/checkpoint.cpp); the config comes from the scenario.
