@@ -251,7 +251,7 @@ def read_results(folder: PathLike) -> Result:
 
 def run(scenario: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[PathLike] = None,
         threads: int = 1, max_steps: Optional[int] = None, base_dir: Optional[PathLike] = None,
-        timeout: Optional[float] = None, overwrite: bool = False) -> Result:
+        timeout: Optional[float] = None, overwrite: bool = False, resume: bool = False) -> Result:
     """Runs the full procedure of ``micpdem run`` (bonds, lab tests, outputs, plots) in a child
     process and returns the result folder's content.
 
@@ -259,11 +259,16 @@ def run(scenario: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[Pa
     folder, so that its relative paths resolve as in load_scenario) or a Scenario; out: the
     result folder (default: a new temporary folder, kept); threads: OpenMP threads; max_steps:
     overrides [stop] max_steps; overwrite: replace the results of an earlier run in ``out``
-    (``--overwrite``: a folder holding another run's results is refused otherwise). Raises
-    ScenarioError (bad input, exit code 2) or RunError.
+    (``--overwrite``: a folder holding another run's results is refused otherwise); resume:
+    continue the run in ``out`` from its checkpoint.bin (``--resume``, docs/reliability.md: the
+    same scenario, bit for bit as if it had not stopped). Raises ScenarioError (bad input, exit
+    code 2) or RunError.
     """
     if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
         raise ScenarioError(f"threads = {threads!r}: must be an integer >= 1")
+    if resume and (out is None or overwrite):
+        raise ScenarioError("resume = True needs out = the folder of the run to continue, "
+                            "and excludes overwrite")
     text = None
     if isinstance(scenario, Mapping):
         text = scenario_toml(scenario)
@@ -287,6 +292,8 @@ def run(scenario: Union[PathLike, Mapping[str, Any], Scenario], out: Optional[Pa
         command += ["--max-steps", str(int(max_steps))]
     if overwrite:
         command.append("--overwrite")
+    if resume:
+        command.append("--resume")
     try:
         proc = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
     finally:

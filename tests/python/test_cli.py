@@ -75,3 +75,16 @@ def test_run_into_a_result_folder_needs_overwrite(tmp_path, pour):
     result = micpdem.run(pour, out=tmp_path / "res", max_steps=30, base_dir=tmp_path,
                          overwrite=True)
     assert result.summary["steps"] == 30
+
+
+def test_run_resumes_from_its_checkpoint_bit_for_bit(tmp_path, pour):
+    pour.setdefault("output", {})["checkpoint_interval"] = 100
+    whole = micpdem.run(pour, out=tmp_path / "whole", max_steps=300, base_dir=tmp_path)
+    # Stopped at 250: its last checkpoint is at step 200; resumed to 300.
+    micpdem.run(pour, out=tmp_path / "cut", max_steps=250, base_dir=tmp_path)
+    resumed = micpdem.run(pour, out=tmp_path / "cut", max_steps=300, base_dir=tmp_path,
+                          resume=True)
+    assert resumed.summary["resumes"] == 1
+    assert resumed.state_hash == whole.state_hash
+    with pytest.raises(micpdem.ScenarioError, match="resume"):
+        micpdem.run(pour, resume=True)
