@@ -13,6 +13,8 @@
 #   predict/triaxial.toml, predict/ucs.toml  one template per test, at the given multipliers;
 #       inputs cementation.level and triaxial.confining_pressure (micpdem run --set)
 #   ucs/ucs_stage.toml  the UCS stage: the template at 20, 35, 70 % x 3 seeds (micpdem sweep)
+#   triaxial/triaxial_cemented_stage.toml  the triaxial stage: the template at the five cemented
+#       levels x 3 seeds (micpdem sweep)
 set -euo pipefail
 if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ]; then
   echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP]]" >&2
@@ -197,6 +199,25 @@ levels = [0.1, 0.2, 0.5, 0.75, 1.0]
 TOML
 } >"$here/predict/triaxial.toml"
 
+# The triaxial stage: the template at every measured cemented level, three seeds.
+{
+  cat <<TOML
+# Stage 2 of the study, cemented (docs/reproduction.md): triaxial at 100 kPa at the five measured
+# cemented levels (thesis Table 4.3) with the cemented calibration's numbers, three seeds each.
+# The same scenario as predict/triaxial.toml, swept.
+#   micpdem sweep studies/thesis/triaxial/triaxial_cemented_stage.toml --out DIR --jobs 2
+# $written
+TOML
+  sed -e '/^#/d' -e 's/^name = "predict-triaxial"/name = "thesis-triaxial-cemented"/' \
+    "$here/predict/triaxial.toml"
+  cat <<TOML
+
+[sweep]
+"cementation.level" = [20, 35, 55, 70, 88]
+"simulation.seed" = [1, 2, 3]
+TOML
+} >"$here/triaxial/triaxial_cemented_stage.toml"
+
 ucs_body() {
   output_block
   grains_block 3000
@@ -255,4 +276,4 @@ TOML
 "simulation.seed" = [1, 2, 3]
 TOML
 } >"$here/ucs/ucs_stage.toml"
-echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml"
+echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/triaxial/triaxial_cemented_stage.toml"

@@ -58,6 +58,8 @@ if stage_on triaxial; then
       --out "$out/triaxial_cemented_calibration" --jobs "$jobs"
     folders+=("$out/triaxial_cemented_calibration")
   fi
+  "$micpdem" sweep "$here/triaxial/triaxial_cemented_stage.toml" --out "$out/triaxial_cemented" --jobs "$jobs"
+  folders+=("$out/triaxial_cemented")
   experiments+=(--experiment "$root/data/experiments/triaxial_experiments.csv")
 fi
 if stage_on ucs; then
