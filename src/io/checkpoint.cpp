@@ -15,10 +15,10 @@
 #include "damage/damage_tracker.hpp"
 #include "io/output.hpp"
 #include "io/result_folder.hpp"
-#include "lab/compression_test.hpp"
-#include "lab/heap_test.hpp"
+#include "lab/compression.hpp"
+#include "lab/heap.hpp"
 #include "lab/membrane.hpp"
-#include "lab/triaxial_test.hpp"
+#include "lab/triaxial.hpp"
 #include "sim/health.hpp"
 
 // Every piece of state that changes while a run steps is listed here, class by class, once for

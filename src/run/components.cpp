@@ -13,9 +13,9 @@
 #include "io/build.hpp"
 #include "io/output.hpp"
 #include "io/scenario.hpp"
-#include "lab/compression_test.hpp"
-#include "lab/heap_test.hpp"
-#include "lab/triaxial_test.hpp"
+#include "lab/compression.hpp"
+#include "lab/heap.hpp"
+#include "lab/triaxial.hpp"
 #include "sim/simulation.hpp"
 #include "sim/time_step.hpp"
 

@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/scenario.hpp"
-#include "lab/heap_test.hpp"
+#include "lab/heap.hpp"
 #include "sim/simulation.hpp"
 
 using namespace micpdem;

@@ -2,7 +2,7 @@
 // the top grains, dynamic bursts) or the inertial number is high do not count for the peak.
 #include <gtest/gtest.h>
 
-#include "lab/compression_test.hpp"
+#include "lab/compression.hpp"
 
 namespace micpdem {
 namespace {

@@ -1,4 +1,4 @@
-#include "lab/compression_test.hpp"
+#include "lab/compression.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "lab/triaxial_test.hpp"
+#include "lab/triaxial.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "lab/heap_test.hpp"
+#include "lab/heap.hpp"
 
 #include <fmt/format.h>
 
