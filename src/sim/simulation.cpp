@@ -300,8 +300,9 @@ void Simulation::compute_forces() {
   pair_results_.resize(nl.pair_count());
   wall_results_.resize(nl.wall_entry_count());
   const int threads = omp_get_max_threads();
-  if (range_start_.size() != static_cast<std::size_t>(threads) + 1 ||
-      range_build_ != neighbors_.build_count()) {
+  const bool replan = range_start_.size() != static_cast<std::size_t>(threads) + 1 ||
+                      range_build_ != neighbors_.build_count();
+  if (replan) {
     // Balance the ranges by work: pair entries plus a share for each particle's own update.
     range_start_.assign(static_cast<std::size_t>(threads) + 1, static_cast<std::uint32_t>(n));
     range_start_[0] = 0;
@@ -314,6 +315,8 @@ void Simulation::compute_forces() {
       range_start_[t] = static_cast<std::uint32_t>(i);
     }
     range_build_ = neighbors_.build_count();
+    plans_.resize(static_cast<std::size_t>(threads));
+    wall_row_.resize(nl.wall_entry_count());
   }
 #pragma omp parallel num_threads(threads)
   {
@@ -321,13 +324,38 @@ void Simulation::compute_forces() {
     const std::uint32_t first = range_start_[t], last = range_start_[t + 1];
     const std::uint32_t block_first = nl.pair_start[first], block_last = nl.pair_start[last];
     auto internal = [&](std::uint32_t j) { return j >= first && j < last; };
-    // Phase 1: cross entries of this block, and all bonds (gathered below in bond order).
-    for (std::uint32_t i = first; i < last; ++i) {
-      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-        if (internal(nl.pair_partner[e]) || (bonded && pair_bonded_[e])) continue;
-        PairResult& r = pair_results_[e];
-        evaluate_pair(i, e, r.force, r.torque_1, r.torque_2);
+    ThreadPlan& plan = plans_[static_cast<std::size_t>(t)];
+    if (replan) {
+      // This range's cross entries, and the stored contributions it receives from earlier and
+      // later blocks (each list in (row, entry) order); fixed until the next neighbour build.
+      for (auto* v : {&plan.cross_row, &plan.cross_entry, &plan.before_row, &plan.before_entry,
+                      &plan.after_row, &plan.after_entry})
+        v->clear();
+      for (std::uint32_t i = first; i < last; ++i) {
+        for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+          if (internal(nl.pair_partner[e])) continue;
+          plan.cross_row.push_back(i);
+          plan.cross_entry.push_back(e);
+        }
+        for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
+          const std::uint32_t e = nl.incoming_pair[k];
+          if (e < block_first) {
+            plan.before_row.push_back(i);
+            plan.before_entry.push_back(e);
+          } else if (e >= block_last) {
+            plan.after_row.push_back(i);
+            plan.after_entry.push_back(e);
+          }
+        }
+        for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) wall_row_[e] = i;
       }
+    }
+    // Phase 1: cross entries of this block, and all bonds (gathered below in bond order).
+    for (std::size_t k = 0; k < plan.cross_entry.size(); ++k) {
+      const std::uint32_t e = plan.cross_entry[k];
+      if (bonded && pair_bonded_[e]) continue;
+      PairResult& r = pair_results_[e];
+      evaluate_pair(plan.cross_row[k], e, r.force, r.torque_1, r.torque_2);
     }
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < bonds_.size(); ++b) {
@@ -337,16 +365,15 @@ void Simulation::compute_forces() {
 #pragma omp barrier
     // Phase 2a: contributions from earlier blocks (a prefix of each incoming list).
     for (std::uint32_t i = first; i < last; ++i) {
-      Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-      for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
-        const std::uint32_t e = nl.incoming_pair[k];
-        if (e >= block_first) break;
-        if (!pair_contacts_.active[e]) continue;
-        f += pair_results_[e].force;
-        tq += pair_results_[e].torque_2;
-      }
-      p.force[i] = f;
-      p.torque[i] = tq;
+      p.force[i] = Vec3::Zero();
+      p.torque[i] = Vec3::Zero();
+    }
+    for (std::size_t k = 0; k < plan.before_entry.size(); ++k) {
+      const std::uint32_t e = plan.before_entry[k];
+      if (!pair_contacts_.active[e]) continue;
+      const std::uint32_t i = plan.before_row[k];
+      p.force[i] += pair_results_[e].force;
+      p.torque[i] += pair_results_[e].torque_2;
     }
     // Phase 2b: this block in entry order.
     for (std::uint32_t i = first; i < last; ++i) {
@@ -367,11 +394,14 @@ void Simulation::compute_forces() {
         }
       }
     }
-    // Phase 2c: contributions from later blocks, then walls.
+    // Phase 2c: contributions from later blocks (a suffix of each incoming list), then bonds
+    // and walls.
+    std::size_t after = 0;
+    const std::size_t after_end = plan.after_entry.size();
     for (std::uint32_t i = first; i < last; ++i) {
-      for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
-        const std::uint32_t e = nl.incoming_pair[k];
-        if (e < block_last || !pair_contacts_.active[e]) continue;
+      for (; after < after_end && plan.after_row[after] == i; ++after) {
+        const std::uint32_t e = plan.after_entry[after];
+        if (!pair_contacts_.active[e]) continue;
         p.force[i] += pair_results_[e].force;
         p.torque[i] += pair_results_[e].torque_2;
       }
@@ -396,15 +426,14 @@ void Simulation::compute_forces() {
       }
     }
   }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
-      if (!wall_contacts_.active[e]) continue;
-      Wall& w = walls_[nl.wall_index[e]];
-      const WallResult& r = wall_results_[e];
-      w.force += -r.force;
-      w.torque += -((p.position[i] - w.origin).cross(r.force) + r.torque);
-      w.radial_force += r.normal_force;
-    }
+  // Wall totals in entry order (rows ascending, each row's walls ascending), as the serial path.
+  for (std::uint32_t e = 0; e < nl.wall_entry_count(); ++e) {
+    if (!wall_contacts_.active[e]) continue;
+    Wall& w = walls_[nl.wall_index[e]];
+    const WallResult& r = wall_results_[e];
+    w.force += -r.force;
+    w.torque += -((p.position[wall_row_[e]] - w.origin).cross(r.force) + r.torque);
+    w.radial_force += r.normal_force;
   }
   if (bonded) finish_broken_bonds();
   if (wall_bonds_.size() > 0) apply_wall_bonds();

@@ -250,6 +250,16 @@ class Simulation {
   std::vector<PairResult> pair_results_;  // cross-range entries only
   std::vector<WallResult> wall_results_;
   std::vector<std::uint32_t> range_start_;  // particle range of each thread (size threads + 1)
+  // Per thread, made with the ranges at each neighbour build: the block's cross entries (phase 1)
+  // and the stored contributions its rows receive from earlier and later blocks, each in (row,
+  // entry) order, so that no step scans the whole block or the incoming lists to find them.
+  struct ThreadPlan {
+    std::vector<std::uint32_t> cross_row, cross_entry;
+    std::vector<std::uint32_t> before_row, before_entry;
+    std::vector<std::uint32_t> after_row, after_entry;
+  };
+  std::vector<ThreadPlan> plans_;
+  std::vector<std::uint32_t> wall_row_;  // row (particle) of each wall entry
   std::uint64_t range_build_ = 0;           // neighbour-list build the ranges were made for
   double time_ = 0;
   std::uint64_t step_count_ = 0;
