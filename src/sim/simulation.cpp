@@ -303,15 +303,29 @@ void Simulation::compute_forces() {
   const bool replan = range_start_.size() != static_cast<std::size_t>(threads) + 1 ||
                       range_build_ != neighbors_.build_count();
   if (replan) {
-    // Balance the ranges by work: pair entries plus a share for each particle's own update.
+    // Balance the ranges by work, estimated from the contacts carried over by the build: a
+    // contact in touch costs about eight times a Verlet entry that only tests the distance
+    // (instruction counts of the settle benchmark, docs/performance.md), walls alike, plus a
+    // little per particle. The split only moves work between threads: the bits stay the same.
+    constexpr double kEntry = 1.0, kContact = 7.0, kRow = 0.5;
+    range_cost_.resize(n + 1);
+    range_cost_[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double c = kRow;
+      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+        c += kEntry + kContact * pair_contacts_.active[e];
+      }
+      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+        c += kEntry + kContact * wall_contacts_.active[e];
+      }
+      range_cost_[i + 1] = range_cost_[i] + c;
+    }
     range_start_.assign(static_cast<std::size_t>(threads) + 1, static_cast<std::uint32_t>(n));
     range_start_[0] = 0;
-    const double total = static_cast<double>(nl.pair_count()) + 2.0 * static_cast<double>(n);
     std::size_t i = 0;
     for (int t = 1; t < threads; ++t) {
-      const double target = total * t / threads;
-      while (i < n && static_cast<double>(nl.pair_start[i]) + 2.0 * static_cast<double>(i) < target)
-        ++i;
+      const double target = range_cost_[n] * t / threads;
+      while (i < n && range_cost_[i] < target) ++i;
       range_start_[t] = static_cast<std::uint32_t>(i);
     }
     range_build_ = neighbors_.build_count();

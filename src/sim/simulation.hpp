@@ -260,6 +260,7 @@ class Simulation {
   };
   std::vector<ThreadPlan> plans_;
   std::vector<std::uint32_t> wall_row_;  // row (particle) of each wall entry
+  std::vector<double> range_cost_;       // estimated work of rows [0, i), for the split
   std::uint64_t range_build_ = 0;           // neighbour-list build the ranges were made for
   double time_ = 0;
   std::uint64_t step_count_ = 0;
