@@ -118,9 +118,12 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
   // One pass over the grid: each thread collects the partners of its contiguous block of rows
   // into its own buffer (already in row order), then copies it into place after the prefix sum.
   // (Counting first and filling second would test every candidate pair twice.)
+  // Sphere-wall candidates are found in the same pass, into a second buffer per thread.
   pair_start.assign(n + 1, 0);
+  wall_start.assign(n + 1, 0);
   const int threads = omp_get_max_threads();
   std::vector<std::vector<std::uint32_t>> buffers(static_cast<std::size_t>(threads));
+  std::vector<std::vector<std::uint16_t>> wall_buffers(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
@@ -128,7 +131,7 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
     const std::size_t last =
         n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
     std::vector<std::uint32_t>& buffer = buffers[static_cast<std::size_t>(t)];
-    buffer.clear();
+    std::vector<std::uint16_t>& wall_buffer = wall_buffers[static_cast<std::size_t>(t)];
     for (std::size_t i = first; i < last; ++i) {
       const std::size_t begin = buffer.size();
       for_each_partner(i, [&](std::uint32_t j) { buffer.push_back(j); });
@@ -136,20 +139,32 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
       std::sort(buffer.begin() + static_cast<std::ptrdiff_t>(begin), buffer.end(),
                 [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
       pair_start[i + 1] = static_cast<std::uint32_t>(buffer.size() - begin);
+      const std::size_t wall_begin = wall_buffer.size();
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        if (!walls[w].active) continue;
+        Vec3 normal;
+        double distance;
+        if (walls[w].closest(p.position[i], p.radius[i] + skin, normal, distance)) {
+          wall_buffer.push_back(static_cast<std::uint16_t>(w));
+        }
+      }
+      wall_start[i + 1] = static_cast<std::uint32_t>(wall_buffer.size() - wall_begin);
     }
 #pragma omp barrier
 #pragma omp single
-    std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
-#pragma omp single
     {
+      std::partial_sum(pair_start.begin(), pair_start.end(), pair_start.begin());
+      std::partial_sum(wall_start.begin(), wall_start.end(), wall_start.begin());
       pair_partner.resize(pair_start[n]);
       pair_partner_id.resize(pair_start[n]);
+      wall_index.resize(wall_start[n]);
     }
     if (first < last) {
       std::copy(buffer.begin(), buffer.end(), pair_partner.begin() + pair_start[first]);
       for (std::uint32_t e = pair_start[first]; e < pair_start[last]; ++e) {
         pair_partner_id[e] = p.id[pair_partner[e]];
       }
+      std::copy(wall_buffer.begin(), wall_buffer.end(), wall_index.begin() + wall_start[first]);
     }
   }
 
@@ -163,22 +178,6 @@ void NeighborList::build(const ParticleStore& p, const std::vector<Wall>& walls,
     for (std::uint32_t e = 0; e < pair_partner.size(); ++e)
       incoming_pair[fill[pair_partner[e]]++] = e;
   }
-
-  // Sphere-wall candidates.
-  wall_start.assign(n + 1, 0);
-  std::vector<std::uint16_t> entries;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (!walls[w].active) continue;
-      Vec3 normal;
-      double distance;
-      if (walls[w].closest(p.position[i], p.radius[i] + skin, normal, distance)) {
-        entries.push_back(static_cast<std::uint16_t>(w));
-      }
-    }
-    wall_start[i + 1] = static_cast<std::uint32_t>(entries.size());
-  }
-  wall_index.swap(entries);
 
   row_of_id = p.index_of_id();
   reference_position_ = p.position;
