@@ -44,5 +44,37 @@ TEST(ThreadGovernor, ProbesAgainWhenTheLoadChanges) {
   EXPECT_EQ(g.threads(), 1);
 }
 
+TEST(ThreadGovernor, OneNoisyProbeDoesNotSwitch) {
+  ThreadGovernor g(2, 0.1);
+  // Two threads 1.3x faster, but the first probe (on two threads) has a 50 ms stall, so it looks
+  // slower than the one-thread probe. A second pair of probes must agree before a switch: the
+  // run stays on two threads, and only probes of 77 steps ran on one thread (4 in these 3 s:
+  // the first pair, its check, two scheduled ones), not a run phase of 8 windows (847 steps).
+  ASSERT_EQ(g.threads(), 2);
+  g.record_step(0.001 + 0.05);
+  run(g, 3000, 0.0013, 0.001);
+  EXPECT_EQ(g.threads(), 2);
+  EXPECT_LT(g.steps_on_one_thread(), 400u);
+}
+
+TEST(ThreadGovernor, SlowDriftOfTheWorkDoesNotProbeAgain) {
+  ThreadGovernor g(2, 0.1);
+  // The work per step grows by 4 % per window of 0.1 s for 6 s, 10x (contacts forming as grains
+  // settle): no window is 30 % slower than the one before it, so only the scheduled probes run
+  // on one thread (comparing each window with the probe instead probed 8 times in these 20 s).
+  int probes = 0, threads = g.threads();
+  double seconds = 0.0005, elapsed = 0;
+  while (elapsed < 20) {
+    if (g.threads() != threads && g.threads() == 1) ++probes;
+    threads = g.threads();
+    const double step = g.threads() == 1 ? 2 * seconds : seconds;
+    g.record_step(step);
+    elapsed += step;
+    if (elapsed < 6) seconds *= 1.0 + 0.04 * step / 0.1;
+  }
+  EXPECT_EQ(g.threads(), 2);
+  EXPECT_LE(probes, 5);  // run phases of 8, 16, 32, 64, 64 windows
+}
+
 }  // namespace
 }  // namespace micpdem
