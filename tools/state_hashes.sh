@@ -5,25 +5,29 @@
 # hashes summary.json's "parameters" (the scenario as read), which also covers tables that act
 # later than the steps run (bonds, cementation, lab tests).
 #
-#   tools/state_hashes.sh [-b BINARY] [-n MAX_STEPS] [-t TIMEOUT_S] [SCENARIO.toml ...]
+#   tools/state_hashes.sh [-b BINARY] [-n MAX_STEPS] [-t TIMEOUT_S] [-j THREADS] [SCENARIO.toml ...]
 #
 # Defaults: build/micpdem, 300 steps, 90 s per run, and every scenario under tests/cli/,
 # examples/ and bench/. Files that `micpdem run` refuses (calibration, sweep and unit-cell
 # configs) get "refused" instead of a hash, a run past the timeout "timeout": both still compare.
 # bench/settle.toml runs on a state made by bench/make_settle_state.py in a temporary folder.
-# Runs are single-threaded (results are bit-identical for any thread count anyway).
+# Runs are single-threaded (results are bit-identical for any thread count anyway); -j runs them
+# on THREADS threads with --fixed-threads instead, to check a change to the parallel path against
+# a single-threaded table.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 binary=build/micpdem
 steps=300
 timeout_s=90
-while getopts "b:n:t:" opt; do
+threads=1
+while getopts "b:n:t:j:" opt; do
   case $opt in
     b) binary=$OPTARG ;;
     n) steps=$OPTARG ;;
     t) timeout_s=$OPTARG ;;
-    *) sed -n '2,16p' "$0" >&2; exit 2 ;;
+    j) threads=$OPTARG ;;
+    *) sed -n '2,18p' "$0" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
@@ -48,7 +52,10 @@ for scenario in "${scenarios[@]}"; do
     input=$work/bench/settle.toml
   fi
   set +e
+  thread_args=()
+  [ "$threads" = 1 ] || thread_args=(--threads "$threads" --fixed-threads --oversubscribe)
   timeout "$timeout_s" "$binary" run "$input" --out "$out" --max-steps "$steps" --quiet \
+    "${thread_args[@]}" \
     >"$work/log" 2>&1
   rc=$?
   set -e
