@@ -120,7 +120,7 @@ void Simulation::checkpoint(StateArchive& a) {
 }
 
 void CompressionTest::checkpoint(StateArchive& a) {
-  a(top_, bottom_, started_, done_, released_, h0_, area_, d50_, density_, start_step_, peak_,
+  a(top_, bottom_, started_, done_, released_, h0_, area_, d50_, density_, start_step_, stop_,
     end_reason_, records_, warned_);
 }
 
@@ -156,7 +156,7 @@ void TriaxialTest::checkpoint(StateArchive& a) {
   }
   if (has_membrane) a(*membrane_);
   a(d50_, density_, solid_volume_, consolidation_start_, shear_start_time_, stage_start_step_,
-    calm_checks_, consolidated_, h0_, v0_, r0_, peak_, radius_at_shear_start_, end_reason_,
+    calm_checks_, consolidated_, h0_, v0_, r0_, stop_, radius_at_shear_start_, end_reason_,
     records_, consolidation_, warned_);
 }
 

@@ -16,7 +16,8 @@ namespace micpdem {
 
 
 CompressionTest::CompressionTest(const CompressionConfig& config, Simulation& sim)
-    : config_(config) {
+    : config_(config),
+      stop_(config.max_axial_strain, config.stop_after_drop, "stress fell after the peak") {
   top_ = find_wall(sim, config.top, "compression", "top");
   bottom_ = find_wall(sim, config.bottom, "compression", "bottom");
   const Wall& t = sim.walls()[top_];
@@ -82,20 +83,15 @@ bool CompressionTest::update(Simulation& sim) {
   records_.push_back(r);
   // Checked once the sample carries load (at zero stress the inertial number is unbounded).
   if (r.inertial_number > 1e-3 && !warned_ && r.axial_strain > 0.002 &&
-      r.axial_stress > 0.1 * peak_) {
+      r.axial_stress > 0.1 * stop_.peak()) {
     fmt::print(stderr,
                "warning: inertial number {:.2g} > 1e-3 at axial strain {:.3g}: not quasi-static; "
                "lower [compression] strain_rate\n",
                r.inertial_number, r.axial_strain);
     warned_ = true;
   }
-  peak_ = std::max(peak_, r.axial_stress);
-  if (r.axial_strain >= config_.max_axial_strain) {
-    end_reason_ = "max_axial_strain";
-    done_ = true;
-  } else if (config_.stop_after_drop > 0 && peak_ > 0 && r.axial_strain >= 0.005 &&
-             r.axial_stress < (1.0 - config_.stop_after_drop) * peak_) {
-    end_reason_ = "stress fell after the peak";
+  if (std::optional<std::string> end = stop_.observe(r.axial_stress, r.axial_strain)) {
+    end_reason_ = *end;
     done_ = true;
   }
   return done_;

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "lab/compression_config.hpp"
+#include "lab/controllers.hpp"
 #include "sim/simulation.hpp"
 
 namespace micpdem {
@@ -63,7 +64,7 @@ class CompressionTest {
   void release(Simulation& sim);
   double h0_ = 0, area_ = 0, d50_ = 0, density_ = 0;
   std::uint64_t start_step_ = 0;
-  double peak_ = 0;
+  PeakStop stop_;  // peak tracking, max strain, drop after the peak
   std::string end_reason_;
   std::vector<CompressionRecord> records_;
   bool warned_ = false;

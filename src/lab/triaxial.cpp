@@ -14,7 +14,9 @@
 namespace micpdem {
 
 
-TriaxialTest::TriaxialTest(const TriaxialConfig& config, Simulation& sim) : config_(config) {
+TriaxialTest::TriaxialTest(const TriaxialConfig& config, Simulation& sim)
+    : config_(config),
+      stop_(config.max_axial_strain, config.stop_after_drop, "deviator fell after the peak") {
   top_ = find_wall(sim, config.top, "triaxial", "top");
   bottom_ = find_wall(sim, config.bottom, "triaxial", "bottom");
   const Wall& t = sim.walls()[top_];
@@ -78,22 +80,12 @@ void TriaxialTest::apply_membrane(Simulation& sim, double pressure) {
 // sample went into a limit cycle (+-14 % of the stress, period 14 steps; docs/triaxial.md).
 void TriaxialTest::servo(Simulation& sim, double target_stress) {
   Wall& platen = sim.walls()[top_];
-  const double dt = sim.time_step();
   const double height = platen.origin.z() - sim.walls()[bottom_].origin.z();
   const double area = membrane_->volume() > 0 ? membrane_->volume() / height : 0.0;
-  const NeighborList& nl = sim.neighbors();
-  const ContactSlots& contacts = sim.wall_contacts();
-  double stiffness = 0;
-  for (std::size_t e = 0; e < nl.wall_entry_count(); ++e) {
-    if (contacts.active[e] && nl.wall_index[e] == top_) {
-      stiffness += contacts.parameters[e].normal_stiffness;
-    }
-  }
-  const double max_step = config_.max_platen_speed * dt;
-  const double error = platen.force.z() - target_stress * area;  // > 0: too much load, go up
-  double step = stiffness > 0 ? config_.servo_gain * error / stiffness : -max_step;
-  step = std::clamp(step, -max_step, max_step);
-  platen.velocity = Vec3(0, 0, step / dt);
+  const StiffnessServo servo{config_.servo_gain, config_.max_platen_speed};
+  platen.velocity = Vec3(0, 0,
+                         servo.velocity(platen.force.z(), target_stress * area,
+                                        wall_contact_stiffness(sim, top_), sim.time_step()));
 }
 
 TriaxialRecord TriaxialTest::measure(const Simulation& sim, double pressure) const {
@@ -189,13 +181,8 @@ bool TriaxialTest::update(Simulation& sim) {
                    r.inertial_number, r.axial_strain);
         warned_ = true;
       }
-      peak_ = std::max(peak_, r.deviator);
-      if (r.axial_strain >= config_.max_axial_strain) {
-        end_reason_ = "max_axial_strain";
-        stage_ = Stage::kDone;
-      } else if (config_.stop_after_drop > 0 && peak_ > 0 && r.axial_strain >= 0.005 &&
-                 r.deviator < (1.0 - config_.stop_after_drop) * peak_) {
-        end_reason_ = "deviator fell after the peak";
+      if (std::optional<std::string> end = stop_.observe(r.deviator, r.axial_strain)) {
+        end_reason_ = *end;
         stage_ = Stage::kDone;
       }
       if (stage_ == Stage::kDone) sim.walls()[top_].velocity.setZero();

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "lab/controllers.hpp"
 #include "lab/membrane.hpp"
 #include "lab/triaxial_config.hpp"
 #include "sim/simulation.hpp"
@@ -82,7 +83,8 @@ class TriaxialTest {
   std::uint64_t stage_start_step_ = 0;
   int calm_checks_ = 0;
   bool consolidated_ = false;
-  double h0_ = 0, v0_ = 0, r0_ = 0, peak_ = 0;
+  double h0_ = 0, v0_ = 0, r0_ = 0;
+  PeakStop stop_;  // peak tracking, max strain, drop after the peak
   std::vector<double> radius_at_shear_start_;
   std::string end_reason_;
   std::vector<TriaxialRecord> records_, consolidation_;

@@ -1,0 +1,22 @@
+#include "lab/controllers.hpp"
+
+#include "core/state_archive.hpp"
+#include "sim/simulation.hpp"
+
+namespace micpdem {
+
+double wall_contact_stiffness(const Simulation& sim, std::size_t wall) {
+  const NeighborList& nl = sim.neighbors();
+  const ContactSlots& contacts = sim.wall_contacts();
+  double stiffness = 0;
+  for (std::size_t e = 0; e < nl.wall_entry_count(); ++e) {
+    if (contacts.active[e] && nl.wall_index[e] == wall) {
+      stiffness += contacts.parameters[e].normal_stiffness;
+    }
+  }
+  return stiffness;
+}
+
+void PeakStop::checkpoint(StateArchive& archive) { archive(peak_); }
+
+}  // namespace micpdem
