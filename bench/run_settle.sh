@@ -3,10 +3,11 @@
 # LIGGGHTS, on 1 and 2 threads/processes, from the same initial state.
 #
 # Usage (from the repo root):
-#   bench/run_settle.sh [--steps N] [--repeats K] [--no-liggghts]
+#   bench/run_settle.sh [--steps N] [--repeats K] [--no-liggghts] [--baseline BINARY]
 #     --steps N       stepping-loop length for both codes (default 20000)
 #     --repeats K     repetitions of every configuration (default 3)
 #     --no-liggghts   run micpdem only
+#     --baseline B    also run another micpdem binary (e.g. an earlier commit's), interleaved
 # Environment:
 #   MICPDEM_SHARED  optional: a folder whose bench/ holds gen_settle.py and liggghts_settle.in
 #                   (the cross-code benchmark's own files); default: the project's
@@ -16,16 +17,18 @@
 # loop, set-up excluded. Results: a table on stdout and build/bench/settle_results.md.
 set -euo pipefail
 
-usage() { sed -n '5,11p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '5,12p' "$0" | sed 's/^# \{0,1\}//'; }
 
 STEPS=20000
 REPEATS=3
 USE_LIGGGHTS=1
+BASELINE=""
 while [[ $# -gt 0 ]]; do
     case "$1" in
         --steps)       STEPS="${2:?--steps needs a value}"; shift 2 ;;
         --repeats)     REPEATS="${2:?--repeats needs a value}"; shift 2 ;;
         --no-liggghts) USE_LIGGGHTS=0; shift ;;
+        --baseline)    BASELINE="${2:?--baseline needs a binary}"; shift 2 ;;
         -h|--help)     usage; exit 0 ;;
         *) echo "unknown argument: $1" >&2; usage >&2; exit 2 ;;
     esac
@@ -124,21 +127,22 @@ run_liggghts() {
     fi
 }
 
-run_micpdem() {
-    local nt=$1 rep=$2 out="$BENCH/out_t$1" pss=""
-    echo "[repeat $rep] micpdem, $nt thread(s) ..."
+run_micpdem() {  # threads repeat [label binary]
+    local nt=$1 rep=$2 label=${3:-micpdem} binary=${4:-$MICPDEM}
+    local out="$BENCH/out_${label}_t$1" pss=""
+    echo "[repeat $rep] $label, $nt thread(s) ..."
     # Never read a previous repeat's summary if this run dies early.
     rm -f "$out/summary.json"
-    if "$MICPDEM" run "$BENCH/settle.toml" --out "$out" --threads "$nt" --max-steps "$STEPS" --overwrite \
-            > "$BENCH/micpdem_t${nt}_r${rep}.out" 2>&1; then
+    if "$binary" run "$BENCH/settle.toml" --out "$out" --threads "$nt" --max-steps "$STEPS" --overwrite \
+            > "$BENCH/${label}_t${nt}_r${rep}.out" 2>&1; then
         pss=$(python3 -c 'import json,sys; print(float(json.load(open(sys.argv[1]))["particle_steps_per_second"]))' \
               "$out/summary.json" 2>/dev/null || true)
     fi
     if [[ -n "$pss" ]]; then
-        printf 'micpdem\t%s\t%s\t%s\n' "$nt" "$rep" "$pss" >> "$RESULTS"
+        printf '%s\t%s\t%s\t%s\n' "$label" "$nt" "$rep" "$pss" >> "$RESULTS"
     else
-        echo "  micpdem $nt thread(s) failed; see $BENCH/micpdem_t${nt}_r${rep}.out" >&2
-        printf 'micpdem\t%s\t%s\tnan\n' "$nt" "$rep" >> "$RESULTS"
+        echo "  $label $nt thread(s) failed; see $BENCH/${label}_t${nt}_r${rep}.out" >&2
+        printf '%s\t%s\t%s\tnan\n' "$label" "$nt" "$rep" >> "$RESULTS"
     fi
 }
 
@@ -148,6 +152,7 @@ for ((rep = 1; rep <= REPEATS; rep++)); do
     for nt in "${THREADS[@]}"; do
         if [[ $USE_LIGGGHTS == 1 ]]; then run_liggghts "$nt" "$rep"; fi
         if [[ $USE_MICPDEM  == 1 ]]; then run_micpdem  "$nt" "$rep"; fi
+        if [[ -n "$BASELINE" ]]; then run_micpdem "$nt" "$rep" baseline "$BASELINE"; fi
     done
 done
 
@@ -170,10 +175,11 @@ def fmt(v):  # millions of particle-steps/s
 header = ["code", "threads/procs"] + ["run %d" % (i + 1) for i in range(repeats)] \
          + ["median", "micpdem/LIGGGHTS"]
 rows = []
-for (code, nt) in sorted(runs, key=lambda k: (k[1], k[0] == "micpdem")):
+order = {"liggghts": 0, "baseline": 1, "micpdem": 2}
+for (code, nt) in sorted(runs, key=lambda k: (k[1], order.get(k[0], 3))):
     vals = runs[(code, nt)]
     ratio = ""
-    if code == "micpdem" and ("liggghts", nt) in runs:
+    if code != "liggghts" and ("liggghts", nt) in runs:
         m, l = med(vals), med(runs[("liggghts", nt)])
         ratio = "-" if math.isnan(m) or math.isnan(l) else "%.2f" % (m / l)
     cells = [fmt(v) for v in vals] + ["-"] * (repeats - len(vals))
@@ -185,6 +191,16 @@ w = [max(len(r[i]) for r in [header] + rows) for i in range(len(header))]
 print("\n" + title)
 for r in [header] + rows:
     print("  ".join(c.rjust(w[i]) for i, c in enumerate(r)))
+# Speed-ups from the medians: 2 threads over 1 thread of the same code, micpdem over baseline.
+notes = []
+for code in ("micpdem", "baseline", "liggghts"):
+    if (code, 1) in runs and (code, 2) in runs:
+        notes.append("%s 2-thread speed-up: %.2fx" % (code, med(runs[(code, 2)]) / med(runs[(code, 1)])))
+for nt in (1, 2):
+    if ("micpdem", nt) in runs and ("baseline", nt) in runs:
+        notes.append("micpdem/baseline on %d thread(s): %.2f" % (nt, med(runs[("micpdem", nt)]) / med(runs[("baseline", nt)])))
+for n in notes:
+    print(n)
 
 with open(md_path, "w") as f:
     f.write("# %s\n\n" % title)
@@ -196,5 +212,8 @@ with open(md_path, "w") as f:
         f.write("| " + " | ".join(r) + " |\n")
     f.write("\nStepping loop only (set-up excluded). Ratio = median over median, "
             "same thread/process count.\n")
+    for n in notes:
+        f.write("\n- " + n)
+    f.write("\n")
 print("\nwritten: " + md_path)
 EOF
