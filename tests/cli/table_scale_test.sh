@@ -55,6 +55,12 @@ model = "homogeneous"
 level = 47
 TOML
 }
+run_cases() {  # scenario names in $work: each runs into $work/NAME
+  for c in "$@"; do
+    "$micpdem" run "$work/$c.toml" --out "$work/$c" -q >/dev/null 2>"$work/$c.err" \
+      || fail "$c run failed: $(cat "$work/$c.err")"
+  done
+}
 hash() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['state_hash'])" "$1"; }
 
 table="$data/unitcell_bond_params.csv"
@@ -74,10 +80,7 @@ PY
 write_scenario "$work/by_scale.toml" "$table" $'[bonds.table_scale]\nnormal_cohesion_pa = 0.5\nelastic_modulus_pa = 1e-3\nrolling_cohesion_pa = 2.0'
 write_scenario "$work/by_copy.toml" "$work/scaled.csv" ""
 write_scenario "$work/plain.toml" "$table" ""
-for c in by_scale by_copy plain; do
-  "$micpdem" run "$work/$c.toml" --out "$work/$c" -q >/dev/null 2>"$work/$c.err" \
-    || fail "$c run failed: $(cat "$work/$c.err")"
-done
+run_cases by_scale by_copy plain
 [ "$(hash "$work/by_scale/summary.json")" = "$(hash "$work/by_copy/summary.json")" ] \
   || fail "table_scale and a scaled copy of the table differ"
 [ "$(hash "$work/by_scale/summary.json")" != "$(hash "$work/plain/summary.json")" ] \
@@ -109,10 +112,7 @@ csv.writer(open(sys.argv[2], "w", newline="")).writerows(out)
 PY
 write_scenario "$work/by_exp.toml" "$table" $'[bonds.table_scale]\nnormal_cohesion_pa = 0.5\nelastic_modulus_pa = 1e-3\n[bonds.table_scale_exponent]\nnormal_cohesion_pa = -1.5\nelastic_modulus_pa = 0.7\nshear_cohesion_pa = 2.0'
 write_scenario "$work/by_exp_copy.toml" "$work/scaled_exp.csv" ""
-for c in by_exp by_exp_copy; do
-  "$micpdem" run "$work/$c.toml" --out "$work/$c" -q >/dev/null 2>"$work/$c.err" \
-    || fail "$c run failed: $(cat "$work/$c.err")"
-done
+run_cases by_exp by_exp_copy
 [ "$(hash "$work/by_exp/summary.json")" = "$(hash "$work/by_exp_copy/summary.json")" ] \
   || fail "table_scale_exponent and a level-scaled copy of the table differ"
 [ "$(hash "$work/by_exp/summary.json")" != "$(hash "$work/by_scale/summary.json")" ] \
