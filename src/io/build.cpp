@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "bonds/strength_spread.hpp"
 #include "core/error.hpp"
 #include "sample/clumping.hpp"
 #include "sample/size_distribution.hpp"
@@ -170,6 +171,14 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
 }
 
 namespace {
+
+// Every strength of the bond times `factor`; the stiffnesses stay (bonds/strength_spread.hpp).
+void spread_strengths(BondParameters& p, double factor) {
+  p.normal_adhesion *= factor;
+  p.shear_adhesion *= factor;
+  p.rolling_adhesion *= factor;
+  p.twist_adhesion *= factor;
+}
 
 SizeDistribution target_distribution(const SampleConfig& c) {
   if (c.distribution_type == "mono") return SizeDistribution::mono(c.diameter);
@@ -429,9 +438,13 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
     row = scale_cohesions(row);
     BondConfig c = config;
     c.friction_from_angle = false;
-    built.bond_factory = [row, c, radius_of](ParticleId a, ParticleId b) {
-      return std::optional<BondParameters>(
-          bond_parameters_from_row(row, radius_of(a), radius_of(b), c));
+    const std::uint64_t seed = s.seed;
+    built.bond_factory = [row, c, radius_of, seed](ParticleId a, ParticleId b) {
+      BondParameters p = bond_parameters_from_row(row, radius_of(a), radius_of(b), c);
+      if (c.strength_weibull_modulus > 0.0) {
+        spread_strengths(p, bond_strength_factor(seed, a, b, c.strength_weibull_modulus));
+      }
+      return std::optional<BondParameters>(p);
     };
   } else {
     BondTable read = BondTable::read_csv(config.table);
@@ -459,7 +472,8 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
     }
     built.simulation->set_grain_levels(levels);
     const auto shared_levels = std::make_shared<std::vector<double>>(std::move(levels));
-    built.bond_factory = [table, shared_levels, config, radius_of, scale_cohesions](
+    const std::uint64_t seed = s.seed;
+    built.bond_factory = [table, shared_levels, config, radius_of, scale_cohesions, seed](
                              ParticleId a, ParticleId b) {
       const double level =
           bond_level((*shared_levels)[a], (*shared_levels)[b], config.level_rule);
@@ -468,6 +482,9 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
           bond_parameters_from_row(scale_cohesions(table->at(level, config.interpolation)),
                                    radius_of(a), radius_of(b), config);
       p.level = level;  // the bond's own level, also where the table clamps
+      if (config.strength_weibull_modulus > 0.0) {
+        spread_strengths(p, bond_strength_factor(seed, a, b, config.strength_weibull_modulus));
+      }
       return std::optional<BondParameters>(p);
     };
   }

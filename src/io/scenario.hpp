@@ -105,6 +105,9 @@ struct BondConfig {
   // unchanged; "bond_number" multiplies every cohesion by s, so that a bond holds the same number
   // of its grains' weights as at the real size (heaps, slumps, spalling under gravity).
   bool cohesion_scaling_bond_number = false;
+  // Weibull modulus m of the bond-to-bond spread of strengths (bonds/strength_spread.hpp): every
+  // bond's strengths times a factor of mean 1 drawn per pair from [simulation] seed; 0: no spread.
+  double strength_weibull_modulus = 0;
   // parameters = "explicit" (one set for every bond):
   double normal_cohesion = 0, shear_cohesion = 0;  // Pa
   double contact_modulus = 0;                      // Pa

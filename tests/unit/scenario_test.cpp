@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "bonds/strength_spread.hpp"
 #include "io/build.hpp"
 
 using namespace micpdem;
@@ -355,4 +356,40 @@ motion_angular_velocity = [[0, 0, 0], [0, 0, 5]]
                "normal = [0, 0, 2]\nmotion_time = [0, 1]\nmotion_velocity = [[0, 0, 0], [0, 0, 1]]");
   EXPECT_EQ(load_scenario(write("wall.toml", wall)).walls[0].wall.velocity_path.at(0.25),
             Vec3(0, 0, 0.25));
+}
+
+TEST_F(ScenarioFiles, StrengthSpreadScalesStrengthsNotStiffnessesPerPair) {
+  const std::string pair = kValid + R"(
+[[particles]]
+type = "sphere"
+center = [0, 0, 0.004]
+radius = 0.001
+material = "sand"
+)" + kExplicitBonds;
+  const Scenario plain = load_scenario(write("plain.toml", pair));
+  const Scenario spread =
+      load_scenario(write("spread.toml", pair + "strength_weibull_modulus = 1.5\n"));
+  EXPECT_EQ(plain.bonds.strength_weibull_modulus, 0.0);
+  EXPECT_EQ(spread.bonds.strength_weibull_modulus, 1.5);
+  const BuiltScenario a = build_simulation(plain);
+  const BuiltScenario b = build_simulation(spread);
+  const BondParameters p = *a.bond_factory(0, 1);
+  const BondParameters q = *b.bond_factory(0, 1);
+  const double factor = bond_strength_factor(spread.seed, 0, 1, 1.5);
+  EXPECT_NE(factor, 1.0);
+  EXPECT_DOUBLE_EQ(q.normal_adhesion, factor * p.normal_adhesion);
+  EXPECT_DOUBLE_EQ(q.shear_adhesion, factor * p.shear_adhesion);
+  EXPECT_DOUBLE_EQ(q.rolling_adhesion, factor * p.rolling_adhesion);
+  EXPECT_DOUBLE_EQ(q.twist_adhesion, factor * p.twist_adhesion);
+  EXPECT_EQ(q.normal_stiffness, p.normal_stiffness);
+  EXPECT_EQ(q.shear_stiffness, p.shear_stiffness);
+  EXPECT_EQ(q.rolling_stiffness, p.rolling_stiffness);
+  EXPECT_DOUBLE_EQ(b.bond_factory(1, 0)->normal_adhesion, q.normal_adhesion);
+}
+
+TEST_F(ScenarioFiles, StrengthSpreadOutsideItsRangeIsRefused) {
+  for (const char* value : {"0.2", "0", "-1", "1000", "\"wide\""}) {
+    expect_error(kValid + kExplicitBonds + "strength_weibull_modulus = " + value + "\n",
+                 {"[bonds]", "'strength_weibull_modulus'", "[0.5, 100]"});
+  }
 }

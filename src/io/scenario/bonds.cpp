@@ -115,6 +115,10 @@ BondConfig read_bonds(const toml::table& t, const std::string& file,
       "(cohesions times the grain scale factor)";
   b.cohesion_scaling_bond_number = r.choice(
       "cohesion_scaling", false, {{"stress", false}, {"bond_number", true}}, valid_scaling);
+  b.strength_weibull_modulus = r.number(
+      "strength_weibull_modulus", 0.0, [](double v) { return v >= 0.5 && v <= 100.0; },
+      "must be a number in [0.5, 100]: the Weibull modulus of the bond-to-bond spread of strengths "
+      "(smaller: wider spread); omit it for every bond at the table's strength");
   b.walls = r.string_list("walls",
                           "must be an array of wall names (grains touching them are bonded to "
                           "them); [] or absent: no wall bonds");
