@@ -90,7 +90,10 @@ bool CompressionTest::update(Simulation& sim) {
                r.inertial_number, r.axial_strain);
     warned_ = true;
   }
-  if (std::optional<std::string> end = stop_.observe(r.axial_stress, r.axial_strain)) {
+  const bool counts = !config_.peak_quasi_static ||
+                      is_quasi_static_row(r, config_.quasi_static_tolerance,
+                                          config_.quasi_static_inertial_number);
+  if (std::optional<std::string> end = stop_.observe(r.axial_stress, r.axial_strain, counts)) {
     end_reason_ = *end;
     done_ = true;
   }

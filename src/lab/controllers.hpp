@@ -30,16 +30,19 @@ double wall_contact_stiffness(const Simulation& sim, std::size_t wall);
 
 // When a platen-driven test (UCS, triaxial shearing) ends: at max_axial_strain, or once the load
 // has fallen by stop_after_drop (a fraction; 0: never) below its peak after 0.5 % strain. Fed one
-// recorded row at a time.
+// recorded row at a time; a row that does not count (a UCS row that is not quasi-static, with
+// [compression] peak = "quasi_static") neither sets the peak nor ends the test by a drop, so that
+// a dynamic burst at the start cannot end it.
 class PeakStop {
  public:
   PeakStop(double max_axial_strain, double stop_after_drop, std::string drop_reason)
       : max_axial_strain_(max_axial_strain), stop_after_drop_(stop_after_drop),
         drop_reason_(std::move(drop_reason)) {}
   // The end reason when this row ends the test.
-  std::optional<std::string> observe(double load, double axial_strain) {
-    peak_ = std::max(peak_, load);
+  std::optional<std::string> observe(double load, double axial_strain, bool counts = true) {
     if (axial_strain >= max_axial_strain_) return std::string("max_axial_strain");
+    if (!counts) return std::nullopt;
+    peak_ = std::max(peak_, load);
     if (stop_after_drop_ > 0 && peak_ > 0 && axial_strain >= 0.005 &&
         load < (1.0 - stop_after_drop_) * peak_) {
       return drop_reason_;

@@ -82,6 +82,12 @@ TEST(PeakStop, EndsAtTheDropAfterThePeakOrAtTheMaximumStrain) {
   EXPECT_EQ(*end, "fell");
   EXPECT_DOUBLE_EQ(stop.peak(), 200);
 
+  PeakStop bursts(0.15, 0.3, "fell");  // rows that do not count: no peak, no drop
+  EXPECT_FALSE(bursts.observe(500, 0.006, false));
+  EXPECT_FALSE(bursts.observe(100, 0.007));
+  EXPECT_EQ(bursts.peak(), 100);
+  EXPECT_FALSE(bursts.observe(10, 0.008, false));
+  EXPECT_EQ(bursts.observe(10, 0.15, false).value_or(""), "max_axial_strain");
   PeakStop to_the_end(0.15, 0.0, "fell");  // no drop rule
   EXPECT_FALSE(to_the_end.observe(200, 0.01));
   EXPECT_FALSE(to_the_end.observe(1, 0.149));
