@@ -12,6 +12,7 @@
 #       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
 #   predict/triaxial.toml, predict/ucs.toml  one template per test, at the given multipliers;
 #       inputs cementation.level and triaxial.confining_pressure (micpdem run --set)
+#   ucs/cemented/ucs_{20,35,70}.toml  the UCS calibration's samples (ucs/ucs_calibration.toml)
 #   ucs/ucs_stage.toml  the UCS stage: the template at 20, 35, 70 % x 3 seeds (micpdem sweep)
 #   triaxial/triaxial_cemented_stage.toml  the triaxial stage: the template at the five cemented
 #       levels x 3 seeds (micpdem sweep)
@@ -218,16 +219,16 @@ TOML
 TOML
 } >"$here/triaxial/triaxial_cemented_stage.toml"
 
-ucs_body() {
+ucs_body() {  # $1 the path from the file's folder to the project root, $2 the level
   output_block
   grains_block 3000
   echo
-  bonds_block "../../.."
+  bonds_block "$1"
   cat <<TOML
 
 [cementation]
 model = "homogeneous"
-level = 50
+level = $2
 
 # Capped ends (thesis section 5.2.4): flat rigid platens on the column's ends; no membrane.
 [compression]
@@ -256,8 +257,22 @@ TOML
 # $written
 TOML
   simulation_block "predict-ucs"
-  ucs_body
+  ucs_body "../../.." 50
 } >"$here/predict/ucs.toml"
+
+# The UCS calibration's samples (ucs/ucs_calibration.toml): the template at each measured level.
+mkdir -p "$here/ucs/cemented"
+for level in 20 35 70; do
+  {
+    cat <<TOML
+# Cemented sand ($level %) in unconfined compression: a sample of the UCS calibration
+# (ucs/ucs_calibration.toml), the prediction template predict/ucs.toml at $level %.
+# $written
+TOML
+    simulation_block "ucs-cemented-$level"
+    ucs_body "../../../.." "$level"
+  } >"$here/ucs/cemented/ucs_$level.toml"
+done
 
 {
   cat <<TOML
@@ -268,7 +283,7 @@ TOML
 # $written
 TOML
   simulation_block "thesis-ucs"
-  ucs_body
+  ucs_body "../../.." 50
   cat <<TOML
 
 [sweep]
@@ -276,4 +291,4 @@ TOML
 "simulation.seed" = [1, 2, 3]
 TOML
 } >"$here/ucs/ucs_stage.toml"
-echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/triaxial/triaxial_cemented_stage.toml"
+echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/ucs/cemented/ucs_{20,35,70}.toml, $here/triaxial/triaxial_cemented_stage.toml"
