@@ -367,6 +367,249 @@ PlotScript fit_plot(const std::string& name) {
   return p;
 }
 
+
+// best/: the scenarios at the best values, run with the outputs their base scenarios ask for.
+// False when a run failed (said in `warnings`); throws when the scenarios cannot be written.
+bool run_best_point(Calibration& calibration, const CalibrationPlan& plan,
+                    const CalibrateOptions& options, const std::filesystem::path& self,
+                    const PointEvaluation& best, std::vector<std::string>& warnings) {
+  const std::filesystem::path best_root = options.out / "best";
+  const std::vector<RunTask> tasks = calibration.prepare(
+      best.parameters, 0, best_root, RunOutputs::kAsScenario,
+      fmt::format("# The best point of the calibration {} (evaluation {}): {}\n# Written by "
+                  "micpdem calibrate; run it alone with: micpdem run scenario.toml --out DIR\n\n",
+                  plan.file.filename().string(), best.index, values_text(plan, best.parameters)));
+  if (!options.quiet) fmt::print("running the best point in {}\n", best_root.string());
+  bool best_runs_ok = true;
+  run_tasks(tasks, self, options.jobs, options.threads_per_job,
+            [&](const RunTask& t, int code, double) {
+              if (code != 0) {
+                best_runs_ok = false;
+                warnings.push_back(fmt::format("the best point's run {} failed (exit code {})",
+                                               t.folder.string(), code));
+                return;
+              }
+              const std::filesystem::path evaluated =
+                  calibration.run_folder(options.out / "evaluations" /
+                                             fmt::format("eval_{:04}", best.index),
+                                         t.experiment, t.seed_slot);
+              const auto same = summary_state_hash_equal(t.folder, evaluated);
+              if (same && *same == 0.0) {
+                warnings.push_back(fmt::format(
+                    "{}: the final state differs from the evaluation's ({}): outputs should not "
+                    "change a run",
+                    t.folder.string(), evaluated.string()));
+              }
+            });
+  return best_runs_ok;
+}
+
+// Measured curves over the best runs' stress-strain plots, in the result CSV's units.
+void plot_measured_curves(const Calibration& calibration, const CalibrationPlan& plan,
+                          const std::filesystem::path& best_root,
+                          std::vector<std::string>& warnings) {
+  for (const Target& t : plan.targets) {
+    if (t.kind != TargetKind::kCurve) continue;
+    const std::size_t e = experiment_index(plan, t.experiment);
+    std::string csv = fmt::format("# {} ({}), in the units of {} ({} vs {})\n{},{}\n",
+                                  t.name, t.data.filename().string(), t.csv, t.y_column,
+                                  t.x_column, t.x_column, t.y_column);
+    for (std::size_t i = 0; i < t.data_x.size(); ++i) {
+      csv += fmt::format("{:.9g},{:.9g}\n", t.data_x[i], t.data_y[i]);
+    }
+    const std::size_t k = plan.settings.seeds.empty() ? 1 : plan.settings.seeds.size();
+    for (std::size_t s = 0; s < k; ++s) {
+      const std::filesystem::path folder = calibration.run_folder(best_root, e, s);
+      try {
+        const std::filesystem::path file = folder / ("measured_" + t.name + ".csv");
+        write_file_atomically(file, csv);
+        PlotOptions plot_options;
+        plot_options.experiments.push_back(read_experiment(std::filesystem::absolute(file)));
+        const PlotReport r = write_result_plots(folder, plot_options);
+        for (const std::string& w : r.warnings) warnings.push_back(w);
+      } catch (const std::exception& ex) {
+        warnings.push_back(fmt::format("{}: {}", folder.string(), ex.what()));
+      }
+    }
+  }
+}
+
+json parameters_json(const CalibrationPlan& plan, const CalibrationOutcome& outcome,
+                     const PointEvaluation& best) {
+  json parameters = json::array();
+  for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
+    const FreeParameter& p = plan.parameters[k];
+    json j = {{"name", p.name},
+              {"lower", p.lower},
+              {"upper", p.upper},
+              {"scale", p.scale == ParameterScale::kLog ? "log" : "linear"},
+              {"best", best.parameters[k]}};
+    if (p.table) {
+      j["table_key"] = p.table->key;
+      j["table_columns"] = p.table->columns;
+    } else {
+      j["keys"] = p.keys;
+    }
+    if (!p.experiments.empty()) j["experiments"] = p.experiments;
+    if (p.start) j["start"] = *p.start;
+    const auto se = [&](const std::vector<std::optional<double>>& v) {
+      return k < v.size() && v[k] ? json(*v[k]) : json();
+    };
+    j["standard_error_from_seeds"] = se(outcome.seed_standard_error);
+    j["standard_error_from_tolerances"] = se(outcome.tolerance_standard_error);
+    parameters.push_back(j);
+  }
+  return parameters;
+}
+
+json sensitivities_json(const CalibrationPlan& plan, const CalibrationOutcome& outcome) {
+  json sensitivities = json::array();
+  for (const Sensitivity& s : outcome.sensitivities) {
+    json d = json::object(), el = json::object();
+    for (std::size_t i = 0; i < s.d_target.size(); ++i) {
+      d[plan.targets[i].name] = number_or_null(s.d_target[i]);
+      el[plan.targets[i].name] = number_or_null(s.elasticity[i]);
+    }
+    sensitivities.push_back({{"parameter", s.parameter},
+                             {"completed", s.ok},
+                             {"values", {s.step_lower, s.step_upper}},
+                             {"d_target_d_parameter", d},
+                             {"elasticity", el},
+                             {"d_objective_d_parameter", number_or_null(s.d_objective)}});
+  }
+  return sensitivities;
+}
+
+// calibration.json
+json calibration_json(const CalibrationPlan& plan, const CalibrateOptions& options,
+                      const CalibrationOutcome& outcome, const PointEvaluation& best,
+                      bool best_runs_ok, double seconds) {
+  json targets = json::array();
+  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
+    targets.push_back(target_json(plan, i, best.targets[i]));
+  }
+  std::size_t failed = 0;
+  for (const PointEvaluation& e : outcome.evaluations) failed += !e.ok;
+  const json result = {
+      {"program", "micpdem calibrate"},
+      {"version", kVersion},
+      {"git_revision", kGitRevision},
+      {"calibration", std::filesystem::absolute(plan.file).lexically_normal().string()},
+      {"name", plan.settings.name},
+      {"experiments",
+       [&] {
+         json a = json::array();
+         for (const Experiment& e : plan.experiments) {
+           a.push_back({{"name", e.name}, {"scenario", e.scenario.string()}});
+         }
+         return a;
+       }()},
+      {"seeds", plan.settings.seeds},
+      {"objective_definition",
+       "sum of weight x misfit^2 / sum of weights; misfit = (model - measured) / tolerance, for "
+       "a curve the RMS of that over its resampled points"},
+      {"best",
+       {{"evaluation", best.index},
+        {"folder", fmt::format("evaluations/eval_{:04}", best.index)},
+        {"objective", best.objective},
+        {"phase", best.phase}}},
+      {"parameters", parameters_json(plan, outcome, best)},
+      {"targets", targets},
+      {"sensitivities", sensitivities_json(plan, outcome)},
+      {"sensitivity_step_in_unit_space", plan.settings.sensitivity_step},
+      {"evaluations",
+       {{"asked", outcome.evaluations.size()},
+        {"run_now", outcome.new_evaluations},
+        {"in_log_before", outcome.logged_evaluations},
+        {"failed", failed}}},
+      {"local_method", plan.settings.local_method},
+      {"local_result", outcome.local_result},
+      {"stop_reason", outcome.stop_reason},
+      {"best_runs_completed", best_runs_ok},
+      {"jobs", options.jobs},
+      {"threads_per_job", options.threads_per_job},
+      {"seconds", seconds}};
+  return result;
+}
+
+// The objective of every evaluation in the order asked, and the best so far.
+std::string convergence_csv(const CalibrationOutcome& outcome) {
+  std::string convergence =
+      "# objective of every evaluation in the order asked, and the best so far (design, local)\n"
+      "order,evaluation,objective,best_so_far,phase\n";
+  double best_so_far = INFINITY;
+  for (std::size_t i = 0; i < outcome.evaluations.size(); ++i) {
+    const PointEvaluation& e = outcome.evaluations[i];
+    if (e.ok && e.phase != "sensitivity") best_so_far = std::min(best_so_far, e.objective);
+    convergence += fmt::format("{},{},{},{},{}\n", i + 1, e.index,
+                               e.ok ? fmt::format("{:.9g}", e.objective) : std::string("NaN"),
+                               std::isfinite(best_so_far) ? fmt::format("{:.9g}", best_so_far)
+                                                          : std::string("NaN"),
+                               e.phase);
+  }
+  return convergence;
+}
+
+// The scalar targets at the best point; `any_scalar` says whether there was one.
+std::string fit_csv(const CalibrationPlan& plan, const PointEvaluation& best, bool& any_scalar) {
+  std::string fit = "# scalar targets at the best point: model / measured, tolerance / measured\n"
+                    "target,measured,model,model_over_measured,tolerance_over_measured\n";
+  any_scalar = false;
+  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
+    const Target& t = plan.targets[i];
+    if (t.kind == TargetKind::kCurve || t.value == 0) continue;
+    any_scalar = true;
+    fit += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g}\n", t.name, t.value, best.targets[i].value,
+                       best.targets[i].value / t.value, t.tolerance / std::abs(t.value));
+  }
+  return fit;
+}
+
+// convergence.png, fit.png and the best point's seed bands; problems go to `warnings`.
+void write_calibration_plots(const CalibrationPlan& plan, const std::filesystem::path& out,
+                             std::size_t seeds_per_point, bool any_scalar,
+                             std::vector<std::string>& warnings) {
+  PlotReport plots;
+  try {
+    render_plot(out, convergence_plot(plan.settings.name), {}, plots);
+    if (any_scalar) render_plot(out, fit_plot(plan.settings.name), {}, plots);
+    // The best point's seed runs as one curve with its band (best/EXPERIMENT/seed_band_*.png).
+    if (seeds_per_point > 1) {
+      const PlotReport bands = write_seed_band_plots(out, {});
+      for (const std::string& w : bands.warnings) plots.warnings.push_back(w);
+      plots.gnuplot_missing = plots.gnuplot_missing || bands.gnuplot_missing;
+    }
+  } catch (const std::exception& e) {
+    plots.warnings.push_back(e.what());
+  }
+  if (plots.gnuplot_missing) {
+    plots.warnings.push_back("gnuplot not found (Debian package gnuplot-nox): no plot images");
+  }
+  for (const std::string& w : plots.warnings) warnings.push_back(w);
+}
+
+void print_best_point(const CalibrationPlan& plan, const CalibrationOutcome& outcome,
+                      const PointEvaluation& best) {
+  for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
+    const auto se = [&](const std::vector<std::optional<double>>& v) {
+      return k < v.size() && v[k] ? fmt::format("{:.3g}", *v[k]) : std::string("-");
+    };
+    fmt::print("  {} = {:.6g}  (standard error: {} from the seeds, {} from the tolerances)\n",
+               plan.parameters[k].name, best.parameters[k], se(outcome.seed_standard_error),
+               se(outcome.tolerance_standard_error));
+  }
+  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
+    const Target& t = plan.targets[i];
+    if (t.kind == TargetKind::kCurve) {
+      fmt::print("  {}: RMS misfit {:.3g} tolerances\n", t.name, best.targets[i].value);
+    } else {
+      fmt::print("  {}: model {:.5g} +- {:.2g}, measured {:.5g} +- {:.2g} ({:+.1f} %)\n", t.name,
+                 best.targets[i].value, best.targets[i].standard_error, t.value, t.tolerance,
+                 t.value != 0 ? 100.0 * (best.targets[i].value - t.value) / t.value : 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 int calibrate_command(const CalibrateOptions& requested) {
@@ -457,223 +700,35 @@ int calibrate_command(const CalibrateOptions& requested) {
   const PointEvaluation& best = *outcome.best;
   fmt::print("best: evaluation {} ({}): objective {:.4g}; {}\n", best.index,
              values_text(plan, best.parameters), best.objective, outcome.stop_reason);
-
-  // best/: the scenarios at the best values, run with the outputs their base scenarios ask for.
-  const std::filesystem::path best_root = options.out / "best";
   std::vector<std::string> warnings;
-  std::vector<RunTask> tasks;
+  bool best_runs_ok = false;
   try {
-    tasks = calibration.prepare(
-        best.parameters, 0, best_root, RunOutputs::kAsScenario,
-        fmt::format("# The best point of the calibration {} (evaluation {}): {}\n# Written by "
-                    "micpdem calibrate; run it alone with: micpdem run scenario.toml --out DIR\n\n",
-                    plan.file.filename().string(), best.index, values_text(plan, best.parameters)));
+    best_runs_ok = run_best_point(calibration, plan, options, self, best, warnings);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "error: writing {}: {}\n", best_root.string(), e.what());
+    fmt::print(stderr, "error: writing {}: {}\n", (options.out / "best").string(), e.what());
     return 1;
   }
-  if (!options.quiet) fmt::print("running the best point in {}\n", best_root.string());
-  bool best_runs_ok = true;
-  run_tasks(tasks, self, options.jobs, options.threads_per_job,
-            [&](const RunTask& t, int code, double) {
-              if (code != 0) {
-                best_runs_ok = false;
-                warnings.push_back(fmt::format("the best point's run {} failed (exit code {})",
-                                               t.folder.string(), code));
-                return;
-              }
-              const std::filesystem::path evaluated =
-                  calibration.run_folder(options.out / "evaluations" /
-                                             fmt::format("eval_{:04}", best.index),
-                                         t.experiment, t.seed_slot);
-              const auto same = summary_state_hash_equal(t.folder, evaluated);
-              if (same && *same == 0.0) {
-                warnings.push_back(fmt::format(
-                    "{}: the final state differs from the evaluation's ({}): outputs should not "
-                    "change a run",
-                    t.folder.string(), evaluated.string()));
-              }
-            });
   if (const int signal_number = stop_signal_received()) {
     return interrupted(signal_number, "while running the best point (every evaluation is logged)");
   }
-  // Measured curves over the best runs' stress-strain plots, in the result CSV's units.
-  for (const Target& t : plan.targets) {
-    if (t.kind != TargetKind::kCurve) continue;
-    const std::size_t e = experiment_index(plan, t.experiment);
-    std::string csv = fmt::format("# {} ({}), in the units of {} ({} vs {})\n{},{}\n",
-                                  t.name, t.data.filename().string(), t.csv, t.y_column,
-                                  t.x_column, t.x_column, t.y_column);
-    for (std::size_t i = 0; i < t.data_x.size(); ++i) {
-      csv += fmt::format("{:.9g},{:.9g}\n", t.data_x[i], t.data_y[i]);
-    }
-    const std::size_t k = plan.settings.seeds.empty() ? 1 : plan.settings.seeds.size();
-    for (std::size_t s = 0; s < k; ++s) {
-      const std::filesystem::path folder = calibration.run_folder(best_root, e, s);
-      try {
-        const std::filesystem::path file = folder / ("measured_" + t.name + ".csv");
-        write_file_atomically(file, csv);
-        PlotOptions plot_options;
-        plot_options.experiments.push_back(read_experiment(std::filesystem::absolute(file)));
-        const PlotReport r = write_result_plots(folder, plot_options);
-        for (const std::string& w : r.warnings) warnings.push_back(w);
-      } catch (const std::exception& ex) {
-        warnings.push_back(fmt::format("{}: {}", folder.string(), ex.what()));
-      }
-    }
-  }
-
-  // calibration.json
-  json parameters = json::array();
-  for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
-    const FreeParameter& p = plan.parameters[k];
-    json j = {{"name", p.name},
-              {"lower", p.lower},
-              {"upper", p.upper},
-              {"scale", p.scale == ParameterScale::kLog ? "log" : "linear"},
-              {"best", best.parameters[k]}};
-    if (p.table) {
-      j["table_key"] = p.table->key;
-      j["table_columns"] = p.table->columns;
-    } else {
-      j["keys"] = p.keys;
-    }
-    if (!p.experiments.empty()) j["experiments"] = p.experiments;
-    if (p.start) j["start"] = *p.start;
-    const auto se = [&](const std::vector<std::optional<double>>& v) {
-      return k < v.size() && v[k] ? json(*v[k]) : json();
-    };
-    j["standard_error_from_seeds"] = se(outcome.seed_standard_error);
-    j["standard_error_from_tolerances"] = se(outcome.tolerance_standard_error);
-    parameters.push_back(j);
-  }
-  json targets = json::array();
-  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
-    targets.push_back(target_json(plan, i, best.targets[i]));
-  }
-  json sensitivities = json::array();
-  for (const Sensitivity& s : outcome.sensitivities) {
-    json d = json::object(), el = json::object();
-    for (std::size_t i = 0; i < s.d_target.size(); ++i) {
-      d[plan.targets[i].name] = number_or_null(s.d_target[i]);
-      el[plan.targets[i].name] = number_or_null(s.elasticity[i]);
-    }
-    sensitivities.push_back({{"parameter", s.parameter},
-                             {"completed", s.ok},
-                             {"values", {s.step_lower, s.step_upper}},
-                             {"d_target_d_parameter", d},
-                             {"elasticity", el},
-                             {"d_objective_d_parameter", number_or_null(s.d_objective)}});
-  }
-  std::size_t failed = 0;
-  for (const PointEvaluation& e : outcome.evaluations) failed += !e.ok;
-  const json result = {
-      {"program", "micpdem calibrate"},
-      {"version", kVersion},
-      {"git_revision", kGitRevision},
-      {"calibration", std::filesystem::absolute(plan.file).lexically_normal().string()},
-      {"name", plan.settings.name},
-      {"experiments",
-       [&] {
-         json a = json::array();
-         for (const Experiment& e : plan.experiments) {
-           a.push_back({{"name", e.name}, {"scenario", e.scenario.string()}});
-         }
-         return a;
-       }()},
-      {"seeds", plan.settings.seeds},
-      {"objective_definition",
-       "sum of weight x misfit^2 / sum of weights; misfit = (model - measured) / tolerance, for "
-       "a curve the RMS of that over its resampled points"},
-      {"best",
-       {{"evaluation", best.index},
-        {"folder", fmt::format("evaluations/eval_{:04}", best.index)},
-        {"objective", best.objective},
-        {"phase", best.phase}}},
-      {"parameters", parameters},
-      {"targets", targets},
-      {"sensitivities", sensitivities},
-      {"sensitivity_step_in_unit_space", plan.settings.sensitivity_step},
-      {"evaluations",
-       {{"asked", outcome.evaluations.size()},
-        {"run_now", outcome.new_evaluations},
-        {"in_log_before", outcome.logged_evaluations},
-        {"failed", failed}}},
-      {"local_method", plan.settings.local_method},
-      {"local_result", outcome.local_result},
-      {"stop_reason", outcome.stop_reason},
-      {"best_runs_completed", best_runs_ok},
-      {"jobs", options.jobs},
-      {"threads_per_job", options.threads_per_job},
-      {"seconds", seconds_since(start)}};
-  std::string convergence =
-      "# objective of every evaluation in the order asked, and the best so far (design, local)\n"
-      "order,evaluation,objective,best_so_far,phase\n";
-  double best_so_far = INFINITY;
-  for (std::size_t i = 0; i < outcome.evaluations.size(); ++i) {
-    const PointEvaluation& e = outcome.evaluations[i];
-    if (e.ok && e.phase != "sensitivity") best_so_far = std::min(best_so_far, e.objective);
-    convergence += fmt::format("{},{},{},{},{}\n", i + 1, e.index,
-                               e.ok ? fmt::format("{:.9g}", e.objective) : std::string("NaN"),
-                               std::isfinite(best_so_far) ? fmt::format("{:.9g}", best_so_far)
-                                                          : std::string("NaN"),
-                               e.phase);
-  }
-  std::string fit = "# scalar targets at the best point: model / measured, tolerance / measured\n"
-                    "target,measured,model,model_over_measured,tolerance_over_measured\n";
+  plot_measured_curves(calibration, plan, options.out / "best", warnings);
   bool any_scalar = false;
-  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
-    const Target& t = plan.targets[i];
-    if (t.kind == TargetKind::kCurve || t.value == 0) continue;
-    any_scalar = true;
-    fit += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g}\n", t.name, t.value, best.targets[i].value,
-                       best.targets[i].value / t.value, t.tolerance / std::abs(t.value));
-  }
+  const std::string convergence = convergence_csv(outcome);
+  const std::string fit = fit_csv(plan, best, any_scalar);
   try {
-    write_file_atomically(options.out / "calibration.json", result.dump(2) + "\n");
+    write_file_atomically(
+        options.out / "calibration.json",
+        calibration_json(plan, options, outcome, best, best_runs_ok, seconds_since(start)).dump(2) +
+            "\n");
     write_file_atomically(options.out / "convergence.csv", convergence);
     write_file_atomically(options.out / "fit.csv", fit);
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: writing the results in {}: {}\n", options.out.string(), e.what());
     return 1;
   }
-  PlotReport plots;
-  try {
-    render_plot(options.out, convergence_plot(plan.settings.name), {}, plots);
-    if (any_scalar) render_plot(options.out, fit_plot(plan.settings.name), {}, plots);
-    // The best point's seed runs as one curve with its band (best/EXPERIMENT/seed_band_*.png).
-    if (seeds_per_point > 1) {
-      const PlotReport bands = write_seed_band_plots(options.out, {});
-      for (const std::string& w : bands.warnings) plots.warnings.push_back(w);
-      plots.gnuplot_missing = plots.gnuplot_missing || bands.gnuplot_missing;
-    }
-  } catch (const std::exception& e) {
-    plots.warnings.push_back(e.what());
-  }
-  if (plots.gnuplot_missing) {
-    plots.warnings.push_back("gnuplot not found (Debian package gnuplot-nox): no plot images");
-  }
-  for (const std::string& w : plots.warnings) warnings.push_back(w);
+  write_calibration_plots(plan, options.out, seeds_per_point, any_scalar, warnings);
   for (const std::string& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-
-  for (std::size_t k = 0; k < plan.parameters.size(); ++k) {
-    const auto se = [&](const std::vector<std::optional<double>>& v) {
-      return k < v.size() && v[k] ? fmt::format("{:.3g}", *v[k]) : std::string("-");
-    };
-    fmt::print("  {} = {:.6g}  (standard error: {} from the seeds, {} from the tolerances)\n",
-               plan.parameters[k].name, best.parameters[k], se(outcome.seed_standard_error),
-               se(outcome.tolerance_standard_error));
-  }
-  for (std::size_t i = 0; i < plan.targets.size(); ++i) {
-    const Target& t = plan.targets[i];
-    if (t.kind == TargetKind::kCurve) {
-      fmt::print("  {}: RMS misfit {:.3g} tolerances\n", t.name, best.targets[i].value);
-    } else {
-      fmt::print("  {}: model {:.5g} +- {:.2g}, measured {:.5g} +- {:.2g} ({:+.1f} %)\n", t.name,
-                 best.targets[i].value, best.targets[i].standard_error, t.value, t.tolerance,
-                 t.value != 0 ? 100.0 * (best.targets[i].value - t.value) / t.value : 0.0);
-    }
-  }
+  print_best_point(plan, outcome, best);
   fmt::print("results: {} (calibration.json, evaluations.csv, best/, convergence.png{}); {} "
              "evaluations ({} run now) in {}\n",
              options.out.string(), any_scalar ? ", fit.png" : "", outcome.evaluations.size(),
