@@ -261,64 +261,20 @@ std::string seed_statistics_csv(const SweepPlan& plan, const std::vector<CaseRes
   return csv;
 }
 
-}  // namespace
 
-int sweep_command(const SweepOptions& requested) {
-  SweepOptions options = requested;  // with threads_per_job resolved
-  SweepPlan plan;
-  try {
-    if (options.jobs < 1) {
-      throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
-    }
-    options.threads_per_job = choose_threads_per_job(options.jobs, options.threads_per_job);
-    plan = load_sweep(options.scenario);
-  } catch (const InputError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  }
-  std::filesystem::path self;
-  try {
-    self = own_executable();
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-  }
-
-  std::error_code ec;
-  std::filesystem::create_directories(options.out, ec);
-  if (ec) {
-    fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
-               ec.message());
-    return 2;
-  }
-  const std::size_t n = plan.cases.size();
-  const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
-  std::vector<CaseResult> results(n);
-  try {
-    for (std::size_t c = 0; c < n; ++c) {
-      results[c].name = fmt::format("case_{:0{}}", c, width);
-      results[c].folder = options.out / results[c].name;
-      std::filesystem::create_directories(results[c].folder);
-      write_file_atomically(results[c].folder / "scenario.toml", case_scenario_text(plan, c));
-    }
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: writing the cases in {}: {}\n", options.out.string(), e.what());
-    return 1;
-  }
-  fmt::print("micpdem sweep: {} cases of {} in {} ({} at once, {} thread(s) each)\n", n,
-             options.scenario.string(), options.out.string(), options.jobs,
-             options.threads_per_job);
-
+// Runs every case as a child `micpdem run`, `jobs` at once, and fills in `results` (exit code,
+// seconds, summary.json); SIGINT / SIGTERM: forwarded to the running cases, nothing more is
+// started, the cases stopped or not run are marked "interrupted".
+void run_cases(const SweepPlan& plan, const SweepOptions& options,
+               const std::filesystem::path& self, std::vector<CaseResult>& results) {
+  const std::size_t n = results.size();
   using clock = std::chrono::steady_clock;
-  const auto sweep_start = clock::now();
   std::deque<std::size_t> waiting;
   for (std::size_t c = 0; c < n; ++c) waiting.push_back(c);
   std::vector<ChildProcess> running;
   std::vector<std::size_t> running_case;
   std::vector<clock::time_point> started;
   std::size_t finished = 0;
-  // SIGINT / SIGTERM: forwarded to the running cases, nothing more is started, the tables are
-  // written with the cases stopped or not run marked "interrupted".
   const ForwardingStopSignals stop_signals;
   while (!waiting.empty() || !running.empty()) {
     if (stop_signal_received() != 0) {
@@ -388,10 +344,11 @@ int sweep_command(const SweepOptions& requested) {
                  results[c].name, values, code, (results[c].folder / "log.txt").string());
     }
   }
-  const double sweep_seconds = std::chrono::duration<double>(clock::now() - sweep_start).count();
+}
 
-  // Headline columns: the union over the cases, in case order, so that the table does not depend
-  // on which case finished first.
+// Headline columns: the union over the cases, in case order, so that the table does not depend
+// on which case finished first.
+std::vector<std::string> headline_columns(const std::vector<CaseResult>& results) {
   std::vector<std::string> columns;
   std::set<std::string> known;
   for (const CaseResult& r : results) {
@@ -399,13 +356,20 @@ int sweep_command(const SweepOptions& requested) {
       if (known.insert(name).second) columns.push_back(name);
     }
   }
+  return columns;
+}
+
+// sweep.csv's text; `cases` gets sweep.json's rows, `failed` the count of cases not completed.
+std::string sweep_csv(const SweepPlan& plan, const std::vector<CaseResult>& results,
+                      const std::vector<std::string>& columns, json& cases, std::size_t& failed) {
+  const std::size_t n = results.size();
   std::string csv = "case";
   for (const SweepParameter& p : plan.parameters) csv += "," + p.path;
   csv += ",status,exit_code,steps,wall_seconds";
   for (const std::string& c : columns) csv += "," + c;
   csv += "\n";
-  json cases = json::array();
-  std::size_t failed = 0;
+  cases = json::array();
+  failed = 0;
   for (std::size_t c = 0; c < n; ++c) {
     const CaseResult& r = results[c];
     const bool ok = r.completed();
@@ -440,24 +404,132 @@ int sweep_command(const SweepOptions& requested) {
                      {"wall_seconds", wall},
                      {"headline", headline}});
   }
+  return csv;
+}
+
+json sweep_parameters_json(const SweepPlan& plan) {
   json parameters = json::array();
   for (const SweepParameter& p : plan.parameters) {
     json values = json::array();
     for (const toml::node& v : p.values) values.push_back(to_json(v));
     parameters.push_back({{"key", p.path}, {"values", values}});
   }
+  return parameters;
+}
+
+// sweep.png, sweep_seeds.png and the seed bands; returns the names written for the closing
+// line. `seed_parameter`: the index of simulation.seed among the parameters, if swept.
+std::string write_sweep_plots(const SweepPlan& plan, const std::filesystem::path& out,
+                              const std::vector<std::string>& columns, bool seed_table,
+                              std::size_t seed_parameter) {
+  std::string plotted;
+  if (!columns.empty()) {
+    PlotReport report;
+    try {
+      render_plot(out, sweep_plot(plan, columns, 5 + plan.parameters.size() + 1), {},
+                  report);
+    } catch (const std::exception& e) {
+      report.warnings.push_back(e.what());
+    }
+    if (report.gnuplot_missing) {
+      report.warnings.push_back(
+          "gnuplot not found (Debian package gnuplot-nox): wrote sweep.gp but no image");
+    }
+    if (!report.images.empty()) plotted = ", sweep.png";
+    // The seed ensembles' curves: mean and min-max band (seed_band_*.png).
+    if (seed_table) {
+      try {
+        const auto p = seed_mean_plot(
+            plan, columns, 5 + plan.parameters.size() + 1,
+            seed_parameter);
+        if (p) {
+          render_plot(out, *p, {}, report);
+          plotted += ", sweep_seeds.png";
+        }
+      } catch (const std::exception& e) {
+        report.warnings.push_back(e.what());
+      }
+      try {
+        const PlotReport bands = write_seed_band_plots(out, {});
+        for (const std::string& w : bands.warnings) report.warnings.push_back(w);
+        if (!bands.scripts.empty()) plotted += ", seed_band_*.png";
+      } catch (const std::exception& e) {
+        report.warnings.push_back(e.what());
+      }
+    }
+    for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
+  }
+  return plotted;
+}
+
+}  // namespace
+
+int sweep_command(const SweepOptions& requested) {
+  SweepOptions options = requested;  // with threads_per_job resolved
+  SweepPlan plan;
+  try {
+    if (options.jobs < 1) {
+      throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
+    }
+    options.threads_per_job = choose_threads_per_job(options.jobs, options.threads_per_job);
+    plan = load_sweep(options.scenario);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 2;
+  }
+  std::filesystem::path self;
+  try {
+    self = own_executable();
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(options.out, ec);
+  if (ec) {
+    fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
+               ec.message());
+    return 2;
+  }
+  const std::size_t n = plan.cases.size();
+  const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
+  std::vector<CaseResult> results(n);
+  try {
+    for (std::size_t c = 0; c < n; ++c) {
+      results[c].name = fmt::format("case_{:0{}}", c, width);
+      results[c].folder = options.out / results[c].name;
+      std::filesystem::create_directories(results[c].folder);
+      write_file_atomically(results[c].folder / "scenario.toml", case_scenario_text(plan, c));
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: writing the cases in {}: {}\n", options.out.string(), e.what());
+    return 1;
+  }
+  fmt::print("micpdem sweep: {} cases of {} in {} ({} at once, {} thread(s) each)\n", n,
+             options.scenario.string(), options.out.string(), options.jobs,
+             options.threads_per_job);
+
+  const auto sweep_start = std::chrono::steady_clock::now();
+  run_cases(plan, options, self, results);
+  const double sweep_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
+
+  const std::vector<std::string> columns = headline_columns(results);
+  json cases;
+  std::size_t failed = 0;
+  const std::string csv = sweep_csv(plan, results, columns, cases, failed);
   json summary = {{"program", "micpdem sweep"},
-                        {"scenario", options.scenario.string()},
-                        {"parameters", parameters},
-                        {"case_order",
-                         "lexicographic in the value indices; the first key varies "
-                         "slowest"},
-                        {"cases", cases},
-                        {"completed", n - failed},
-                        {"failed", failed},
-                        {"jobs", options.jobs},
-                        {"threads_per_job", options.threads_per_job},
-                        {"seconds", sweep_seconds}};
+                  {"scenario", options.scenario.string()},
+                  {"parameters", sweep_parameters_json(plan)},
+                  {"case_order",
+                   "lexicographic in the value indices; the first key varies slowest"},
+                  {"cases", cases},
+                  {"completed", n - failed},
+                  {"failed", failed},
+                  {"jobs", options.jobs},
+                  {"threads_per_job", options.threads_per_job},
+                  {"seconds", sweep_seconds}};
   std::string seeds_csv;
   const auto seed_it =
       std::find_if(plan.parameters.begin(), plan.parameters.end(),
@@ -478,43 +550,10 @@ int sweep_command(const SweepOptions& requested) {
                e.what());
     return 1;
   }
-  std::string plotted;
-  if (!columns.empty()) {
-    PlotReport report;
-    try {
-      render_plot(options.out, sweep_plot(plan, columns, 5 + plan.parameters.size() + 1), {},
-                  report);
-    } catch (const std::exception& e) {
-      report.warnings.push_back(e.what());
-    }
-    if (report.gnuplot_missing) {
-      report.warnings.push_back(
-          "gnuplot not found (Debian package gnuplot-nox): wrote sweep.gp but no image");
-    }
-    if (!report.images.empty()) plotted = ", sweep.png";
-    // The seed ensembles' curves: mean and min-max band (seed_band_*.png).
-    if (!seeds_csv.empty()) {
-      try {
-        const auto p = seed_mean_plot(
-            plan, columns, 5 + plan.parameters.size() + 1,
-            static_cast<std::size_t>(seed_it - plan.parameters.begin()));
-        if (p) {
-          render_plot(options.out, *p, {}, report);
-          plotted += ", sweep_seeds.png";
-        }
-      } catch (const std::exception& e) {
-        report.warnings.push_back(e.what());
-      }
-      try {
-        const PlotReport bands = write_seed_band_plots(options.out, {});
-        for (const std::string& w : bands.warnings) report.warnings.push_back(w);
-        if (!bands.scripts.empty()) plotted += ", seed_band_*.png";
-      } catch (const std::exception& e) {
-        report.warnings.push_back(e.what());
-      }
-    }
-    for (const std::string& w : report.warnings) fmt::print(stderr, "warning: {}\n", w);
-  }
+  const std::string plotted =
+      columns.empty() ? std::string()
+                      : write_sweep_plots(plan, options.out, columns, !seeds_csv.empty(),
+                                          static_cast<std::size_t>(seed_it - plan.parameters.begin()));
   fmt::print("results: {} (sweep.csv, sweep.json{}{}); {} of {} cases completed in {:.1f} s\n",
              options.out.string(), seeds_csv.empty() ? "" : ", sweep_seeds.csv", plotted,
              n - failed, n, sweep_seconds);
