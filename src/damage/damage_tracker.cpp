@@ -228,10 +228,46 @@ json metrics_json(const FailureMetrics& m) {
           {"classification", m.classification}};
 }
 
+// damage_maps.gp and, with gnuplot, every PNG; false (and a warning) when no image was drawn.
+using PlotGroups = std::vector<std::pair<const SurfaceLayout*, std::vector<MapPlot>>>;
+bool draw_damage_images(const std::filesystem::path& folder, const PlotGroups& plots,
+                        const PlotGroups& network_plots, std::vector<std::string>& warnings) {
+  // damage_maps.gp names the final PNGs, so that a user can edit and rerun it in the folder
+  // (it holds no paths). The run itself draws into "<name>.part" files and renames them, so
+  // that a PNG only ever appears complete.
+  std::string script, run_script;
+  for (auto [layout, list] : plots) {
+    script += map_gnuplot_script(*layout, list);
+    for (MapPlot& p : list) p.png += ".part";
+    run_script += map_gnuplot_script(*layout, list);
+  }
+  for (auto [layout, list] : network_plots) {
+    script += network_gnuplot_script(*layout, list);
+    for (MapPlot& p : list) p.png += ".part";
+    run_script += network_gnuplot_script(*layout, list);
+  }
+  write_file_atomically(folder / "damage_maps.gp", script);
+  write_file_atomically(folder / "damage_maps.gp.part", run_script);
+  const std::string problem = run_gnuplot(folder, "damage_maps.gp.part");
+  std::filesystem::remove(folder / "damage_maps.gp.part");
+  if (!problem.empty()) {
+    warnings.push_back("damage maps: no PNG images (" + problem + "); the CSV grids and " +
+                       (folder / "damage_maps.gp").string() + " are written");
+    return false;
+  }
+  for (const auto* group : {&plots, &network_plots}) {
+    for (const auto& [layout, list] : *group) {
+      for (const MapPlot& p : list) {
+        std::filesystem::rename(folder / (p.png.string() + ".part"), folder / p.png);
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
-nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesystem::path& folder,
-                                     std::vector<std::string>& warnings) const {
+nlohmann::json DamageTracker::analysis_header() const {
   using T = FailureThresholds;
   json out;
   out["thresholds"] = {{"min_crack_points", T::kMinCrackPoints},
@@ -242,10 +278,6 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
                        {"min_shear_dip_deg", T::kMinShearDipDeg},
                        {"min_bulging_index", T::kMinBulgingIndex},
                        {"min_spalled_fraction", T::kMinSpalledFraction}};
-  if (reference_.empty() || reference_.size() != sim.particles().size()) {
-    out["status"] = "loading never started: no damage analysis";
-    return out;
-  }
   out["status"] = "analysed";
   out["reference_time"] = reference_time_;
   out["reference_pairs"] = pairs_.size();
@@ -267,6 +299,12 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
   out["peak_axial_strain"] = peak_.axial_strain;
   out["snapshots_kept"] = snapshots_.size();
 
+  return out;
+}
+
+// The requested fractions of the peak on the branches asked for, each with its nearest kept
+// state.
+std::vector<DamageTracker::LoadLevel> DamageTracker::load_levels() const {
   // The kept states in time order, the peak among them.
   std::vector<const Snapshot*> states;
   for (const Snapshot& s : snapshots_) states.push_back(&s);
@@ -278,13 +316,7 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
       std::find_if(states.begin(), states.end(), [&](auto* s) { return s->row == peak_.row; }) -
       states.begin());
 
-  struct Level {
-    double fraction;
-    bool after;
-    const Snapshot* state;
-    std::string tag;
-  };
-  std::vector<Level> levels;
+  std::vector<LoadLevel> levels;
   auto pick = [&](double f, bool after) -> const Snapshot* {
     const double target = f * peak_.load;
     if (!after) {
@@ -309,7 +341,6 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
     }
     return nullptr;  // the load never fell that far
   };
-  json level_json = json::array();
   for (int pass = 0; pass < 2; ++pass) {
     const bool after = pass == 1;
     if (after && config_.branch == DamageConfig::Branch::kBefore) continue;
@@ -322,84 +353,72 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
     }
   }
 
-  // Maps of every level first, so that each quantity gets one colour range over the sequence.
-  struct Map {
-    const SurfaceLayout* layout;
-    std::string quantity, label;
-    std::vector<SurfaceGrid> grids;  // per level
-  };
-  std::vector<Map> maps = {
-      {&unrolled_, "horizontal_strain", "horizontal strain E_tt (Green-Lagrange) [-]", {}},
-      {&unrolled_, "distance_change", "largest inter-grain distance change (d - d0)/d0 [-]", {}},
-      {&face_, "horizontal_strain", "horizontal strain E_xx (Green-Lagrange) [-]", {}},
-      {&face_, "distance_change", "largest inter-grain distance change (d - d0)/d0 [-]", {}}};
-  std::vector<std::vector<double>> level_changes;  // per reached level, per reference pair
-  std::vector<std::vector<std::uint8_t>> level_separated;
-  for (const Level& level : levels) {
-    if (!level.state) {
-      level_json.push_back({{"fraction_of_peak", level.fraction},
-                            {"branch", level.after ? "after" : "before"},
-                            {"reached", false}});
-      continue;
-    }
-    const std::vector<Vec3>& x = level.state->position;
-    const std::vector<GrainStrain> strains = grain_strains(reference_, x, neighbours_);
-    const std::vector<double> change = relative_distance_change(pairs_, x);
-    const std::vector<std::uint8_t> separated = separated_pairs(pairs_, x, threshold_);
-    const std::vector<double> grain_change = grain_max_distance_change(x.size(), pairs_, change);
-    level_changes.push_back(change);
-    level_separated.push_back(separated);
-    for (Map& m : maps) {
-      m.grids.push_back(map_values(*m.layout, m.quantity == "horizontal_strain"
-                                                  ? horizontal_strain(*m.layout, strains)
-                                                  : grain_change));
-    }
-    std::string csv =
-        "id_1,id_2,initially_bonded,initial_distance [m],distance [m],relative_change [-],"
-        "separated,x [m],y [m],z [m]\n";
-    std::size_t separated_count = 0;
-    for (std::size_t k = 0; k < pairs_.size(); ++k) {
-      const ReferencePair& p = pairs_[k];
-      const Vec3 mid = 0.5 * (x[p.grain_1] + x[p.grain_2]);
-      separated_count += separated[k];
-      csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", p.grain_1, p.grain_2, p.bonded ? 1 : 0,
-                         p.initial_distance, (x[p.grain_2] - x[p.grain_1]).norm(), change[k],
-                         separated[k], mid.x(), mid.y(), mid.z());
-    }
-    const std::string pairs_file = "damage_pairs_" + level.tag + ".csv";
-    write_file_atomically(folder / pairs_file, csv);
-    // Median, not mean: a grain that falls off the column has a huge strain of its own.
-    std::vector<double> equivalent;
-    for (const GrainStrain& g : strains) {
-      if (g.valid) equivalent.push_back(equivalent_strain(g.green_lagrange));
-    }
-    json j = {{"fraction_of_peak", level.fraction},
-              {"branch", level.after ? "after" : "before"},
-              {"reached", true},
-              {"tag", level.tag},
-              {"time", level.state->time},
-              {"load", level.state->load},
-              {"load_over_peak", peak_.load != 0 ? level.state->load / peak_.load : 0.0},
-              {"axial_strain", level.state->axial_strain},
-              {"separated_pairs", separated_count},
-              {"separated_pair_fraction",
-               pairs_.empty() ? 0.0 : static_cast<double>(separated_count) / pairs_.size()},
-              {"broken_bonds_since_reference", level.state->cracks - reference_cracks_},
-              {"median_equivalent_strain", quantile(equivalent, 0.5)},
-              {"pairs_csv", pairs_file}};
-    j["metrics"] = metrics_json(metrics(sim, x, level.state->cracks));
-    level_json.push_back(j);
-  }
-  out["levels"] = level_json;
-  levels.erase(
-      std::remove_if(levels.begin(), levels.end(), [](const Level& l) { return !l.state; }),
-      levels.end());
+  return levels;
+}
 
+// The pairs CSV and the summary block of one reached level; its map grids go to `maps`, its
+// pair changes to `pairs`.
+nlohmann::json DamageTracker::level_result(const Simulation& sim, const LoadLevel& level,
+                                           const std::filesystem::path& folder,
+                                           std::vector<SurfaceMapSeries>& maps,
+                                           PairChanges& pairs) const {
+  const std::vector<Vec3>& x = level.state->position;
+  const std::vector<GrainStrain> strains = grain_strains(reference_, x, neighbours_);
+  const std::vector<double> change = relative_distance_change(pairs_, x);
+  const std::vector<std::uint8_t> separated = separated_pairs(pairs_, x, threshold_);
+  const std::vector<double> grain_change = grain_max_distance_change(x.size(), pairs_, change);
+  pairs.change = change;
+  pairs.separated = separated;
+  for (SurfaceMapSeries& m : maps) {
+    m.grids.push_back(map_values(*m.layout, m.quantity == "horizontal_strain"
+                                                ? horizontal_strain(*m.layout, strains)
+                                                : grain_change));
+  }
+  std::string csv =
+      "id_1,id_2,initially_bonded,initial_distance [m],distance [m],relative_change [-],"
+      "separated,x [m],y [m],z [m]\n";
+  std::size_t separated_count = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const ReferencePair& p = pairs_[k];
+    const Vec3 mid = 0.5 * (x[p.grain_1] + x[p.grain_2]);
+    separated_count += separated[k];
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", p.grain_1, p.grain_2, p.bonded ? 1 : 0,
+                       p.initial_distance, (x[p.grain_2] - x[p.grain_1]).norm(), change[k],
+                       separated[k], mid.x(), mid.y(), mid.z());
+  }
+  const std::string pairs_file = "damage_pairs_" + level.tag + ".csv";
+  write_file_atomically(folder / pairs_file, csv);
+  // Median, not mean: a grain that falls off the column has a huge strain of its own.
+  std::vector<double> equivalent;
+  for (const GrainStrain& g : strains) {
+    if (g.valid) equivalent.push_back(equivalent_strain(g.green_lagrange));
+  }
+  json j = {{"fraction_of_peak", level.fraction},
+            {"branch", level.after ? "after" : "before"},
+            {"reached", true},
+            {"tag", level.tag},
+            {"time", level.state->time},
+            {"load", level.state->load},
+            {"load_over_peak", peak_.load != 0 ? level.state->load / peak_.load : 0.0},
+            {"axial_strain", level.state->axial_strain},
+            {"separated_pairs", separated_count},
+            {"separated_pair_fraction",
+             pairs_.empty() ? 0.0 : static_cast<double>(separated_count) / pairs_.size()},
+            {"broken_bonds_since_reference", level.state->cracks - reference_cracks_},
+            {"median_equivalent_strain", quantile(equivalent, 0.5)},
+            {"pairs_csv", pairs_file}};
+  j["metrics"] = metrics_json(metrics(sim, x, level.state->cracks));
+  return j;
+}
+
+nlohmann::json DamageTracker::write_map_grids(const std::vector<SurfaceMapSeries>& maps,
+                                              const std::vector<LoadLevel>& levels,
+                                              const std::filesystem::path& folder,
+                                              PlotGroups& plots) const {
   // CSV grids, then one gnuplot script for every image (colour range: 2-98 % of the sequence's
   // cell values, so that one outlier cell does not wash the maps out).
   json images = json::array();
-  std::vector<std::pair<const SurfaceLayout*, std::vector<MapPlot>>> plots;
-  for (const Map& m : maps) {
+  for (const SurfaceMapSeries& m : maps) {
     std::vector<double> pooled;
     for (const SurfaceGrid& g : m.grids)
       pooled.insert(pooled.end(), g.value.begin(), g.value.end());
@@ -430,16 +449,22 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
     }
     plots.emplace_back(m.layout, std::move(view_plots));
   }
+  return images;
+}
+
+nlohmann::json DamageTracker::write_networks(const std::vector<PairChanges>& changes,
+                                             const std::vector<LoadLevel>& levels,
+                                             const std::filesystem::path& folder,
+                                             PlotGroups& plots) const {
   // The inter-grain network of the surface pairs on each view, per level (as the study's figures
   // draw it), on one colour range per view: 2-98 % of the sequence's values.
   json networks = json::array();
-  std::vector<std::pair<const SurfaceLayout*, std::vector<MapPlot>>> network_plots;
   for (const SurfaceLayout* layout : {&unrolled_, &face_}) {
     const std::vector<SurfaceSegment> segments =
         surface_pair_segments(*layout, column_, reference_, pairs_);
     std::vector<double> pooled;
-    for (const std::vector<double>& change : level_changes) {
-      for (const SurfaceSegment& s : segments) pooled.push_back(change[s.pair]);
+    for (const PairChanges& level : changes) {
+      for (const SurfaceSegment& s : segments) pooled.push_back(level.change[s.pair]);
     }
     const double low = quantile(pooled, 0.02), high = quantile(pooled, 0.98);
     std::vector<MapPlot> view_plots;
@@ -447,8 +472,8 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
       const std::string stem =
           fmt::format("damage_network_{}_{}", view_name(layout->view), levels[k].tag);
       write_file_atomically(folder / (stem + ".csv"),
-                            surface_network_csv(*layout, segments, level_changes[k],
-                                                level_separated[k]));
+                            surface_network_csv(*layout, segments, changes[k].change,
+                                                changes[k].separated));
       MapPlot p;
       p.csv = stem + ".csv";
       p.png = stem + ".png";
@@ -468,46 +493,46 @@ nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesyste
                           {"segments", segments.size()},
                           {"colour_range", json::array({low, high})}});
     }
-    network_plots.emplace_back(layout, std::move(view_plots));
+    plots.emplace_back(layout, std::move(view_plots));
   }
-  bool images_written = false;
-  if (config_.images && !levels.empty()) {
-    // damage_maps.gp names the final PNGs, so that a user can edit and rerun it in the folder
-    // (it holds no paths). The run itself draws into "<name>.part" files and renames them, so
-    // that a PNG only ever appears complete.
-    std::string script, run_script;
-    for (auto [layout, list] : plots) {
-      script += map_gnuplot_script(*layout, list);
-      for (MapPlot& p : list) p.png += ".part";
-      run_script += map_gnuplot_script(*layout, list);
-    }
-    for (auto [layout, list] : network_plots) {
-      script += network_gnuplot_script(*layout, list);
-      for (MapPlot& p : list) p.png += ".part";
-      run_script += network_gnuplot_script(*layout, list);
-    }
-    write_file_atomically(folder / "damage_maps.gp", script);
-    write_file_atomically(folder / "damage_maps.gp.part", run_script);
-    const std::string problem = run_gnuplot(folder, "damage_maps.gp.part");
-    std::filesystem::remove(folder / "damage_maps.gp.part");
-    if (!problem.empty()) {
-      warnings.push_back("damage maps: no PNG images (" + problem + "); the CSV grids and " +
-                         (folder / "damage_maps.gp").string() + " are written");
-    } else {
-      images_written = true;
-      for (const auto* group : {&plots, &network_plots}) {
-        for (const auto& [layout, list] : *group) {
-          for (const MapPlot& p : list) {
-            std::filesystem::rename(folder / (p.png.string() + ".part"), folder / p.png);
-          }
-        }
-      }
-    }
-  }
-  out["images_written"] = images_written;
-  out["maps"] = images;
-  out["networks"] = networks;
+  return networks;
+}
 
+nlohmann::json DamageTracker::finish(const Simulation& sim, const std::filesystem::path& folder,
+                                     std::vector<std::string>& warnings) const {
+  if (reference_.empty() || reference_.size() != sim.particles().size()) {
+    return {{"thresholds", analysis_header()["thresholds"]},
+            {"status", "loading never started: no damage analysis"}};
+  }
+  json out = analysis_header();
+  std::vector<LoadLevel> levels = load_levels();
+  // Maps of every level first, so that each quantity gets one colour range over the sequence.
+  std::vector<SurfaceMapSeries> maps = {
+      {&unrolled_, "horizontal_strain", "horizontal strain E_tt (Green-Lagrange) [-]", {}},
+      {&unrolled_, "distance_change", "largest inter-grain distance change (d - d0)/d0 [-]", {}},
+      {&face_, "horizontal_strain", "horizontal strain E_xx (Green-Lagrange) [-]", {}},
+      {&face_, "distance_change", "largest inter-grain distance change (d - d0)/d0 [-]", {}}};
+  std::vector<PairChanges> changes;  // per reached level
+  json level_json = json::array();
+  for (const LoadLevel& level : levels) {
+    if (!level.state) {
+      level_json.push_back({{"fraction_of_peak", level.fraction},
+                            {"branch", level.after ? "after" : "before"},
+                            {"reached", false}});
+      continue;
+    }
+    changes.emplace_back();
+    level_json.push_back(level_result(sim, level, folder, maps, changes.back()));
+  }
+  out["levels"] = level_json;
+  levels.erase(
+      std::remove_if(levels.begin(), levels.end(), [](const LoadLevel& l) { return !l.state; }),
+      levels.end());
+  PlotGroups plots, network_plots;
+  out["maps"] = write_map_grids(maps, levels, folder, plots);
+  out["networks"] = write_networks(changes, levels, folder, network_plots);
+  out["images_written"] = config_.images && !levels.empty() &&
+                          draw_damage_images(folder, plots, network_plots, warnings);
   // The failure mode: from the final state (after the peak, when the test ran past it).
   const std::vector<Vec3> final_positions = positions_by_id(sim);
   const FailureMetrics final_metrics = metrics(sim, final_positions, sim.cracks().size());

@@ -6,6 +6,7 @@
 
 #include "damage/damage_config.hpp"
 #include "damage/failure_modes.hpp"
+#include "damage/gnuplot.hpp"
 #include "damage/grain_strain.hpp"
 #include "damage/pair_distance.hpp"
 #include "damage/surface_map.hpp"
@@ -54,6 +55,37 @@ class DamageTracker {
   Snapshot take(const Simulation& sim, std::size_t row, double load, double strain) const;
   FailureMetrics metrics(const Simulation& sim, const std::vector<Vec3>& position,
                          std::size_t cracks) const;
+  // A requested fraction of the peak on one branch, with the kept state nearest to it (null: the
+  // load never got there).
+  struct LoadLevel {
+    double fraction = 0;
+    bool after = false;
+    const Snapshot* state = nullptr;
+    std::string tag;
+  };
+  // One surface quantity on one view, its grid at every reached level.
+  struct SurfaceMapSeries {
+    const SurfaceLayout* layout = nullptr;
+    std::string quantity, label;
+    std::vector<SurfaceGrid> grids;
+  };
+  // At one reached level: every reference pair's relative distance change and separation.
+  struct PairChanges {
+    std::vector<double> change;
+    std::vector<std::uint8_t> separated;
+  };
+  using PlotGroups = std::vector<std::pair<const SurfaceLayout*, std::vector<MapPlot>>>;
+  nlohmann::json analysis_header() const;
+  std::vector<LoadLevel> load_levels() const;
+  nlohmann::json level_result(const Simulation& sim, const LoadLevel& level,
+                              const std::filesystem::path& folder,
+                              std::vector<SurfaceMapSeries>& maps, PairChanges& pairs) const;
+  nlohmann::json write_map_grids(const std::vector<SurfaceMapSeries>& maps,
+                                 const std::vector<LoadLevel>& levels,
+                                 const std::filesystem::path& folder, PlotGroups& plots) const;
+  nlohmann::json write_networks(const std::vector<PairChanges>& changes,
+                                const std::vector<LoadLevel>& levels,
+                                const std::filesystem::path& folder, PlotGroups& plots) const;
   DamageConfig config_;
   std::string load_name_ = "load";
   std::vector<Vec3> reference_;
