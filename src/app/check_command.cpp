@@ -150,7 +150,8 @@ int check_command(const CheckOptions& options) {
     for (const std::string& w : built.warnings) fmt::print(stderr, "warning: {}\n", w);
     try {
       // The run's components find and check their walls as in the run.
-      RunContext context{scenario, built, sim, options.scenario};
+      RunLogLines log;  // a check runs no step: nothing is logged
+      RunContext context{scenario, built, sim, options.scenario, log};
       make_run_components(context);
     } catch (const InputError& e) {
       fmt::print(stderr, "error: {}: {}\n", options.scenario.string(), e.what());

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "app/console_log.hpp"
 #include "app/plot_command.hpp"
 #include "app/progress.hpp"
 #include "core/atomic_file.hpp"
@@ -292,6 +293,7 @@ class RunSession {
   CheckpointHeader checkpoint_header_;  // this run's: what a checkpoint it writes says
   CheckpointHeader resumed_header_;     // --resume: what the checkpoint read says
   std::string resume_payload_;
+  ConsoleRunLog log_;  // the components' lines (before them: they keep a reference)
   std::vector<std::unique_ptr<RunComponent>> components_;
   std::optional<RunFileList> run_files_;
   std::optional<HistoryWriter> history_;
@@ -383,7 +385,7 @@ void RunSession::print_setup() const {
 // The run's components (run/components.hpp: bond creation, lab tests, damage) resolve their
 // walls before anything is written.
 std::optional<int> RunSession::make_components() {
-  RunContext context{scenario_, built_, *sim_, options_.scenario};
+  RunContext context{scenario_, built_, *sim_, options_.scenario, log_};
   try {
     components_ = make_run_components(context);
   } catch (const InputError& e) {
@@ -435,7 +437,7 @@ std::optional<int> RunSession::open_result_folder() {
       return 1;
     }
   }
-  for (const auto& c : components_) c->print_setup();
+  for (const auto& c : components_) c->log_setup(log_);
   const OutputConfig& out = scenario_.output;
   history_.emplace(*sim_, options_.out / "history.csv", built_.tracked_particles);
   vtk_.emplace(options_.out, out.particles_vtk, out.contacts_vtk);

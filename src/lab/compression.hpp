@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lab/compression_config.hpp"
@@ -46,6 +47,8 @@ bool is_quasi_static_row(const CompressionRecord& r, double tolerance, double ma
 // recorded every record_interval steps until max_axial_strain (or the post-peak drop).
 class CompressionTest {
  public:
+  // Warnings raised since the last call (the caller reports them; this class prints nothing).
+  std::vector<std::string> take_warnings() { return std::exchange(warnings_, {}); }
   CompressionTest(const CompressionConfig& config, Simulation& sim);  // InputError on bad walls
   bool update(Simulation& sim);  // after every step; true when finished
   const std::vector<CompressionRecord>& records() const { return records_; }
@@ -68,6 +71,7 @@ class CompressionTest {
   std::string end_reason_;
   std::vector<CompressionRecord> records_;
   bool warned_ = false;
+  std::vector<std::string> warnings_;  // not yet taken by take_warnings()
 };
 
 }  // namespace micpdem

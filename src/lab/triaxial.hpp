@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lab/controllers.hpp"
@@ -53,6 +54,8 @@ struct TriaxialSummary {
 // strain_rate * H0 (bottom fixed) with the membrane pressure held, until max_axial_strain.
 class TriaxialTest {
  public:
+  // Warnings raised since the last call (the caller reports them; this class prints nothing).
+  std::vector<std::string> take_warnings() { return std::exchange(warnings_, {}); }
   TriaxialTest(const TriaxialConfig& config, Simulation& sim);  // InputError on bad walls
   bool update(Simulation& sim);  // after every step; true when finished
   const std::vector<TriaxialRecord>& records() const { return records_; }
@@ -89,6 +92,7 @@ class TriaxialTest {
   std::string end_reason_;
   std::vector<TriaxialRecord> records_, consolidation_;
   bool warned_ = false;
+  std::vector<std::string> warnings_;  // not yet taken by take_warnings()
 };
 
 }  // namespace micpdem

@@ -29,25 +29,27 @@ using json = nlohmann::json;
 // follows them, and they are checked against the weight they carry (docs/bonds.md).
 class BondCreationRun final : public RunComponent {
  public:
-  explicit BondCreationRun(RunContext& c) : scenario_(c.scenario), built_(c.built), file_(c.scenario_file) {}
+  explicit BondCreationRun(RunContext& c)
+      : scenario_(c.scenario), built_(c.built), file_(c.scenario_file), log_(c.log) {}
   std::string name() const override { return "bonds"; }
 
   void before_step(Simulation& sim) override {
     if (bonded_ || sim.time() < built_.bond_time * (1 - 1e-12)) return;
     created_ = sim.create_bonds(built_.bond_creation, built_.bond_factory);
     bonded_ = true;
-    fmt::print("  t = {:.6g} s: {} bonds created\n", sim.time(), created_);
+    log_.info(fmt::format("  t = {:.6g} s: {} bonds created", sim.time(), created_));
     if (built_.bond_time_step > 0) {
       sim.set_time_step(built_.bond_time_step);
-      fmt::print("  time step from now on {:.4g} s ([bonds] time_step)\n", sim.time_step());
+      log_.info(fmt::format("  time step from now on {:.4g} s ([bonds] time_step)", sim.time_step()));
     }
     const double bond_dt = estimate_bond_critical_time_step(sim);
     if (built_.bond_time_step_auto) {
       const double step = built_.bond_time_step_safety * std::min(built_.critical.value, bond_dt);
       if (std::isfinite(step) && step > 0) sim.set_time_step(step);
-      fmt::print("  time step from now on {:.4g} s ([bonds] time_step = \"auto\": {:g} x the "
-                 "bonds' critical {:.4g} s and the grains' {:.4g} s)\n",
-                 sim.time_step(), built_.bond_time_step_safety, bond_dt, built_.critical.value);
+      log_.info(fmt::format("  time step from now on {:.4g} s ([bonds] time_step = \"auto\": {:g} "
+                            "x the bonds' critical {:.4g} s and the grains' {:.4g} s)",
+                            sim.time_step(), built_.bond_time_step_safety, bond_dt,
+                            built_.critical.value));
     }
     if (sim.time_step() > bond_dt) {
       const std::string message = fmt::format(
@@ -57,19 +59,19 @@ class BondCreationRun final : public RunComponent {
           scenario_.allow_time_step_above_critical ? " (allowed by allow_time_step_above_critical)"
                                                    : "");
       if (!scenario_.allow_time_step_above_critical) throw InputError(message);
-      fmt::print(stderr, "warning: {}\n", message);
+      log_.warning(message);
     }
     weight_ = check_bonds_against_weight(sim.particles(), sim.bonds().id_1, sim.bonds().id_2,
                                          sim.bonds().parameters, sim.settings().gravity);
     if (weight_.weak > 0) {
-      fmt::print(stderr,
-                 "warning: {} of {} bonds ({:.1f} %) are weaker than {:g} x the weight they "
-                 "carry (weakest {:.3g} x): they may break under the sample's own weight; a "
-                 "grain scaled up by s carries s x more weight per unit of bond strength "
-                 "(docs/bonds.md \"Bonds and gravity\")\n",
-                 weight_.weak, weight_.bonds,
-                 100.0 * static_cast<double>(weight_.weak) / static_cast<double>(weight_.bonds),
-                 weight_.threshold, weight_.min_ratio);
+      log_.warning(fmt::format(
+          "{} of {} bonds ({:.1f} %) are weaker than {:g} x the weight they carry (weakest "
+          "{:.3g} x): they may break under the sample's own weight; a grain scaled up by s "
+          "carries s x more weight per unit of bond strength (docs/bonds.md \"Bonds and "
+          "gravity\")",
+          weight_.weak, weight_.bonds,
+          100.0 * static_cast<double>(weight_.weak) / static_cast<double>(weight_.bonds),
+          weight_.threshold, weight_.min_ratio));
     }
     double max_level = 0, min_level = 100;
     for (const BondParameters& b : sim.bonds().parameters) {
@@ -78,10 +80,10 @@ class BondCreationRun final : public RunComponent {
     }
     const auto& range = built_.bond_table_range;
     if (created_ && (max_level > range.second || min_level < range.first)) {
-      fmt::print(stderr,
-                 "warning: bond levels {}-{} % reach outside the table's {}-{} %: those bonds "
-                 "use the table's nearest row\n",
-                 min_level, max_level, range.first, range.second);
+      log_.warning(fmt::format(
+          "bond levels {}-{} % reach outside the table's {}-{} %: those bonds use the table's "
+          "nearest row",
+          min_level, max_level, range.first, range.second));
     }
   }
 
@@ -135,6 +137,7 @@ class BondCreationRun final : public RunComponent {
   const Scenario& scenario_;
   const BuiltScenario& built_;
   std::filesystem::path file_;
+  RunLog& log_;
   bool bonded_ = false;
   std::size_t created_ = 0;
   BondWeightCheck weight_;
@@ -147,9 +150,9 @@ class HeapRun final : public RunComponent {
       : heap_(config, sim), name_(std::move(name)), mould_(config.mould),
         lifted_(config.lift_speed > 0) {}
   std::string name() const override { return name_; }
-  void print_setup() const override {
-    fmt::print("  {} test: settle in '{}', then {} it; profile bins {:.3g} mm\n", name_, mould_,
-               lifted_ ? "lift" : "remove", heap_.bin_width() * 1e3);
+  void log_setup(RunLog& log) const override {
+    log.info(fmt::format("  {} test: settle in '{}', then {} it; profile bins {:.3g} mm", name_,
+                         mould_, lifted_ ? "lift" : "remove", heap_.bin_width() * 1e3));
   }
   std::optional<std::string> after_step(Simulation& sim) override {
     if (!heap_.update(sim)) return std::nullopt;
@@ -202,11 +205,13 @@ class HeapRun final : public RunComponent {
 // [compression]: unconfined compression between platens (docs/ucs.md).
 class CompressionRun final : public LoadingTest {
  public:
-  CompressionRun(const CompressionConfig& config, Simulation& sim)
-      : test_(config, sim), max_strain_(config.max_axial_strain) {}
+  CompressionRun(const CompressionConfig& config, Simulation& sim, RunLog& log)
+      : test_(config, sim), max_strain_(config.max_axial_strain), log_(log) {}
   std::string name() const override { return "compression"; }
   std::optional<std::string> after_step(Simulation& sim) override {
-    if (!test_.update(sim)) return std::nullopt;
+    const bool done = test_.update(sim);
+    for (const std::string& w : test_.take_warnings()) log_.warning(w);
+    if (!done) return std::nullopt;
     return "compression test: " + test_.end_reason();
   }
   std::string load_name() const override {
@@ -250,17 +255,20 @@ class CompressionRun final : public LoadingTest {
  private:
   CompressionTest test_;
   double max_strain_;
+  RunLog& log_;
 };
 
 // [triaxial]: membrane, consolidation, shearing (docs/triaxial.md).
 class TriaxialRun final : public LoadingTest {
  public:
-  TriaxialRun(const TriaxialConfig& config, Simulation& sim)
+  TriaxialRun(const TriaxialConfig& config, Simulation& sim, RunLog& log)
       : test_(config, sim), confining_pressure_(config.confining_pressure),
-        max_strain_(config.max_axial_strain) {}
+        max_strain_(config.max_axial_strain), log_(log) {}
   std::string name() const override { return "triaxial"; }
   std::optional<std::string> after_step(Simulation& sim) override {
-    if (!test_.update(sim)) return std::nullopt;
+    const bool done = test_.update(sim);
+    for (const std::string& w : test_.take_warnings()) log_.warning(w);
+    if (!done) return std::nullopt;
     return "triaxial test: " + test_.end_reason();
   }
   std::string load_name() const override { return "triaxial deviator stress q [Pa]"; }
@@ -315,6 +323,7 @@ class TriaxialRun final : public LoadingTest {
  private:
   TriaxialTest test_;
   double confining_pressure_, max_strain_;
+  RunLog& log_;
 };
 
 // [damage]: follows the loading tests' load (docs/damage.md); maps written at the end.
@@ -368,12 +377,12 @@ const std::vector<ComponentEntry>& component_registry() {
        {"heap"}},
       {"compression", [](const RunContext& c) { return c.scenario.compression.enabled; },
        [](RunContext& c, const std::vector<LoadingTest*>&) -> std::unique_ptr<RunComponent> {
-         return std::make_unique<CompressionRun>(c.scenario.compression, c.sim);
+         return std::make_unique<CompressionRun>(c.scenario.compression, c.sim, c.log);
        },
        {}},
       {"triaxial", [](const RunContext& c) { return c.scenario.triaxial.enabled; },
        [](RunContext& c, const std::vector<LoadingTest*>&) -> std::unique_ptr<RunComponent> {
-         return std::make_unique<TriaxialRun>(c.scenario.triaxial, c.sim);
+         return std::make_unique<TriaxialRun>(c.scenario.triaxial, c.sim, c.log);
        },
        {}},
       {"damage", [](const RunContext& c) { return c.scenario.damage.enabled; },

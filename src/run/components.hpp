@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "run/run_component.hpp"
+#include "run/run_log.hpp"
 
 namespace micpdem {
 
@@ -17,6 +18,7 @@ struct RunContext {
   BuiltScenario& built;
   Simulation& sim;
   std::filesystem::path scenario_file;  // for messages
+  RunLog& log;                          // where the components' lines go
 };
 
 // The registry: one row per scenario table that acts during a run, in the order the run loop

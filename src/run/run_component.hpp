@@ -9,6 +9,7 @@
 
 namespace micpdem {
 
+class RunLog;
 class Simulation;
 class StateArchive;
 class VtkWriter;
@@ -29,8 +30,8 @@ class RunComponent {
  public:
   virtual ~RunComponent() = default;
   virtual std::string name() const = 0;  // the scenario table it comes from
-  // Once, when the run loop is set up: its set-up in one line on stdout, if any.
-  virtual void print_setup() const {}
+  // Once, when the run loop is set up: its set-up in one line, if any.
+  virtual void log_setup(RunLog&) const {}
   // Once, after the ParaView writer exists: arrays and collections added to its snapshots.
   virtual void attach_outputs(VtkWriter&) {}
   virtual void before_step(Simulation&) {}

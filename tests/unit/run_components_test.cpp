@@ -73,13 +73,14 @@ std::vector<std::string> names_of(const std::vector<std::unique_ptr<RunComponent
 TEST(RunComponents, RegistryOrderAndExclusions) {
   const Scenario scenario = load_scenario_text(kBondedColumn, "column.toml");
   BuiltScenario built = build_simulation(scenario);
-  RunContext context{scenario, built, *built.simulation, "column.toml"};
+  RunLogLines log;
+  RunContext context{scenario, built, *built.simulation, "column.toml", log};
   EXPECT_EQ(names_of(make_run_components(context)),
             (std::vector<std::string>{"bonds", "compression"}));
 
   Scenario both = scenario;
   both.heap.enabled = both.slump.enabled = true;
-  RunContext both_context{both, built, *built.simulation, "column.toml"};
+  RunContext both_context{both, built, *built.simulation, "column.toml", log};
   try {
     make_run_components(both_context);
     FAIL() << "heap and slump together were accepted";
@@ -93,7 +94,8 @@ TEST(RunComponents, BondedCompressionThroughTheInterface) {
   const Scenario scenario = load_scenario_text(kBondedColumn, "column.toml");
   BuiltScenario built = build_simulation(scenario);
   Simulation& sim = *built.simulation;
-  RunContext context{scenario, built, sim, "column.toml"};
+  RunLogLines log;
+  RunContext context{scenario, built, sim, "column.toml", log};
   auto components = make_run_components(context);
   ASSERT_EQ(components.size(), 2u);
   auto* loading = dynamic_cast<LoadingTest*>(components[1].get());
@@ -109,6 +111,12 @@ TEST(RunComponents, BondedCompressionThroughTheInterface) {
       if (auto done = c->after_step(sim)) stop = done;
     }
   }
+  // The components print nothing themselves: their lines are in the run log.
+  ASSERT_FALSE(log.info_lines.empty());
+  EXPECT_NE(log.info_lines[0].find("bonds created"), std::string::npos) << log.info_lines[0];
+  // strain_rate 5 /s is far from quasi-static: the test's one warning comes through the log.
+  ASSERT_EQ(log.warnings.size(), 1u);
+  EXPECT_EQ(log.warnings[0].rfind("inertial number ", 0), 0u) << log.warnings[0];
   const std::optional<LoadPoint> load = loading->latest_load();
   ASSERT_TRUE(load.has_value());
   EXPECT_GT(load->rows, 1u);
