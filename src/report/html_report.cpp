@@ -406,18 +406,8 @@ std::string profile_title(const std::string& test, const ModelValue& model) {
   return "slump profile";
 }
 
-void result_section(Page& page, const fs::path& folder, const json& summary,
-                    const std::vector<LabData>& given_lab, const std::string& title, int level) {
-  const std::string id = page.anchor();
-  page.toc += fmt::format("<li><a href=\"#{}\">{}</a></li>", id, esc(title));
-  page.body += fmt::format("<h{0} id=\"{1}\">{2}</h{0}>\n", level, id, esc(title));
-  page.body += fmt::format("<p class=\"path\">{}</p>\n", esc(folder.string()));
-  std::vector<LabData> lab = given_lab;
-  for (LabData& d : folder_lab_curves(folder)) lab.push_back(std::move(d));
-  const Match match = match_of(summary);
-  const ModelValue model = single_run(summary);
-
-  // Manifest.
+// The run's manifest table.
+void manifest_table(Page& page, const json& summary) {
   std::vector<std::vector<std::string>> manifest;
   for (const char* key : {"name", "status", "stop_reason", "version", "git_revision", "seed",
                           "threads", "steps", "simulated_time", "particles", "wall_seconds",
@@ -434,6 +424,11 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
   if (summary.contains("error")) manifest.push_back({"error", json_text(summary["error"])});
   page.table({"run", "value"}, manifest, "Run manifest");
 
+}
+
+// The UCS and triaxial stress-strain curves with the laboratory curves that match the run.
+void stress_strain_plots(Page& page, const fs::path& folder, const std::vector<LabData>& lab,
+                         const Match& match, const std::string& title) {
   // Compression (UCS).
   if (const auto t = read_table(folder / "compression.csv"); t && t->column("axial_strain")) {
     SvgPlot p;
@@ -468,8 +463,12 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
       page.plot(v);
     }
   }
-  // The bulging profile: slice radii against height at the start of loading and at the end
-  // (the membrane's slices of a triaxial; the outer grains' of a [damage] run).
+}
+
+// The bulging profile: slice radii against height at the start of loading and at the end
+// (the membrane's slices of a triaxial; the outer grains' of a [damage] run).
+void bulging_plots(Page& page, const fs::path& folder, const json& summary,
+                   const ModelValue& model, const std::string& title) {
   for (const bool membrane : {true, false}) {
     const auto t = read_table(folder / (membrane ? "triaxial_radius_profile.csv"
                                                  : "damage_radius_profile.csv"));
@@ -511,7 +510,11 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
                         *t->column("height_fraction"), kColours[2]});
     page.plot(p);
   }
-  // Heap and slump profiles.
+}
+
+// Heap and slump profiles.
+void profile_plots(Page& page, const fs::path& folder, const ModelValue& model,
+                   const std::string& title) {
   for (const std::string test : {"heap", "slump"}) {
     const auto t = read_table(folder / (test + "_profile.csv"));
     if (!t || !t->column("radius")) continue;
@@ -531,7 +534,10 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
     }
     page.plot(p);
   }
-  // The grading: the scenario's target grain size distribution and the generated sample's.
+}
+
+// The grading: the scenario's target grain size distribution and the generated sample's.
+void grading_plot(Page& page, const fs::path& folder, const std::string& title) {
   if (const auto t = read_table(folder / "grading.csv");
       t && t->column("diameter") && t->column("achieved_passing")) {
     SvgPlot p;
@@ -549,7 +555,12 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
     p.series.push_back(achieved);
     page.plot(p);
   }
-  // Other measured curves (calibrate's): drawn over the history when they are its columns.
+}
+
+// Other measured curves (calibrate's), drawn over the history when they are its columns, and
+// the kinetic energy.
+void history_plots(Page& page, const fs::path& folder, const std::vector<LabData>& lab,
+                   const std::string& title) {
   if (const auto t = read_table(folder / "history.csv"); t && t->column("time")) {
     for (const LabData& d : lab) {
       if (d.kind != LabData::Kind::kCurve || d.table.names.size() < 2) continue;
@@ -588,9 +599,10 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
       page.plot(p);
     }
   }
-  std::vector<std::string> notes;
-  comparison_table(page, comparison_rows(lab, model, match, notes), notes, false);
-  // Headline numbers and parameters.
+}
+
+// The headline numbers and the parameters, folded.
+void summary_details(Page& page, const json& summary) {
   std::vector<std::vector<std::string>> headline;
   for (const char* section : {"compression", "triaxial", "heap", "slump", "bonds", "sample"}) {
     if (!summary.contains(section) || !summary[section].is_object()) continue;
@@ -610,6 +622,27 @@ void result_section(Page& page, const fs::path& folder, const json& summary,
     page.table({"parameter", "value"}, rows);
     page.body += "</details>\n";
   }
+}
+
+void result_section(Page& page, const fs::path& folder, const json& summary,
+                    const std::vector<LabData>& given_lab, const std::string& title, int level) {
+  const std::string id = page.anchor();
+  page.toc += fmt::format("<li><a href=\"#{}\">{}</a></li>", id, esc(title));
+  page.body += fmt::format("<h{0} id=\"{1}\">{2}</h{0}>\n", level, id, esc(title));
+  page.body += fmt::format("<p class=\"path\">{}</p>\n", esc(folder.string()));
+  std::vector<LabData> lab = given_lab;
+  for (LabData& d : folder_lab_curves(folder)) lab.push_back(std::move(d));
+  const Match match = match_of(summary);
+  const ModelValue model = single_run(summary);
+  manifest_table(page, summary);
+  stress_strain_plots(page, folder, lab, match, title);
+  bulging_plots(page, folder, summary, model, title);
+  profile_plots(page, folder, model, title);
+  grading_plot(page, folder, title);
+  history_plots(page, folder, lab, title);
+  std::vector<std::string> notes;
+  comparison_table(page, comparison_rows(lab, model, match, notes), notes, false);
+  summary_details(page, summary);
 }
 
 // Runs that differ only by their seed, as one result: each curve as the mean over the seeds with
