@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <array>
@@ -263,7 +262,6 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
   const std::vector<double> diameters =
       real.scaled(grain_scale).sample_diameters(count, s.seed ^ 0x5eed5a3b1e5ULL);
   PackingSettings settings = c.packing;
-  settings.threads = omp_get_max_threads();
   if (c.template_fraction > 0) {
     settings.template_fraction = c.template_fraction;
     settings.clump_template = c.template_shape == "triangle"

@@ -1,7 +1,6 @@
 #include "sample/packing.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -245,35 +244,34 @@ double packing_porosity(const Container& container, const std::vector<Vec3>& cen
   return 1.0 - solid / container.volume();
 }
 
-PackedSample generate_packing(const Container& container, std::vector<double> diameters,
-                              const PackingSettings& settings, double* scale_factor) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = diameters.size();
-  if (n == 0) throw InputError("a sample needs at least one grain");
-  // Scale the grains so that their volume is exactly the solid volume at the target porosity.
-  double volume = 0;
-  for (double d : diameters) volume += kPi / 6.0 * d * d * d;
-  const double solid = (1.0 - settings.target_porosity) * container.volume();
-  const double factor = std::cbrt(solid / volume);
-  if (scale_factor) *scale_factor = factor;
-  std::vector<double> radii(n);
-  for (std::size_t i = 0; i < n; ++i) radii[i] = 0.5 * factor * diameters[i];
-  const double r_max = *std::max_element(radii.begin(), radii.end());
-  if (2.0 * r_max >= container.smallest_dimension()) {
-    throw InputError(
-        fmt::format("the largest grain (d = {:.4g} mm after scaling) does not fit in the {}",
-                    2e3 * r_max, container.describe()));
-  }
+namespace {
 
-  // Template grains: chosen at random (exact count), each a clump of the template scaled to the
-  // grain's volume, randomly oriented. A separate random stream from the insertion.
-  struct Shape {
-    std::vector<Vec3> offsets;  // member centres from the grain centre, full size
-    std::vector<double> radii;  // member radii, full size
-  };
-  std::vector<Shape> shape(n);
-  std::vector<double> insert_radius = radii;  // bounding radius of each grain at full size
-  std::size_t template_count = 0;
+// A template grain's spheres relative to its centre (empty: a plain sphere), full size.
+struct GrainShape {
+  std::vector<Vec3> offsets;  // member centres from the grain centre
+  std::vector<double> radii;  // member radii
+};
+struct GrainShapes {
+  std::vector<GrainShape> shape;     // per grain
+  std::vector<double> insert_radius;  // bounding radius of each grain at full size
+};
+// The frictionless, damped scene the grains grow in, and what maps its spheres back to grains.
+struct GrowthScene {
+  std::unique_ptr<Simulation> sim;
+  std::vector<double> sphere_radius;  // full size, per sphere id
+  std::vector<std::uint32_t> sphere_clump;
+  std::vector<std::vector<ParticleId>> clump_members;
+};
+
+// Template grains: chosen at random (exact count), each a clump of the template scaled to the
+// grain's volume, randomly oriented. A separate random stream from the insertion.
+GrainShapes template_shapes(const std::vector<double>& radii, const PackingSettings& settings) {
+  const std::size_t n = radii.size();
+  GrainShapes g;
+  g.shape.resize(n);
+  g.insert_radius = radii;
+  std::vector<GrainShape>& shape = g.shape;
+  std::vector<double>& insert_radius = g.insert_radius;
   if (settings.template_fraction > 0 && !settings.clump_template.radii.empty()) {
     const ClumpTemplate& t = settings.clump_template;
     std::vector<ClumpMember> unit;
@@ -283,7 +281,7 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
     std::mt19937_64 pick(settings.seed ^ 0x7e3a1a7e5ULL);
     std::vector<std::uint32_t> chosen(n);
     std::iota(chosen.begin(), chosen.end(), 0u);
-    template_count = static_cast<std::size_t>(
+    const std::size_t template_count = static_cast<std::size_t>(
         std::llround(std::clamp(settings.template_fraction, 0.0, 1.0) * static_cast<double>(n)));
     // Partial Fisher-Yates with an unbiased bounded draw: the first template_count are chosen.
     for (std::size_t k = 0; k < template_count; ++k) {
@@ -313,23 +311,22 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
       insert_radius[i] = bound_radius;
     }
   }
-  const double bound_max = *std::max_element(insert_radius.begin(), insert_radius.end());
-  if (2.0 * bound_max >= container.smallest_dimension()) {
-    throw InputError(
-        fmt::format("the largest grain ({:.4g} mm across after scaling) does not fit "
-                    "in the {}",
-                    2e3 * bound_max, container.describe()));
-  }
+  return g;
+}
 
-  // Loose insertion at a reduced size (grains as their bounding spheres); shrink further if the
-  // container is too full for it.
+// Loose insertion at a reduced size (grains as their bounding spheres); shrink further if the
+// container is too full for it. Returns the centres; `start_factor`: the size they were
+// inserted at.
+std::vector<Vec3> insert_loose(const Container& container, const std::vector<double>& insert_radius,
+                               const PackingSettings& settings, double& start_factor) {
+  const std::size_t n = insert_radius.size();
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
     return insert_radius[a] > insert_radius[b];
   });
   std::mt19937_64 rng(settings.seed);
-  double start_factor = std::min(
+  start_factor = std::min(
       1.0, std::cbrt(settings.insertion_solid_fraction / (1.0 - settings.target_porosity)));
   std::vector<Vec3> centers;
   std::vector<double> small(n);
@@ -345,8 +342,14 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
     start_factor *= 0.9;
   }
 
-  // Growth in a frictionless, damped DEM scene with the container walls. Spheres in grain order
-  // (a template grain's members consecutively), so ids follow the grains.
+  return centers;
+}
+
+// Growth in a frictionless, damped DEM scene with the container walls. Spheres in grain order
+// (a template grain's members consecutively), so ids follow the grains.
+GrowthScene growth_scene(const Container& container, const std::vector<double>& radii,
+                         const std::vector<GrainShape>& shape, const std::vector<Vec3>& centers,
+                         double start_factor, const PackingSettings& settings) {
   Material m;
   m.name = "packing";
   m.density = settings.density;
@@ -356,9 +359,11 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   m.normal_restitution = 0.3;
   MaterialTable materials({m});
   ParticleStore particles, full;
-  std::vector<double> sphere_radius;  // full size, per sphere id
-  std::vector<std::uint32_t> sphere_clump;
-  std::vector<std::vector<ParticleId>> clump_members;
+  GrowthScene scene;
+  std::vector<double>& sphere_radius = scene.sphere_radius;
+  std::vector<std::uint32_t>& sphere_clump = scene.sphere_clump;
+  std::vector<std::vector<ParticleId>>& clump_members = scene.clump_members;
+  const std::size_t n = radii.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (shape[i].radii.empty()) {
       particles.add(centers[i], start_factor * radii[i], m.density, 0);
@@ -377,7 +382,6 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
       sphere_clump.push_back(static_cast<std::uint32_t>(clump_members.size()));
     }
   }
-  const std::size_t spheres = sphere_radius.size();
   const std::vector<Wall> walls = container.walls(0);
   SimulationSettings sim_settings;
   // The time step of the full-size spheres (the smallest masses relative to stiffness).
@@ -388,10 +392,52 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   double mean_radius = 0;
   for (double r : radii) mean_radius += r / static_cast<double>(n);
   sim_settings.skin = 0.3 * mean_radius;
-  omp_set_num_threads(std::max(1, settings.threads));
-  Simulation sim(materials, std::move(particles), walls, sim_settings);
-  for (const std::vector<ParticleId>& members : clump_members) sim.add_clump(members);
+  scene.sim = std::make_unique<Simulation>(materials, std::move(particles), walls, sim_settings);
+  for (const std::vector<ParticleId>& members : clump_members) scene.sim->add_clump(members);
 
+  return scene;
+}
+
+}  // namespace
+
+PackedSample generate_packing(const Container& container, std::vector<double> diameters,
+                              const PackingSettings& settings, double* scale_factor) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t n = diameters.size();
+  if (n == 0) throw InputError("a sample needs at least one grain");
+  // Scale the grains so that their volume is exactly the solid volume at the target porosity.
+  double volume = 0;
+  for (double d : diameters) volume += kPi / 6.0 * d * d * d;
+  const double solid = (1.0 - settings.target_porosity) * container.volume();
+  const double factor = std::cbrt(solid / volume);
+  if (scale_factor) *scale_factor = factor;
+  std::vector<double> radii(n);
+  for (std::size_t i = 0; i < n; ++i) radii[i] = 0.5 * factor * diameters[i];
+  const double r_max = *std::max_element(radii.begin(), radii.end());
+  if (2.0 * r_max >= container.smallest_dimension()) {
+    throw InputError(
+        fmt::format("the largest grain (d = {:.4g} mm after scaling) does not fit in the {}",
+                    2e3 * r_max, container.describe()));
+  }
+
+  GrainShapes shapes = template_shapes(radii, settings);
+  const std::vector<double>& insert_radius = shapes.insert_radius;
+  const double bound_max = *std::max_element(insert_radius.begin(), insert_radius.end());
+  if (2.0 * bound_max >= container.smallest_dimension()) {
+    throw InputError(
+        fmt::format("the largest grain ({:.4g} mm across after scaling) does not fit "
+                    "in the {}",
+                    2e3 * bound_max, container.describe()));
+  }
+
+  double start_factor = 1.0;
+  const std::vector<Vec3> centers = insert_loose(container, insert_radius, settings, start_factor);
+  GrowthScene scene =
+      growth_scene(container, radii, shapes.shape, centers, start_factor, settings);
+  Simulation& sim = *scene.sim;
+  const std::vector<double>& sphere_radius = scene.sphere_radius;
+  const std::vector<std::uint32_t>& sphere_clump = scene.sphere_clump;
+  const std::size_t spheres = sphere_radius.size();
   const std::uint64_t grow_every = 10;
   double current = start_factor;
   std::uint64_t steps = 0;
@@ -440,7 +486,7 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
   }
   out.radii = sphere_radius;
   out.clump = sphere_clump;
-  out.template_clumps = clump_members.size();
+  out.template_clumps = scene.clump_members.size();
   out.max_overlap = worst;
   out.porosity = packing_porosity(container, out.centers, out.radii);
   double nominal = 0;

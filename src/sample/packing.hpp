@@ -58,7 +58,6 @@ struct PackingSettings {
   // Pairs closer than this fraction of the smaller radius count as touching (coordination).
   double touching_gap = 0.01;
   std::uint64_t seed = 1;
-  int threads = 1;
   // Fraction of the grains (by count) inserted as `clump_template` instead of spheres.
   double template_fraction = 0;
   ClumpTemplate clump_template;

@@ -145,9 +145,10 @@ TEST(Determinism, PackingSameForOneAndTwoThreads) {
   settings.max_relaxation_steps = 3000;
   settings.overlap_tolerance = 0.05;
   const std::vector<double> d = SizeDistribution::uniform(1e-3, 2e-3).sample_diameters(400, 3);
-  settings.threads = 1;
+  // The packing runs on the caller's OpenMP threads.
+  omp_set_num_threads(1);
   const PackedSample one = generate_packing(c, d, settings);
-  settings.threads = 2;
+  omp_set_num_threads(2);
   const PackedSample two = generate_packing(c, d, settings);
   omp_set_num_threads(1);
   ASSERT_EQ(one.centers.size(), two.centers.size());
