@@ -12,6 +12,8 @@
 #       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
 #   predict/triaxial.toml, predict/ucs.toml  one template per test, at the given multipliers;
 #       inputs cementation.level and triaxial.confining_pressure (micpdem run --set)
+#   predict/ucs_levels.toml, predict/ucs_levels_tables.toml  peak vs level sweeps (the template;
+#       both level tables as published)
 #   ucs/cemented/ucs_{20,35,70}.toml  the UCS calibration's samples (ucs/ucs_calibration.toml)
 #   ucs/ucs_stage.toml  the UCS stage: the template at 20, 35, 70 % x 3 seeds (micpdem sweep)
 #   triaxial/triaxial_cemented_stage.toml  the triaxial stage: the template at the five cemented
@@ -260,6 +262,40 @@ TOML
   ucs_body "../../.." 50
 } >"$here/predict/ucs.toml"
 
+# Peak vs level (docs/reproduction.md, "Predictions"): the UCS template from 0 to 100 %, and the
+# same with each level table as published (no multipliers): the unit cell's and the study's.
+{
+  cat <<TOML
+# Peak vs level: the UCS template (predict/ucs.toml) at levels 0-100 %, seed 1.
+#   micpdem sweep studies/thesis/predict/ucs_levels.toml --out DIR --jobs 2
+# $written
+TOML
+  sed -e '/^#/d' -e 's/^name = "predict-ucs"/name = "ucs-levels"/' "$here/predict/ucs.toml"
+  cat <<TOML
+
+[sweep]
+"cementation.level" = [0, 10, 20, 35, 50, 55, 70, 88, 100]
+TOML
+} >"$here/predict/ucs_levels.toml"
+{
+  cat <<TOML
+# Peak vs level for both level tables as published, without the calibrated multipliers: the unit
+# cell's (data/unitcell_bond_params.csv) and the study's Table 4.5
+# (data/cementation_bond_params.csv), on the UCS template's sample and grains, seed 1.
+#   micpdem sweep studies/thesis/predict/ucs_levels_tables.toml --out DIR --jobs 2
+# $samples_written
+TOML
+  sed -e '/^#/d' -e 's/^name = "predict-ucs"/name = "ucs-levels-tables"/' \
+    -e '/^\[bonds.table_scale\]/,/^$/d' -e '/^\[bonds.table_scale_exponent\]/,/^$/d' \
+    "$here/predict/ucs.toml"
+  cat <<TOML
+
+[sweep]
+"bonds.table" = ["../../../data/unitcell_bond_params.csv", "../../../data/cementation_bond_params.csv"]
+"cementation.level" = [0, 10, 20, 35, 50, 55, 70, 88, 100]
+TOML
+} >"$here/predict/ucs_levels_tables.toml"
+
 # The UCS calibration's samples (ucs/ucs_calibration.toml): the template at each measured level.
 mkdir -p "$here/ucs/cemented"
 for level in 20 35 70; do
@@ -291,4 +327,4 @@ TOML
 "simulation.seed" = [1, 2, 3]
 TOML
 } >"$here/ucs/ucs_stage.toml"
-echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/ucs/cemented/ucs_{20,35,70}.toml, $here/triaxial/triaxial_cemented_stage.toml"
+echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/ucs/cemented/ucs_{20,35,70}.toml, $here/predict/ucs_levels{,_tables}.toml, $here/triaxial/triaxial_cemented_stage.toml"

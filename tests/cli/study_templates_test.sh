@@ -25,4 +25,23 @@ for level in 20 35 55 70 88; do
   "$micpdem" check "$study/triaxial/cemented/triaxial_$level.toml" >/dev/null 2>&1 \
     || fail "triaxial/cemented/triaxial_$level.toml does not load"
 done
+for level in 20 35 70; do
+  "$micpdem" check "$study/ucs/cemented/ucs_$level.toml" >/dev/null 2>&1 \
+    || fail "ucs/cemented/ucs_$level.toml does not load"
+done
+# The peak-vs-level sweeps: every level of their [sweep], with both tables.
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+for sweep in ucs_levels ucs_levels_tables; do
+  sed '/^\[sweep\]/,$d' "$study/predict/$sweep.toml" >"$work/$sweep.toml"
+  levels=$(sed -n 's/^"cementation.level" = \[\(.*\)\]/\1/p' "$study/predict/$sweep.toml" | tr -d ,)
+  [ -n "$levels" ] || fail "$sweep.toml sweeps no levels"
+  for table in unitcell_bond_params cementation_bond_params; do
+    [ $sweep = ucs_levels ] && [ $table = cementation_bond_params ] && continue
+    for level in $levels; do
+      out=$("$micpdem" check "$work/$sweep.toml" --set "bonds.table=\"$2/data/$table.csv\"" \
+            --set cementation.level=$level 2>&1) || fail "$sweep, $table, $level %: $out"
+    done
+  done
+done
 echo PASS
