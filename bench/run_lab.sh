@@ -41,9 +41,9 @@ mkdir -p "$OUT"
 
 # name  scenario
 TESTS=(
-    "triaxial examples/triaxial/triaxial_loose_100kpa.toml"
-    "heap examples/heap/heap_loose.toml"
-    "ucs examples/ucs/ucs_level100.toml"
+    "triaxial examples/07_triaxial/triaxial_loose_100kpa.toml"
+    "heap examples/03_heap/heap_loose.toml"
+    "ucs examples/06_ucs/ucs_level100.toml"
 )
 
 RESULTS="$OUT/lab_results.tsv"

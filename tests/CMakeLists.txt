@@ -50,16 +50,16 @@ set_tests_properties(cli_scenario_fuzz PROPERTIES LABELS unit TIMEOUT 300
 # The shipped examples run end to end (the default pour shortened; the bonded column in full).
 add_test(NAME example_pour
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/pour/pour.toml --max-steps 5000)
+                 ${CMAKE_SOURCE_DIR}/examples/01_pour/pour.toml --max-steps 5000)
 add_test(NAME example_bonded_column_graded6
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/bonded-column/graded6.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/05_bonded_column/graded6.toml)
 add_test(NAME example_sample_small_column
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sample_example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/samples/small_column.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/02_samples/small_column.toml)
 add_test(NAME example_sample_column_triads
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sample_example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/samples/column_triads.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/02_samples/column_triads.toml)
 add_test(NAME ucs_small_bonded_column
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/cli/ucs_small.toml)
@@ -81,7 +81,7 @@ set_tests_properties(slump_small_box PROPERTIES LABELS verification
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 add_test(NAME example_heap_small
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/heap_example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/heap/heap_small.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/03_heap/heap_small.toml)
 set_tests_properties(example_heap_small PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_sample_small_column example_sample_column_triads
@@ -99,7 +99,7 @@ add_test(NAME cli_plot COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_test.sh
 set_tests_properties(cli_mohr_coulomb cli_plot PROPERTIES LABELS unit)
 add_test(NAME example_sweep_heap_friction
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_heap_friction_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/sweep/heap_friction_sweep.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/09_sweep/heap_friction_sweep.toml)
 set_tests_properties(example_sweep_heap_friction PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 add_test(NAME damage_ucs_small
@@ -120,13 +120,13 @@ set_tests_properties(cli_unitcell_reproducible PROPERTIES LABELS verification
 # Issue acceptance: the high-cementation UCS with the unit cell's bonds fails and is classified.
 add_test(NAME example_damage_ucs_graded9
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/damage_example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/damage/ucs_graded9.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/08_damage/ucs_graded9.toml)
 set_tests_properties(example_damage_ucs_graded9 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 # A DEM scenario with the unit-cell bond table instead of the default one (smoke test).
 add_test(NAME example_unitcell_table
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/unitcell_table_example_test.sh $<TARGET_FILE:micpdem>
-                 ${CMAKE_SOURCE_DIR}/examples/unitcell/ucs_unitcell_table.toml)
+                 ${CMAKE_SOURCE_DIR}/examples/11_unitcell/ucs_unitcell_table.toml)
 set_tests_properties(example_unitcell_table PROPERTIES LABELS examples ENVIRONMENT "OMP_NUM_THREADS=1")
 # Calibration (docs/calibration.md): bad calibration files, and the synthetic recovery with a
 # killed and resumed run (30-90 s on 2 cores).

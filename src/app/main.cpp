@@ -74,7 +74,7 @@ Command add_run(CLI::App& app) {
       "files), [[material]] (density, contact_modulus, stiffness_ratio, friction_angle_deg, "
       "rolling/twist coefficients, normal_restitution), [[particles]] (file / sphere / lattice), "
       "[[wall]] (plane / plate / cylinder, velocity, removal_time). Every key with units and "
-      "defaults: docs/scenario-format.md. Example: examples/pour/pour.toml.");
+      "defaults: docs/scenario-format.md. Example: examples/01_pour/pour.toml.");
   return {cmd, [cmd, run, max_steps] {
             if (cmd->count("--max-steps")) {
               run->max_steps = steps_option(*max_steps, "run");

@@ -63,6 +63,11 @@ if stage_on triaxial; then
   experiments+=(--experiment "$root/data/experiments/triaxial_experiments.csv")
 fi
 if stage_on ucs; then
+  if [ "$calibrate" = 1 ]; then
+    "$micpdem" calibrate "$here/ucs/ucs_calibration.toml" \
+      --out "$out/ucs_calibration" --jobs "$jobs"
+    folders+=("$out/ucs_calibration")
+  fi
   if [ -f "$here/ucs/ucs_stage.toml" ]; then
     "$micpdem" sweep "$here/ucs/ucs_stage.toml" --out "$out/ucs" --jobs "$jobs"
     folders+=("$out/ucs")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The high-cementation UCS example (issue acceptance): examples/damage/ucs_graded9.toml with the
+# The high-cementation UCS example (issue acceptance): examples/08_damage/ucs_graded9.toml with the
 # unit cell's bonds fails (a peak, then the stress falls to 10 % of it), writes the image
 # sequences on both branches and gives a failure classification other than "none".
 # Usage: damage_example_test.sh MICPDEM EXAMPLE

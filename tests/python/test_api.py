@@ -17,7 +17,7 @@ def test_import_and_version():
 
 
 def test_load_scenario_file():
-    sc = micpdem.load_scenario(SOURCE_DIR / "examples/pour/pour.toml")
+    sc = micpdem.load_scenario(SOURCE_DIR / "examples/01_pour/pour.toml")
     assert sc.name == "pour"
     assert sc.materials == ["glass"]
     assert sc.max_time == pytest.approx(0.6)
@@ -25,7 +25,7 @@ def test_load_scenario_file():
 
 
 def test_dict_and_file_give_the_same_simulation(tmp_path):
-    path = SOURCE_DIR / "examples/pour/pour.toml"
+    path = SOURCE_DIR / "examples/01_pour/pour.toml"
     table = tomllib.loads(path.read_text())
     from_dict = micpdem.Simulation(micpdem.load_scenario(table, base_dir=path.parent))
     from_file = micpdem.Simulation(path)

@@ -1,4 +1,4 @@
-"""The Python examples (examples/python/) run shortened (--tiny) and write what they say."""
+"""The Python examples (examples/12_python/) run shortened (--tiny) and write what they say."""
 import csv
 import os
 import subprocess
@@ -11,7 +11,7 @@ from conftest import SOURCE_DIR
 
 def run_example(name, out, *extra):
     env = dict(os.environ, MPLBACKEND="Agg")
-    proc = subprocess.run([sys.executable, str(SOURCE_DIR / "examples/python" / name), "--tiny",
+    proc = subprocess.run([sys.executable, str(SOURCE_DIR / "examples/12_python" / name), "--tiny",
                            "--out", str(out), *extra], capture_output=True, text=True, env=env,
                           timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr

@@ -1,6 +1,6 @@
 // Mesh convergence of the unit cell (CTest label validation: minutes, not part of the default
 // run). a = 0.6 R, R = 1 mm: normal and shear stiffness and the tensile peak on three meshes,
-// from the default mesh of examples/unitcell/unitcell.toml down; each refinement must change
+// from the default mesh of examples/11_unitcell/unitcell.toml down; each refinement must change
 // them by less than 2 %; a = 0.2 R on the bridge-relative mesh; why the crack band's softening
 // peaks do not converge (a = 0.2 R cracks throughout before its shear peak); and that the implicit
 // gradient's do. The numbers it prints are in
@@ -115,7 +115,7 @@ TEST(UnitCellValidation, ThinBridgeCracksThroughoutBeforeItsShearPeak) {
       make_unit_cell({r, 0.02, 0.2}, {0.4, 0.004, 2.0, 0.1, 1.0, 0.2}, kDefaultCouplingOffsetRatio);
   int cement_points = 0;
   for (int region : cell.mesh.region) cement_points += region == kCement ? 4 : 0;
-  LoadCaseOptions o;  // the increments of examples/unitcell/unitcell.toml, to half the peak
+  LoadCaseOptions o;  // the increments of examples/11_unitcell/unitcell.toml, to half the peak
   o.steps = 8;
   o.final_multiple = 3;
   o.stop_fraction = 0.5;
@@ -164,7 +164,7 @@ TEST(UnitCellValidation, GradientShearPeakOfTheThinBridgeConvergesWithTheMesh) {
   MaterialParameters cement{MaterialModel::kJ2Rankine, 60e9, 0.3, 40e6, 4e6, 0.35e-3, true};
   cement.explicit_softening = false;
   cement.nonlocal_length = kDefaultGradientLengthRatio * r;
-  LoadCaseOptions o;  // the increments of examples/unitcell/unitcell.toml, to half the peak
+  LoadCaseOptions o;  // the increments of examples/11_unitcell/unitcell.toml, to half the peak
   o.steps = 8;
   o.final_multiple = 3;
   o.stop_fraction = 0.5;

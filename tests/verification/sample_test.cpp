@@ -170,7 +170,7 @@ TEST_F(Clumping, DyadsReproducibleFromTheSeed) {
 
 TEST(SampleScenario, SavedPackingReadsBackBitForBitWithItsClumps) {
   const std::filesystem::path scenario =
-      std::filesystem::path(MICPDEM_SOURCE_DIR) / "examples/samples/small_column.toml";
+      std::filesystem::path(MICPDEM_SOURCE_DIR) / "examples/02_samples/small_column.toml";
   const BuiltScenario built = build_simulation(load_scenario(scenario));
   const SampleReport& r = built.sample;
   ASSERT_TRUE(r.generated);

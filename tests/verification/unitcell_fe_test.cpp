@@ -432,7 +432,7 @@ TEST(UnitCellVerification, ShearWithTensionSofteningPeaksAndFallsAtZeroNormalFor
 // The default example softens (implicit gradient); unitcell_cutoff.toml is the same cell with the
 // perfectly plastic tension cut-off.
 TEST(UnitCellVerification, CutOffExampleDiffersFromTheDefaultOnlyInTheTensionLaw) {
-  const std::string dir = std::string(MICPDEM_SOURCE_DIR) + "/examples/unitcell/";
+  const std::string dir = std::string(MICPDEM_SOURCE_DIR) + "/examples/11_unitcell/";
   const UnitCellConfig soft = load_unit_cell_config(dir + "unitcell.toml");
   const UnitCellConfig cut_off = load_unit_cell_config(dir + "unitcell_cutoff.toml");
   EXPECT_TRUE(soft.cement.tension_softening);

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Heap angle against the grains' friction angle, from Python (docs/python.md).
 
-Each case is the heap test of examples/sweep/heap_friction_sweep.toml (1 000 grains poured into a
+Each case is the heap test of examples/09_sweep/heap_friction_sweep.toml (1 000 grains poured into a
 30 mm mould that is then removed) with the friction angle changed in a dict, run with
 micpdem.run() (the full `micpdem run` procedure, lab test included). Writes heap_angle.csv and,
 when matplotlib is installed, heap_angle.png (otherwise it says so and writes the CSV only).
 
-    PYTHONPATH=build/python python3 examples/python/friction_sweep.py --out results/py-sweep
+    PYTHONPATH=build/python python3 examples/12_python/friction_sweep.py --out results/py-sweep
     ... --tiny   (or MICPDEM_EXAMPLE_TINY=1): 300 grains, two angles, a smoke test (~1 min)
 """
 import argparse

@@ -7,7 +7,7 @@ the `micpdem run` procedure) and reads summary["compression"]["peak_stress"]. sc
 root finder drives log10(C) until the peak matches the target within --rtol. Writes
 calibration.csv (every evaluation) and prints the calibrated C.
 
-    PYTHONPATH=build/python python3 examples/python/ucs_calibration.py --target 2.0e5
+    PYTHONPATH=build/python python3 examples/12_python/ucs_calibration.py --target 2.0e5
     ... --tiny   (or MICPDEM_EXAMPLE_TINY=1): a shorter column, at most 3 evaluations (~1 min)
 """
 import argparse
