@@ -1,11 +1,11 @@
 """micpdem from Python: scenarios, simulations stepped in-process, full runs and their results.
 
     import micpdem
-    sc = micpdem.load_scenario("examples/pour/pour.toml")    # or a dict of tables
+    sc = micpdem.load_scenario("examples/01_pour/pour.toml")    # or a dict of tables
     sim = micpdem.Simulation(sc, threads=2)
     sim.step(1000)
     z = sim.positions[:, 2]                                   # zero-copy, read-only, storage order
-    res = micpdem.run("examples/heap/heap_small.toml", out="results/heap")   # the CLI's procedure
+    res = micpdem.run("examples/03_heap/heap_small.toml", out="results/heap")   # the CLI's procedure
 
 SI units throughout (m, s, kg, N, N m, rad). API and units: docs/python.md.
 """
