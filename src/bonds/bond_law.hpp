@@ -28,6 +28,12 @@ struct BondParameters {
   double rolling_adhesion = 0;  // N m
   double twist_adhesion = 0;    // N m
   double level = 0;             // cementation level of the bond, % of the pore space
+  // YADE's fragile flag. A non-fragile (ductile) bond does not break at its strengths: it slides
+  // at a_s + F_n tan(phi), yields in tension at a_n (its reference moves), and caps its moments
+  // at their strengths; it breaks only once its plastic separation exceeds
+  // max_plastic_separation (YADE unpMax; +inf: never).
+  bool fragile = true;
+  double max_plastic_separation = std::numeric_limits<double>::infinity();  // m
 };
 
 // Per-bond state carried from step to step (YADE CohFrictPhys + ScGeom6D history).
@@ -38,6 +44,7 @@ struct BondState {
   Vec3 twist_moment = Vec3::Zero();
   double normal_force = 0;           // signed, compression positive (tension is negative)
   double reference_penetration = 0;  // u_n at which the bond carries no normal force (YADE "unp")
+  double plastic_separation = 0;     // non-fragile: how far plastic tension moved the reference, m
 };
 
 enum class BondBreak : std::uint8_t { kNone = 0, kTension, kShear, kMoment };
@@ -53,6 +60,66 @@ struct BondForce {
   double trial_twist_moment = 0;
 };
 
+// A non-fragile bond (YADE fragile = false, reference section 2.3): in tension beyond a_n the
+// normal force stays at -a_n and the reference follows (plastic separation, YADE's unp), and the
+// bond breaks once that separation exceeds max_plastic_separation; in shear it slides at
+// a_s + F_n tan(phi) with its cohesion kept (a negative F_n is then not applied, as YADE); its
+// moments are capped at their strengths (with moment breakage) or at eta R |F_n| (without).
+inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKinematics& k,
+                                       BondState& s, double dt, double fn, BondForce out) {
+  const Vec3& n = k.normal;
+  if (-fn > p.normal_adhesion) {
+    const double moved = -(p.normal_adhesion + fn) / p.normal_stiffness;  // > 0
+    s.reference_penetration -= moved;
+    s.plastic_separation += moved;
+    fn = -p.normal_adhesion;
+    if (s.plastic_separation > p.max_plastic_separation) {
+      out.broken = BondBreak::kTension;
+      out.force = {Vec3::Zero(), Vec3::Zero()};
+      s.normal_force = fn;
+      return out;
+    }
+  }
+  const ContactRotation rotation(s.normal, k, dt);
+  Vec3 fs = s.shear_force;
+  rotation.apply(fs);
+  const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
+  fs -= (p.shear_stiffness * dt) * tangential_velocity;
+  const double fs_max = std::max(0.0, p.shear_adhesion + fn * p.friction_coefficient);
+  const double fs_norm = fs.norm();
+  out.trial_shear_force = fs_norm;
+  if (fs_norm > fs_max) {
+    fs *= fs_max / fs_norm;
+    if (fn < 0.0) fn = 0.0;  // YADE 2023.02a: no tension is applied while sliding
+  }
+  s.shear_force = fs;
+  s.normal = n;
+  s.normal_force = fn;
+  out.force = {fn * n + fs, Vec3::Zero()};
+  if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
+    Vec3 mb = s.rolling_moment, mt = s.twist_moment;
+    increment_moments(p.rolling_stiffness, p.twist_stiffness, k, rotation, dt, mb, mt);
+    out.trial_bending_moment = mb.norm();
+    out.trial_twist_moment = mt.norm();
+    if (p.moment_breakage) {
+      const double roll_strength =
+          p.rolling_adhesion +
+          (std::isfinite(p.rolling_limit_length) ? p.rolling_limit_length * fn : 0.0);
+      const double twist_strength =
+          p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
+      cap_magnitude(mb, std::max(0.0, roll_strength));
+      cap_magnitude(mt, std::max(0.0, twist_strength));
+    } else {
+      cap_moment(mb, p.rolling_limit_length, std::abs(fn));
+      cap_moment(mt, p.twist_limit_length, std::abs(fn));
+    }
+    s.rolling_moment = mb;
+    s.twist_moment = mt;
+    out.force.moment = mb + mt;
+  }
+  return out;
+}
+
 // YADE 2023.02a Law2_ScGeom6D_CohFrictPhys_CohesionMoment for a fragile bond, incremental moment
 // form: tension is checked first, on F_n alone; then the shear force against the Coulomb line with
 // cohesion a_s + F_n tan(phi) (signed F_n); a bond that exceeds either breaks for good. A shear
@@ -67,6 +134,7 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   const Vec3& n = k.normal;
   double fn = p.normal_stiffness * (k.penetration - s.reference_penetration);
   out.trial_normal_force = fn;
+  if (!p.fragile) return evaluate_ductile_bond(p, k, s, dt, fn, out);
   if (-fn > p.normal_adhesion) {
     // Tensile failure: YADE deletes the interaction in this step; nothing is applied.
     out.broken = BondBreak::kTension;

@@ -158,6 +158,8 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
       (config.twist_friction_given ? config.twist_friction_coefficient : row.twist_resistance) *
       r_min;
   p.moment_breakage = config.moment_breakage;
+  p.fragile = config.fragile;
+  p.max_plastic_separation = config.max_plastic_separation_ratio * r_min;
   // Later YADE's cohesive moment strengths, 0.25 C_n r^3 (bending) and 0.5 C_s r^3 (twist),
   // unless the table (unit cell) gives its own per r^3.
   const double r3 = r_min * r_min * r_min;

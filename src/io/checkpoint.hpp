@@ -13,7 +13,7 @@ namespace micpdem {
 //   Simulation, the lab tests, the damage tracker, the writers and the run loop, each listed by
 //   its class's checkpoint(StateArchive&) (definitions in io/checkpoint.cpp).
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
-inline constexpr std::uint32_t kCheckpointFormat = 2;
+inline constexpr std::uint32_t kCheckpointFormat = 3;
 
 struct CheckpointHeader {
   std::string version;        // micpdem version and git revision that wrote it

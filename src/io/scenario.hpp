@@ -108,6 +108,10 @@ struct BondConfig {
   // Weibull modulus m of the bond-to-bond spread of strengths (bonds/strength_spread.hpp): every
   // bond's strengths times a factor of mean 1 drawn per pair from [simulation] seed; 0: no spread.
   double strength_weibull_modulus = 0;
+  // fragile = false: ductile bonds (BondParameters::fragile); they break once their plastic
+  // separation exceeds this fraction of min(R1, R2) (+inf: never).
+  bool fragile = true;
+  double max_plastic_separation_ratio = std::numeric_limits<double>::infinity();
   // parameters = "explicit" (one set for every bond):
   double normal_cohesion = 0, shear_cohesion = 0;  // Pa
   double contact_modulus = 0;                      // Pa

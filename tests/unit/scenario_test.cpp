@@ -393,3 +393,32 @@ TEST_F(ScenarioFiles, StrengthSpreadOutsideItsRangeIsRefused) {
                  {"[bonds]", "'strength_weibull_modulus'", "[0.5, 100]"});
   }
 }
+
+TEST_F(ScenarioFiles, DuctileBondsTakeTheirPlasticSeparationPerSmallerRadius) {
+  const std::string pair = kValid + R"(
+[[particles]]
+type = "sphere"
+center = [0, 0, 0.004]
+radius = 0.0005
+material = "sand"
+)" + kExplicitBonds;
+  const BuiltScenario plain = build_simulation(load_scenario(write("plain.toml", pair)));
+  EXPECT_TRUE(plain.bond_factory(0, 1)->fragile);
+  EXPECT_FALSE(std::isfinite(plain.bond_factory(0, 1)->max_plastic_separation));
+  const BuiltScenario ductile = build_simulation(load_scenario(
+      write("ductile.toml", pair + "fragile = false\nmax_plastic_separation_ratio = 0.05\n")));
+  const BondParameters p = *ductile.bond_factory(0, 1);
+  EXPECT_FALSE(p.fragile);
+  EXPECT_DOUBLE_EQ(p.max_plastic_separation, 0.05 * 0.0005);
+  const BuiltScenario unlimited =
+      build_simulation(load_scenario(write("unlimited.toml", pair + "fragile = false\n")));
+  EXPECT_FALSE(std::isfinite(unlimited.bond_factory(0, 1)->max_plastic_separation));
+}
+
+TEST_F(ScenarioFiles, PlasticSeparationNeedsDuctileBondsAndARange) {
+  expect_error(kValid + kExplicitBonds + "max_plastic_separation_ratio = 0.1\n",
+               {"[bonds]", "'max_plastic_separation_ratio'", "fragile = false"});
+  expect_error(kValid + kExplicitBonds + "fragile = false\nmax_plastic_separation_ratio = -1\n",
+               {"[bonds]", "'max_plastic_separation_ratio'", "[0, 10]"});
+  expect_error(kValid + kExplicitBonds + "fragile = \"no\"\n", {"[bonds]", "'fragile'"});
+}

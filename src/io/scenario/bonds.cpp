@@ -119,6 +119,18 @@ BondConfig read_bonds(const toml::table& t, const std::string& file,
       "strength_weibull_modulus", 0.0, [](double v) { return v >= 0.5 && v <= 100.0; },
       "must be a number in [0.5, 100]: the Weibull modulus of the bond-to-bond spread of strengths "
       "(smaller: wider spread); omit it for every bond at the table's strength");
+  b.fragile = r.boolean("fragile", true);
+  if (r.has("max_plastic_separation_ratio")) {
+    const double ratio = r.number(
+        "max_plastic_separation_ratio", 0.0, [](double v) { return v >= 0.0 && v <= 10.0; },
+        "must be a number in [0, 10]: the plastic normal separation of a non-fragile bond, as a "
+        "fraction of the smaller radius, at which it breaks (omit it: never)");
+    if (b.fragile) {
+      r.fail("max_plastic_separation_ratio", fmt::format("{}", ratio),
+             "applies to non-fragile bonds only: set fragile = false with it");
+    }
+    b.max_plastic_separation_ratio = ratio;
+  }
   b.walls = r.string_list("walls",
                           "must be an array of wall names (grains touching them are bonded to "
                           "them); [] or absent: no wall bonds");
