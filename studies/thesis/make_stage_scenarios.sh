@@ -10,6 +10,8 @@
 # Writes:
 #   triaxial/cemented/triaxial_{20,35,55,70,88}.toml  the cemented calibration samples (3 000
 #       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
+#   triaxial/cemented_ductile/triaxial_{20,35,55,70,88}.toml  the same with fragile = false
+#       (triaxial_cemented_ductile_calibration.toml)
 #   predict/triaxial.toml, predict/ucs.toml  one template per test, at the given multipliers;
 #       inputs cementation.level and triaxial.confining_pressure (micpdem run --set)
 #   predict/ucs_levels.toml, predict/ucs_levels_tables.toml  peak vs level sweeps (the template;
@@ -35,7 +37,7 @@ friction=$1 rolling=$2 modulus=$3
 cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
 cohesion_exp=${7:-0} modulus_exp=${8:-0}
 here="$(cd "$(dirname "$0")" && pwd)"
-mkdir -p "$here/triaxial/cemented" "$here/predict" "$here/ucs"
+mkdir -p "$here/triaxial/cemented" "$here/triaxial/cemented_ductile" "$here/predict" "$here/ucs"
 
 simulation_block() {  # $1 name
   cat <<TOML
@@ -161,6 +163,11 @@ level = $level
 TOML
     triaxial_block "   # the measured peaks of 35-88 % lie at 15-19 % strain"
   } >"$here/triaxial/cemented/triaxial_$level.toml"
+  # The same sample with ductile bonds (triaxial_cemented_ductile_calibration.toml).
+  sed -e '0,/^\[bonds\]$/s//[bonds]\nfragile = false                    # ductile bonds (docs\/bonds.md)/' \
+    -e 's/^name = "triaxial-cemented-/name = "triaxial-cemented-ductile-/' \
+    -e '1,/^\[simulation\]/s/^# Cemented sand (\(.*\) %) in triaxial/# Cemented sand (\1 %), ductile bonds, in triaxial/' \
+    "$here/triaxial/cemented/triaxial_$level.toml" >"$here/triaxial/cemented_ductile/triaxial_$level.toml"
 done
 
 if [ -z "$cohesion_mult" ]; then
