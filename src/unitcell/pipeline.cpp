@@ -200,13 +200,9 @@ namespace {
 const char* case_unit(LoadCase c) {
   return (c == LoadCase::kBending || c == LoadCase::kTwist) ? "rad, N m" : "m, N";
 }
-}  // namespace
 
-void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>& results,
-                   const std::filesystem::path& out, double total_seconds,
-                   const std::function<void(const std::string&)>& warn) {
-  std::filesystem::create_directories(out);
-  // Curves: one file, one block per (level, case).
+// curves.csv: one block per (level, case).
+std::string curves_csv(const std::vector<LevelResult>& results) {
   std::string curves =
       "# force/moment-displacement/rotation curves of grain 2 (grain 1 fixed); displacement in m "
       "(tension, compression, shear) or rad (bending, twist) and force in N or moment in N m "
@@ -222,8 +218,11 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
       }
     }
   }
-  write_file_atomically(out / "curves.csv", curves);
 
+  return curves;
+}
+
+std::string fe_results_csv(const std::vector<LevelResult>& results) {
   std::string fe =
       "level_percent,bridge_radius_ratio,cement_volume_m3,nodes,elements,case,"
       "free_dofs,stiffness,peak,peak_displacement,elastic_limit_n,reached_end,"
@@ -241,9 +240,13 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
           c.dissipation_controlled ? 1 : 0, c.dissipated_energy);
     }
   }
-  write_file_atomically(out / "fe_results.csv", fe);
 
-  const std::vector<BondRow> rows = bond_rows(config, results);
+  return fe;
+}
+
+// bond_params.csv, with a comment naming the strengths that are lower bounds.
+std::string bond_params_csv(const UnitCellConfig& config, const std::vector<LevelResult>& results,
+                            const std::vector<BondRow>& rows) {
   // Strengths without a peak (still rising where the curve ended, or Newton stopped) are lower
   // bounds; the table says which, so that nobody reads them as failure loads.
   std::string lower_bounds;
@@ -273,9 +276,12 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
       config.file.filename().string(), config.grain_radius, config.gap_ratio,
       to_string(config.mapping.mapping), config.mapping.bridging_fraction,
       config.cement.young_modulus, config.friction_table.filename().string(), lower_bounds);
-  write_file_atomically(out / "bond_params.csv", bond_table_csv(rows, comment));
+  return bond_table_csv(rows, comment);
 
-  // Monotonicity of every FE-derived column over the levels.
+}
+
+// Whether every FE-derived column rises with the level.
+nlohmann::json monotonic_columns(const std::vector<BondRow>& rows) {
   nlohmann::json monotonic = nlohmann::json::object();
   auto check = [&](const char* name, auto get) {
     bool rising = true;
@@ -292,7 +298,13 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
   check("compressive_elastic_limit_n",
         [](const BondRow& b) { return b.compressive_elastic_limit; });
 
-  // Plots: one PNG per load case, every level on it.
+  return monotonic;
+}
+
+// plot.gp and, with gnuplot, one PNG per load case (every level on it); true when drawn.
+bool write_plots(const UnitCellConfig& config, const std::vector<LevelResult>& results,
+                 const std::filesystem::path& out,
+                 const std::function<void(const std::string&)>& warn) {
   // plot.gp names the final PNGs (a user may edit and rerun it); the run draws into .part files
   // and renames them, so that a PNG only ever appears complete.
   std::string gp =
@@ -342,6 +354,12 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
     warn("gnuplot not found: plot.gp written, no PNG plots (apt-get install gnuplot-nox)");
   }
 
+  return plotted;
+}
+
+nlohmann::json unitcell_summary(const UnitCellConfig& config,
+                                const std::vector<LevelResult>& results, double total_seconds,
+                                bool plotted, const nlohmann::json& monotonic) {
   nlohmann::json summary;
   summary["version"] = kVersion;
   summary["revision"] = kGitRevision;
@@ -395,7 +413,24 @@ void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>&
     levels.push_back(l);
   }
   summary["levels"] = levels;
-  write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
+  return summary;
 }
 
+}  // namespace
+
+void write_outputs(const UnitCellConfig& config, const std::vector<LevelResult>& results,
+                   const std::filesystem::path& out, double total_seconds,
+                   const std::function<void(const std::string&)>& warn) {
+  std::filesystem::create_directories(out);
+  write_file_atomically(out / "curves.csv", curves_csv(results));
+  write_file_atomically(out / "fe_results.csv", fe_results_csv(results));
+  const std::vector<BondRow> rows = bond_rows(config, results);
+  write_file_atomically(out / "bond_params.csv", bond_params_csv(config, results, rows));
+  const nlohmann::json monotonic = monotonic_columns(rows);
+  const bool plotted = write_plots(config, results, out, warn);
+  write_file_atomically(out / "summary.json",
+                        unitcell_summary(config, results, total_seconds, plotted, monotonic)
+                                .dump(2) +
+                            "\n");
+}
 }  // namespace micpdem::unitcell
