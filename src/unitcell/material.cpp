@@ -128,31 +128,36 @@ double softening_slope(const MaterialParameters& m, double kappa) {
 // the strength falls (Vermeer & Brinkgreve 1994). A floor at zero instead makes a point that
 // yields alone perfectly plastic with no coupling to the field: the bar of the verification test
 // then sat on a plateau at sigma_t with a singular tangent.
-PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vector3d& trial,
-                                 double kappa_committed, double nonlocal_kappa) {
-  const bool gradient = uses_implicit_gradient(m);
-  const double w = m.nonlocal_weight;
-  auto effective = [&](double kappa) {
+namespace {
+
+// The J2-Rankine closest-point projection in principal stresses for one trial state: surface 0 is
+// von Mises, 1..3 are Rankine on the principal stresses 0..2.
+struct PrincipalProjection {
+  PrincipalProjection(const MaterialParameters& material, const Eigen::Vector3d& trial_stress,
+                      double committed, double nonlocal)
+      : m(material), trial(trial_stress), kappa_committed(committed), nonlocal_kappa(nonlocal),
+        gradient(uses_implicit_gradient(material)), w(material.nonlocal_weight),
+        e(material.young_modulus) {
+    const double nu = m.poisson_ratio;
+    const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+    d.setConstant(lambda);
+    d.diagonal().array() += 2 * mu;
+    tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
+  }
+
+  double effective(double kappa) const {
     return gradient ? w * nonlocal_kappa + (1.0 - w) * kappa : kappa;
-  };
+  }
   // d strength / d kappa (local) at kappa
-  auto local_slope = [&](double kappa) {
+  double local_slope(double kappa) const {
     if (!gradient) return softening_slope(m, kappa);
     return (1.0 - w) * softening_slope(m, w * nonlocal_kappa + (1.0 - w) * kappa);
-  };
-  const double e = m.young_modulus, nu = m.poisson_ratio;
-  Eigen::Matrix3d d;  // principal elastic matrix
-  const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
-  d.setConstant(lambda);
-  d.diagonal().array() += 2 * mu;
-  const Eigen::Matrix3d compliance = d.inverse();  // for the plastic strain increment
-  auto von_mises = [](const Eigen::Vector3d& s) {
+  }
+  static double von_mises(const Eigen::Vector3d& s) {
     const Eigen::Vector3d dev = s.array() - s.mean();
     return std::sqrt(1.5) * dev.norm();
-  };
-  // Surfaces: 0 = von Mises, 1..3 = Rankine on principal 0..2.
-  bool fully_softened = false;  // strength held at zero: the convex fallback below
-  auto value = [&](int k, const Eigen::Vector3d& s, double kappa) {
+  }
+  double value(int k, const Eigen::Vector3d& s, double kappa) const {
     return k == 0
                ? von_mises(s) - m.compressive_yield_stress
                : s[k - 1] - (fully_softened
@@ -160,20 +165,11 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
                                  : tensile_strength(m, effective(m.explicit_softening && !gradient
                                                                      ? kappa_committed
                                                                      : kappa)));
-  };
-  const double tol = 1e-10 * std::max(m.compressive_yield_stress, m.tensile_yield_stress);
-  std::vector<int> active;
-  for (int k = 0; k < 4; ++k) {
-    if (value(k, trial, kappa_committed) > tol) active.push_back(k);
   }
-  PrincipalReturn out{trial, kappa_committed, Eigen::Vector3d::Zero(), false};
-  if (active.empty()) return out;
-  // Four gradients in a three-dimensional stress space are linearly dependent: with all three
-  // Rankine planes violated, start from them (their return is hydrostatic, inside von Mises).
-  if (active.size() == 4) active.erase(active.begin());
+
   // Closest point on the surfaces of one active set; true if Newton converged.
-  auto solve_set = [&](const std::vector<int>& active, Eigen::Vector3d& s, SmallVector& dl,
-                       double& kappa) {
+  bool solve_set(const std::vector<int>& active, Eigen::Vector3d& s, SmallVector& dl,
+                 double& kappa) const {
     const int na = static_cast<int>(active.size());
     s = trial;
     dl = SmallVector::Zero(na);
@@ -236,10 +232,11 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
       if (active[i] > 0) kappa += dl[i];
     }
     return converged;
-  };
+  }
+
   // Admissible: converged, no negative multiplier, no inactive surface violated.
-  auto admissible = [&](const std::vector<int>& active, const Eigen::Vector3d& s,
-                        const SmallVector& dl, double kappa, int& drop, int& add) {
+  bool admissible(const std::vector<int>& active, const Eigen::Vector3d& s, const SmallVector& dl,
+                  double kappa, int& drop, int& add) const {
     drop = add = -1;
     for (int i = 0; i < static_cast<int>(active.size()); ++i) {
       if (dl[i] < 0 && (drop < 0 || dl[i] < dl[drop])) drop = i;
@@ -250,7 +247,33 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
       }
     }
     return drop < 0 && add < 0;
-  };
+  }
+
+  const MaterialParameters& m;
+  const Eigen::Vector3d trial;
+  const double kappa_committed, nonlocal_kappa;
+  const bool gradient;
+  const double w, e;
+  Eigen::Matrix3d d;  // principal elastic matrix
+  double tol = 0;
+  bool fully_softened = false;  // strength held at zero: the convex fallback
+};
+
+}  // namespace
+
+PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vector3d& trial,
+                                 double kappa_committed, double nonlocal_kappa) {
+  PrincipalProjection p(m, trial, kappa_committed, nonlocal_kappa);
+  const Eigen::Matrix3d compliance = p.d.inverse();  // for the plastic strain increment
+  std::vector<int> active;
+  for (int k = 0; k < 4; ++k) {
+    if (p.value(k, trial, kappa_committed) > p.tol) active.push_back(k);
+  }
+  PrincipalReturn out{trial, kappa_committed, Eigen::Vector3d::Zero(), false};
+  if (active.empty()) return out;
+  // Four gradients in a three-dimensional stress space are linearly dependent: with all three
+  // Rankine planes violated, start from them (their return is hydrostatic, inside von Mises).
+  if (active.size() == 4) active.erase(active.begin());
   auto accept = [&](const Eigen::Vector3d& s, double kappa) {
     out.stress = s;
     out.tensile_plastic_strain = kappa;
@@ -263,9 +286,9 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
   double kappa = 0;
   // Active-set iteration from the surfaces violated at the trial state...
   for (int attempt = 0; attempt < 8 && !active.empty(); ++attempt) {
-    if (!solve_set(active, s, dl, kappa)) break;
+    if (!p.solve_set(active, s, dl, kappa)) break;
     int drop, add;
-    if (admissible(active, s, dl, kappa, drop, add)) return accept(s, kappa);
+    if (p.admissible(active, s, dl, kappa, drop, add)) return accept(s, kappa);
     if (drop >= 0) {
       active.erase(active.begin() + drop);
     } else {
@@ -279,15 +302,15 @@ PrincipalReturn principal_return(const MaterialParameters& m, const Eigen::Vecto
   // per cent): if no set is admissible, the point is taken as fully cracked (tensile strength
   // zero, a convex problem with a unique projection).
   for (int pass = 0; pass < 2; ++pass) {
-    fully_softened = pass == 1 && m.tension_softening;
+    p.fully_softened = pass == 1 && m.tension_softening;
     for (int mask = 1; mask < 15; ++mask) {
       std::vector<int> set;
       for (int k = 0; k < 4; ++k) {
         if (mask & (1 << k)) set.push_back(k);
       }
       int drop, add;
-      if (solve_set(set, s, dl, kappa) && admissible(set, s, dl, kappa, drop, add)) {
-        if (fully_softened && !gradient) {
+      if (p.solve_set(set, s, dl, kappa) && p.admissible(set, s, dl, kappa, drop, add)) {
+        if (p.fully_softened && !p.gradient) {
           kappa =
               std::max(kappa, m.tensile_ultimate_strain - m.tensile_yield_stress / m.young_modulus);
         }
