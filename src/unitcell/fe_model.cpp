@@ -326,48 +326,56 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
   // The matrices' pattern is fixed: built once from triplets, then each assembly adds every
   // element entry into its recorded slot of K_FF or K_FP (same order every time). Entries of
   // rows of prescribed DOFs are not needed (the reactions come from the residual).
-  if (!pattern_ready_) {
-    std::vector<Eigen::Triplet<double>> ff, fp;
-    for (std::size_t e = 0; e < ne; ++e) {
-      const auto& dofs = element_dofs_[e];
+  if (!pattern_ready_) build_matrix_pattern();
+  scatter_element_matrices();
+}
+
+void FeModel::build_matrix_pattern() {
+  const std::size_t ne = mesh_.elements.size();
+  std::vector<Eigen::Triplet<double>> ff, fp;
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& dofs = element_dofs_[e];
+    for (int row : dofs) {
+      if (row >= free_count_) continue;
+      for (int col : dofs) {
+        if (col < free_count_) {
+          ff.emplace_back(row, col, 0.0);
+        } else {
+          fp.emplace_back(row, col - free_count_, 0.0);
+        }
+      }
+    }
+  }
+  k_free_.resize(free_count_, free_count_);
+  k_free_.setFromTriplets(ff.begin(), ff.end());
+  k_free_.makeCompressed();
+  k_coupling_.resize(free_count_, dof_count_ - free_count_);
+  k_coupling_.setFromTriplets(fp.begin(), fp.end());
+  k_coupling_.makeCompressed();
+  // Slot of each (element, i, j) entry: >= 0 in K_FF, < 0 as -(slot + 1) in K_FP, skipped rows
+  // of prescribed DOFs not stored.
+  matrix_slots_.clear();
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& dofs = element_dofs_[e];
+    for (int col : dofs) {
       for (int row : dofs) {
         if (row >= free_count_) continue;
-        for (int col : dofs) {
-          if (col < free_count_) {
-            ff.emplace_back(row, col, 0.0);
-          } else {
-            fp.emplace_back(row, col - free_count_, 0.0);
-          }
+        if (col < free_count_) {
+          matrix_slots_.push_back(
+              static_cast<std::int64_t>(&k_free_.coeffRef(row, col) - k_free_.valuePtr()));
+        } else {
+          matrix_slots_.push_back(
+              -1 - static_cast<std::int64_t>(&k_coupling_.coeffRef(row, col - free_count_) -
+                                             k_coupling_.valuePtr()));
         }
       }
     }
-    k_free_.resize(free_count_, free_count_);
-    k_free_.setFromTriplets(ff.begin(), ff.end());
-    k_free_.makeCompressed();
-    k_coupling_.resize(free_count_, dof_count_ - free_count_);
-    k_coupling_.setFromTriplets(fp.begin(), fp.end());
-    k_coupling_.makeCompressed();
-    // Slot of each (element, i, j) entry: >= 0 in K_FF, < 0 as -(slot + 1) in K_FP, skipped rows
-    // of prescribed DOFs not stored.
-    matrix_slots_.clear();
-    for (std::size_t e = 0; e < ne; ++e) {
-      const auto& dofs = element_dofs_[e];
-      for (int col : dofs) {
-        for (int row : dofs) {
-          if (row >= free_count_) continue;
-          if (col < free_count_) {
-            matrix_slots_.push_back(
-                static_cast<std::int64_t>(&k_free_.coeffRef(row, col) - k_free_.valuePtr()));
-          } else {
-            matrix_slots_.push_back(
-                -1 - static_cast<std::int64_t>(&k_coupling_.coeffRef(row, col - free_count_) -
-                                               k_coupling_.valuePtr()));
-          }
-        }
-      }
-    }
-    pattern_ready_ = true;
   }
+  pattern_ready_ = true;
+}
+
+void FeModel::scatter_element_matrices() {
+  const std::size_t ne = mesh_.elements.size();
   double* ff_values = k_free_.valuePtr();
   double* fp_values = k_coupling_.valuePtr();
   std::fill(ff_values, ff_values + k_free_.nonZeros(), 0.0);

@@ -103,6 +103,10 @@ class FeModel {
   };
   void build_dof_map();
   void assemble(const Eigen::VectorXd& q, bool with_matrix);
+  // K_FF and K_FP's fixed sparsity pattern and each element entry's slot in it (once).
+  void build_matrix_pattern();
+  // Adds every element matrix into its slots of K_FF and K_FP (zeroed first).
+  void scatter_element_matrices();
   void assemble_gradient_element(int e, const MaterialParameters& material,
                                  const Matrix6& compliance, const Eigen::VectorXd& qe,
                                  bool with_matrix, bool& assembly_failed);
