@@ -60,6 +60,27 @@ struct BondForce {
   double trial_twist_moment = 0;
 };
 
+// The shear force of this step before any cap: last step's, rotated with the contact, then
+// incremented by -k_s v_t dt.
+inline Vec3 trial_shear_force(const BondParameters& p, const ContactKinematics& k,
+                              const BondState& s, const ContactRotation& rotation, double dt) {
+  Vec3 fs = s.shear_force;
+  rotation.apply(fs);
+  const Vec3 tangential_velocity =
+      k.relative_velocity - k.normal.dot(k.relative_velocity) * k.normal;
+  fs -= (p.shear_stiffness * dt) * tangential_velocity;
+  return fs;
+}
+
+// With moment breakage: the bending and twisting strengths, cohesion + eta R F_n (signed F_n).
+inline double rolling_strength(const BondParameters& p, double fn) {
+  return p.rolling_adhesion +
+         (std::isfinite(p.rolling_limit_length) ? p.rolling_limit_length * fn : 0.0);
+}
+inline double twist_strength(const BondParameters& p, double fn) {
+  return p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
+}
+
 // A non-fragile bond (YADE fragile = false, reference section 2.3): in tension beyond a_n the
 // normal force stays at -a_n and the reference follows (plastic separation, YADE's unp), and the
 // bond breaks once that separation exceeds max_plastic_separation; in shear it slides at
@@ -81,10 +102,7 @@ inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKin
     }
   }
   const ContactRotation rotation(s.normal, k, dt);
-  Vec3 fs = s.shear_force;
-  rotation.apply(fs);
-  const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
-  fs -= (p.shear_stiffness * dt) * tangential_velocity;
+  Vec3 fs = trial_shear_force(p, k, s, rotation, dt);
   const double fs_max = std::max(0.0, p.shear_adhesion + fn * p.friction_coefficient);
   const double fs_norm = fs.norm();
   out.trial_shear_force = fs_norm;
@@ -102,13 +120,8 @@ inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKin
     out.trial_bending_moment = mb.norm();
     out.trial_twist_moment = mt.norm();
     if (p.moment_breakage) {
-      const double roll_strength =
-          p.rolling_adhesion +
-          (std::isfinite(p.rolling_limit_length) ? p.rolling_limit_length * fn : 0.0);
-      const double twist_strength =
-          p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
-      cap_magnitude(mb, std::max(0.0, roll_strength));
-      cap_magnitude(mt, std::max(0.0, twist_strength));
+      cap_magnitude(mb, std::max(0.0, rolling_strength(p, fn)));
+      cap_magnitude(mt, std::max(0.0, twist_strength(p, fn)));
     } else {
       cap_moment(mb, p.rolling_limit_length, std::abs(fn));
       cap_moment(mt, p.twist_limit_length, std::abs(fn));
@@ -143,10 +156,7 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
     return out;
   }
   const ContactRotation rotation(s.normal, k, dt);
-  Vec3 fs = s.shear_force;
-  rotation.apply(fs);
-  const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
-  fs -= (p.shear_stiffness * dt) * tangential_velocity;
+  Vec3 fs = trial_shear_force(p, k, s, rotation, dt);
   double fs_max = std::max(0.0, p.shear_adhesion + fn * p.friction_coefficient);
   const double fs_norm = fs.norm();
   out.trial_shear_force = fs_norm;
@@ -168,13 +178,8 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
     out.trial_bending_moment = mb.norm();
     out.trial_twist_moment = mt.norm();
     if (p.moment_breakage) {
-      const double roll_strength =
-          p.rolling_adhesion +
-          (std::isfinite(p.rolling_limit_length) ? p.rolling_limit_length * fn : 0.0);
-      const double twist_strength =
-          p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
-      if ((p.rolling_stiffness > 0.0 && mb.norm() > std::max(0.0, roll_strength)) ||
-          (p.twist_stiffness > 0.0 && mt.norm() > std::max(0.0, twist_strength))) {
+      if ((p.rolling_stiffness > 0.0 && mb.norm() > std::max(0.0, rolling_strength(p, fn))) ||
+          (p.twist_stiffness > 0.0 && mt.norm() > std::max(0.0, twist_strength(p, fn)))) {
         out.broken = BondBreak::kMoment;
         // The contact continues as a frictional one: shear onto the frictional limit.
         cap_magnitude(s.shear_force, std::max(0.0, fn * p.friction_coefficient));
