@@ -16,6 +16,7 @@
 #include "calibration/features.hpp"
 #include "calibration/optimiser.hpp"
 #include "core/atomic_file.hpp"
+#include "app/child_runs.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
 #include "core/stop_signals.hpp"
@@ -618,10 +619,7 @@ int calibrate_command(const CalibrateOptions& requested) {
   std::vector<PointEvaluation> logged;
   const std::filesystem::path log_file = options.out / "evaluations.csv";
   try {
-    if (options.jobs < 1) {
-      throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
-    }
-    options.threads_per_job = choose_threads_per_job(options.jobs, options.threads_per_job);
+    options.threads_per_job = checked_threads_per_job(options.jobs, options.threads_per_job);
     plan = load_calibration(options.calibration);
     logged = read_evaluation_log(plan, log_file);
   } catch (const InputError& e) {
@@ -629,19 +627,7 @@ int calibrate_command(const CalibrateOptions& requested) {
     return 2;
   }
   std::filesystem::path self;
-  try {
-    self = own_executable();
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(options.out, ec);
-  if (ec) {
-    fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
-               ec.message());
-    return 2;
-  }
+  if (std::optional<int> code = prepare_child_runs(options.out, self)) return *code;
   if (!std::filesystem::exists(log_file)) {
     write_file_atomically(log_file,
                           fmt::format("# micpdem calibrate: one row per parameter point of {}, "

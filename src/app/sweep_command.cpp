@@ -12,6 +12,7 @@
 #include <set>
 
 #include "core/atomic_file.hpp"
+#include "app/child_runs.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
 #include "core/stop_signals.hpp"
@@ -468,30 +469,14 @@ int sweep_command(const SweepOptions& requested) {
   SweepOptions options = requested;  // with threads_per_job resolved
   SweepPlan plan;
   try {
-    if (options.jobs < 1) {
-      throw InputError(fmt::format("--jobs {}: must be an integer >= 1", options.jobs));
-    }
-    options.threads_per_job = choose_threads_per_job(options.jobs, options.threads_per_job);
+    options.threads_per_job = checked_threads_per_job(options.jobs, options.threads_per_job);
     plan = load_sweep(options.scenario);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
   std::filesystem::path self;
-  try {
-    self = own_executable();
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-  }
-
-  std::error_code ec;
-  std::filesystem::create_directories(options.out, ec);
-  if (ec) {
-    fmt::print(stderr, "error: --out {}: cannot create the folder: {}\n", options.out.string(),
-               ec.message());
-    return 2;
-  }
+  if (std::optional<int> code = prepare_child_runs(options.out, self)) return *code;
   const std::size_t n = plan.cases.size();
   const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
   std::vector<CaseResult> results(n);
