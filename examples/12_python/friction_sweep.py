@@ -19,7 +19,7 @@ import tomllib
 import micpdem
 
 HERE = pathlib.Path(__file__).resolve().parent
-BASE = HERE.parent / "sweep" / "heap_friction_sweep.toml"
+BASE = HERE.parent / "09_sweep" / "heap_friction_sweep.toml"
 
 
 def heap_angle(base: dict, friction_deg: float, out: pathlib.Path, threads: int) -> dict:
