@@ -125,7 +125,16 @@ int check_command(const CheckOptions& options) {
 
   double dt = scenario.time_step.value_or(0.0);
   if (scenario.sample.enabled) {
-    // The grains, and so the critical time step, exist only after the packing.
+    // The grains, and so the critical time step, exist only after the packing; the bond table
+    // does not need them.
+    if (scenario.bonds.enabled && !scenario.bonds.explicit_parameters) {
+      try {
+        scaled_bond_table(scenario.bonds);
+      } catch (const InputError& e) {
+        fmt::print(stderr, "error: {}\n", e.what());
+        return 2;
+      }
+    }
     if (scenario.time_step) {
       fmt::print(
           "  time step {:.4g} s (from the scenario; the critical one is checked against "

@@ -447,19 +447,7 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
       return std::optional<BondParameters>(p);
     };
   } else {
-    BondTable read = BondTable::read_csv(config.table);
-    try {
-      read = read.scaled(config.table_scale);
-    } catch (const InputError& e) {
-      throw InputError(fmt::format("{}: [bonds.table_scale] {}", config.table.string(), e.what()));
-    }
-    try {
-      read = read.scaled({}, config.table_scale_exponent);
-    } catch (const InputError& e) {
-      throw InputError(
-          fmt::format("{}: [bonds.table_scale_exponent] {}", config.table.string(), e.what()));
-    }
-    const auto table = std::make_shared<BondTable>(std::move(read));
+    const auto table = std::make_shared<BondTable>(scaled_bond_table(config));
     built.bond_table_range = {table->min_level(), table->max_level()};
     std::vector<double> levels;
     const CementationConfig& cem = s.cementation;
@@ -491,6 +479,22 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
 }
 
 }  // namespace
+
+BondTable scaled_bond_table(const BondConfig& config) {
+  BondTable read = BondTable::read_csv(config.table);
+  try {
+    read = read.scaled(config.table_scale);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: [bonds.table_scale] {}", config.table.string(), e.what()));
+  }
+  try {
+    read = read.scaled({}, config.table_scale_exponent);
+  } catch (const InputError& e) {
+    throw InputError(
+        fmt::format("{}: [bonds.table_scale_exponent] {}", config.table.string(), e.what()));
+  }
+  return read;
+}
 
 BuiltScenario build_simulation(const Scenario& s) {
   const std::string file = s.file.string();

@@ -1,6 +1,7 @@
 #pragma once
 #include <memory>
 
+#include "bonds/cementation.hpp"
 #include "io/scenario.hpp"
 #include "sim/simulation.hpp"
 #include "sim/time_step.hpp"
@@ -72,6 +73,11 @@ void generate_sample(const Scenario& scenario, MaterialIndex material, ParticleS
 // Turns a validated scenario into engine objects: reads particle files, generates lattices, checks
 // the time step against the critical estimate. Throws InputError.
 BuiltScenario build_simulation(const Scenario& scenario);
+
+// [bonds] table read and scaled by [bonds.table_scale] and [bonds.table_scale_exponent], as the
+// run uses it. Throws InputError naming the table and the key (micpdem check calls it where the
+// build waits for a [sample] packing).
+BondTable scaled_bond_table(const BondConfig& config);
 
 // Reads "x y z r [clump]" lines (metres; '#' starts a comment). Throws InputError naming file
 // and line.

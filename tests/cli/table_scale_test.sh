@@ -139,4 +139,23 @@ err=$("$micpdem" run "$work/bad.toml" --out "$work/bad" 2>&1 >/dev/null)
 [ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q "table_scale_exponent.*level > 0" <<<"$err" \
   || fail "exponent on a 0 % row accepted: $err"
 [ ! -e "$work/bad" ] || fail "exponent on a 0 % row: wrote $work/bad"
+# micpdem check finds the same errors in a scenario whose grains a [sample] packs (the packing,
+# and so the build, waits for the run; the table does not).
+sed -e 's/^max_steps = 300$/max_steps = 1/' "$work/bad.toml" | sed '/^\[\[particles\]\]/,/^radius = 0.001$/d' >"$work/sample_bad.toml"
+cat >>"$work/sample_bad.toml" <<TOML
+[sample]
+material = "sand"
+shape = "cylinder"
+diameter = 0.02
+height = 0.03
+porosity = 0.42
+grains = 200
+scaling = "grain_size"
+[sample.distribution]
+type = "mono"
+diameter = 0.002
+TOML
+err=$("$micpdem" check "$work/sample_bad.toml" 2>&1 >/dev/null)
+[ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] && grep -q "table_scale_exponent.*level > 0" <<<"$err" \
+  || fail "check with a [sample]: exponent on a 0 % row accepted: $err"
 echo PASS
