@@ -81,6 +81,12 @@ inline double twist_strength(const BondParameters& p, double fn) {
   return p.twist_adhesion + (std::isfinite(p.twist_limit_length) ? p.twist_limit_length * fn : 0.0);
 }
 
+// Without moment breakage (YADE 2023.02a): moments capped at eta R |F_n|.
+inline void cap_moments_by_normal_force(const BondParameters& p, double fn, Vec3& mb, Vec3& mt) {
+  cap_moment(mb, p.rolling_limit_length, std::abs(fn));
+  cap_moment(mt, p.twist_limit_length, std::abs(fn));
+}
+
 // A non-fragile bond (YADE fragile = false, reference section 2.3): in tension beyond a_n the
 // normal force stays at -a_n and the reference follows (plastic separation, YADE's unp), and the
 // bond breaks once that separation exceeds max_plastic_separation; in shear it slides at
@@ -123,8 +129,7 @@ inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKin
       cap_magnitude(mb, std::max(0.0, rolling_strength(p, fn)));
       cap_magnitude(mt, std::max(0.0, twist_strength(p, fn)));
     } else {
-      cap_moment(mb, p.rolling_limit_length, std::abs(fn));
-      cap_moment(mt, p.twist_limit_length, std::abs(fn));
+      cap_moments_by_normal_force(p, fn, mb, mt);
     }
     s.rolling_moment = mb;
     s.twist_moment = mt;
@@ -189,9 +194,7 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
         return out;
       }
     } else {
-      // YADE 2023.02a caps moments with |F_n|.
-      cap_moment(mb, p.rolling_limit_length, std::abs(fn));
-      cap_moment(mt, p.twist_limit_length, std::abs(fn));
+      cap_moments_by_normal_force(p, fn, mb, mt);
     }
     s.rolling_moment = mb;
     s.twist_moment = mt;

@@ -173,8 +173,12 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
 
 namespace {
 
-// Every strength of the bond times `factor`; the stiffnesses stay (bonds/strength_spread.hpp).
-void spread_strengths(BondParameters& p, double factor) {
+// With [bonds] strength_weibull_modulus: every strength of the bond {a, b} times its factor; the
+// stiffnesses stay (bonds/strength_spread.hpp).
+void spread_strengths(BondParameters& p, const BondConfig& config, std::uint64_t seed,
+                      ParticleId a, ParticleId b) {
+  if (config.strength_weibull_modulus <= 0.0) return;
+  const double factor = bond_strength_factor(seed, a, b, config.strength_weibull_modulus);
   p.normal_adhesion *= factor;
   p.shear_adhesion *= factor;
   p.rolling_adhesion *= factor;
@@ -441,9 +445,7 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
     const std::uint64_t seed = s.seed;
     built.bond_factory = [row, c, radius_of, seed](ParticleId a, ParticleId b) {
       BondParameters p = bond_parameters_from_row(row, radius_of(a), radius_of(b), c);
-      if (c.strength_weibull_modulus > 0.0) {
-        spread_strengths(p, bond_strength_factor(seed, a, b, c.strength_weibull_modulus));
-      }
+      spread_strengths(p, c, seed, a, b);
       return std::optional<BondParameters>(p);
     };
   } else {
@@ -470,9 +472,7 @@ void set_up_bonds(const Scenario& s, std::size_t grain_count, BuiltScenario& bui
           bond_parameters_from_row(scale_cohesions(table->at(level, config.interpolation)),
                                    radius_of(a), radius_of(b), config);
       p.level = level;  // the bond's own level, also where the table clamps
-      if (config.strength_weibull_modulus > 0.0) {
-        spread_strengths(p, bond_strength_factor(seed, a, b, config.strength_weibull_modulus));
-      }
+      spread_strengths(p, config, seed, a, b);
       return std::optional<BondParameters>(p);
     };
   }

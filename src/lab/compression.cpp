@@ -84,9 +84,10 @@ bool CompressionTest::update(Simulation& sim) {
   // Checked once the sample carries load (at zero stress the inertial number is unbounded).
   if (r.inertial_number > 1e-3 && !warned_ && r.axial_strain > 0.002 &&
       r.axial_stress > 0.1 * stop_.peak()) {
-    warnings_.push_back(fmt::format("inertial number {:.2g} > 1e-3 at axial strain {:.3g}: not quasi-static; "
-               "lower [compression] strain_rate",
-               r.inertial_number, r.axial_strain));
+    warnings_.push_back(fmt::format(
+        "inertial number {:.2g} > 1e-3 at axial strain {:.3g}: not quasi-static; lower "
+        "[compression] strain_rate",
+        r.inertial_number, r.axial_strain));
     warned_ = true;
   }
   const bool counts = !config_.peak_quasi_static ||

@@ -47,9 +47,9 @@ bool is_quasi_static_row(const CompressionRecord& r, double tolerance, double ma
 // recorded every record_interval steps until max_axial_strain (or the post-peak drop).
 class CompressionTest {
  public:
+  CompressionTest(const CompressionConfig& config, Simulation& sim);  // InputError on bad walls
   // Warnings raised since the last call (the caller reports them; this class prints nothing).
   std::vector<std::string> take_warnings() { return std::exchange(warnings_, {}); }
-  CompressionTest(const CompressionConfig& config, Simulation& sim);  // InputError on bad walls
   bool update(Simulation& sim);  // after every step; true when finished
   const std::vector<CompressionRecord>& records() const { return records_; }
   CompressionSummary summary() const;

@@ -40,9 +40,9 @@ class PeakStop {
         drop_reason_(std::move(drop_reason)) {}
   // The end reason when this row ends the test.
   std::optional<std::string> observe(double load, double axial_strain, bool counts = true) {
+    if (counts) peak_ = std::max(peak_, load);
     if (axial_strain >= max_axial_strain_) return std::string("max_axial_strain");
     if (!counts) return std::nullopt;
-    peak_ = std::max(peak_, load);
     if (stop_after_drop_ > 0 && peak_ > 0 && axial_strain >= 0.005 &&
         load < (1.0 - stop_after_drop_) * peak_) {
       return drop_reason_;

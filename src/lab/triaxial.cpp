@@ -159,11 +159,11 @@ bool TriaxialTest::update(Simulation& sim) {
         consolidated_ = true;
         start_shearing(sim);
       } else if (elapsed >= config_.consolidation_max_time) {
-        warnings_.push_back(fmt::format("[triaxial] not consolidated after consolidation_max_time = {} s "
-                   "(platen stress {:.4g} Pa for {:.4g} Pa, unbalanced force {:.3g}); shearing "
-                   "anyway",
-                   config_.consolidation_max_time, r.axial_stress, config_.confining_pressure,
-                   r.unbalanced_force));
+        warnings_.push_back(fmt::format(
+            "[triaxial] not consolidated after consolidation_max_time = {} s (platen stress "
+            "{:.4g} Pa for {:.4g} Pa, unbalanced force {:.3g}); shearing anyway",
+            config_.consolidation_max_time, r.axial_stress, config_.confining_pressure,
+            r.unbalanced_force));
         start_shearing(sim);
       }
       return false;
@@ -174,9 +174,10 @@ bool TriaxialTest::update(Simulation& sim) {
       const TriaxialRecord r = measure(sim, config_.confining_pressure);
       records_.push_back(r);
       if (r.inertial_number > 1e-3 && !warned_ && r.axial_strain > 0.002) {
-        warnings_.push_back(fmt::format("inertial number {:.2g} > 1e-3 at axial strain {:.3g}: not "
-                   "quasi-static; lower [triaxial] strain_rate",
-                   r.inertial_number, r.axial_strain));
+        warnings_.push_back(fmt::format(
+            "inertial number {:.2g} > 1e-3 at axial strain {:.3g}: not quasi-static; lower "
+            "[triaxial] strain_rate",
+            r.inertial_number, r.axial_strain));
         warned_ = true;
       }
       if (std::optional<std::string> end = stop_.observe(r.deviator, r.axial_strain)) {

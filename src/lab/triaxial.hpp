@@ -54,9 +54,9 @@ struct TriaxialSummary {
 // strain_rate * H0 (bottom fixed) with the membrane pressure held, until max_axial_strain.
 class TriaxialTest {
  public:
+  TriaxialTest(const TriaxialConfig& config, Simulation& sim);  // InputError on bad walls
   // Warnings raised since the last call (the caller reports them; this class prints nothing).
   std::vector<std::string> take_warnings() { return std::exchange(warnings_, {}); }
-  TriaxialTest(const TriaxialConfig& config, Simulation& sim);  // InputError on bad walls
   bool update(Simulation& sim);  // after every step; true when finished
   const std::vector<TriaxialRecord>& records() const { return records_; }
   const std::vector<TriaxialRecord>& consolidation_records() const { return consolidation_; }
