@@ -347,7 +347,23 @@ std::optional<int> RunSession::prepare() {
     }
     // Before the build: a [sample] packing is generated there, with these threads.
     omp_set_num_threads(options_.threads);
-    built_ = build_simulation(scenario_);
+    std::optional<PackedSample> stored_packing;
+    if (options_.resume && !resumed_header_.packed_sample.empty()) {
+      stored_packing.emplace();
+      try {
+        StateArchive archive = StateArchive::reader(resumed_header_.packed_sample);
+        archive(*stored_packing);
+      } catch (const CheckpointError&) {
+        throw InputError(fmt::format("--resume: {}: the checkpoint is damaged (its packing)",
+                                     (options_.out / kCheckpointName).string()));
+      }
+    }
+    built_ = build_simulation(scenario_, stored_packing ? &*stored_packing : nullptr);
+    if (built_.sample.generated) {
+      StateArchive archive = StateArchive::writer();
+      archive.save(built_.sample.packing);
+      checkpoint_header_.packed_sample = archive.bytes();
+    }
     checkpoint_header_.initial_hash = initial_state_hash(*built_.simulation);
     if (options_.resume && resumed_header_.initial_hash != checkpoint_header_.initial_hash) {
       throw InputError(fmt::format(
@@ -485,8 +501,10 @@ std::optional<int> RunSession::restore_checkpoint() {
   resume_payload_.clear();
   resume_payload_.shrink_to_fit();
   checkpoint_step_ = sim_->step_count();  // the checkpoint in the folder until the next one
-  fmt::print("  resumed from {} at step {}, t = {:.6g} s\n", kCheckpointName, sim_->step_count(),
-             sim_->time());
+  fmt::print("  resumed from {} at step {}, t = {:.6g} s{}\n", kCheckpointName, sim_->step_count(),
+             sim_->time(),
+             built_.sample.generated ? " (the [sample] packing from the checkpoint, not packed again)"
+                                     : "");
   return std::nullopt;
 }
 

@@ -221,7 +221,7 @@ std::string packing_file_text(const SampleReport& r, const std::vector<std::uint
 
 void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& particles,
                      std::vector<Wall>& walls, std::vector<std::vector<ParticleId>>& clump_groups,
-                     SampleReport& report) {
+                     SampleReport& report, const PackedSample* packed) {
   const SampleConfig& c = s.sample;
   const std::string where = s.file.string() + ": [sample]";
   const SizeDistribution real = target_distribution(c);
@@ -276,10 +276,19 @@ void generate_sample(const Scenario& s, MaterialIndex material, ParticleStore& p
   }
   settings.density = s.materials[material].density;
   double fit = 1.0;
-  try {
-    report.packing = generate_packing(container, diameters, settings, &fit);
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("{} {}", where, e.what()));
+  if (packed) {
+    if (packed->grain_diameters.size() != count) {
+      throw InputError(fmt::format("{} the stored packing holds {} grains, the scenario {}", where,
+                                   packed->grain_diameters.size(), count));
+    }
+    report.packing = *packed;
+    fit = packed->scale_factor;
+  } else {
+    try {
+      report.packing = generate_packing(container, diameters, settings, &fit);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{} {}", where, e.what()));
+    }
   }
   grain_scale *= fit;  // the packing fills the container exactly: a factor within ~1/N of 1
   report.generated = true;
@@ -496,7 +505,7 @@ BondTable scaled_bond_table(const BondConfig& config) {
   return read;
 }
 
-BuiltScenario build_simulation(const Scenario& s) {
+BuiltScenario build_simulation(const Scenario& s, const PackedSample* packed) {
   const std::string file = s.file.string();
   std::map<std::string, MaterialIndex> material_index;
   for (std::size_t i = 0; i < s.materials.size(); ++i) {
@@ -509,7 +518,7 @@ BuiltScenario build_simulation(const Scenario& s) {
   std::vector<Wall> walls;
   if (s.sample.enabled) {
     const MaterialIndex mat = material_index.at(s.sample.material);
-    generate_sample(s, mat, particles, walls, clump_groups, built.sample);
+    generate_sample(s, mat, particles, walls, clump_groups, built.sample, packed);
   }
   std::mt19937_64 rng(s.seed);
   struct Motion {

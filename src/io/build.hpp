@@ -66,13 +66,15 @@ BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, doub
 
 // Generates the [sample] packing (sizes, scaling, packing, clumping) and appends its grains to
 // `particles`, its container walls to `walls` and its clumps (particle ids) to `clump_groups`.
+// `packed`, when given, is this scenario's packing as generated before (a resume's checkpoint
+// carries it): it is used instead of packing again, the rest is done as always.
 void generate_sample(const Scenario& scenario, MaterialIndex material, ParticleStore& particles,
                      std::vector<Wall>& walls, std::vector<std::vector<ParticleId>>& clump_groups,
-                     SampleReport& report);
+                     SampleReport& report, const PackedSample* packed = nullptr);
 
 // Turns a validated scenario into engine objects: reads particle files, generates lattices, checks
-// the time step against the critical estimate. Throws InputError.
-BuiltScenario build_simulation(const Scenario& scenario);
+// the time step against the critical estimate. Throws InputError. `packed`: as generate_sample.
+BuiltScenario build_simulation(const Scenario& scenario, const PackedSample* packed = nullptr);
 
 // [bonds] table read and scaled by [bonds.table_scale] and [bonds.table_scale_exponent], as the
 // run uses it. Throws InputError naming the table and the key (micpdem check calls it where the

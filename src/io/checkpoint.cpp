@@ -230,8 +230,8 @@ std::uint64_t bytes_hash(std::string_view bytes) {
 
 void header_fields(StateArchive& a, CheckpointHeader& h, std::uint64_t& payload_size,
                    std::uint64_t& payload_hash) {
-  a(h.version, h.git_revision, h.scenario_hash, h.initial_hash, h.step, h.time, payload_size,
-    payload_hash);
+  a(h.version, h.git_revision, h.scenario_hash, h.initial_hash, h.packed_sample, h.step, h.time,
+    payload_size, payload_hash);
 }
 
 }  // namespace

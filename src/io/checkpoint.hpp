@@ -13,7 +13,7 @@ namespace micpdem {
 //   Simulation, the lab tests, the damage tracker, the writers and the run loop, each listed by
 //   its class's checkpoint(StateArchive&) (definitions in io/checkpoint.cpp).
 inline constexpr const char* kCheckpointName = "checkpoint.bin";
-inline constexpr std::uint32_t kCheckpointFormat = 3;
+inline constexpr std::uint32_t kCheckpointFormat = 4;
 
 struct CheckpointHeader {
   std::string version;        // micpdem version and git revision that wrote it
@@ -22,6 +22,9 @@ struct CheckpointHeader {
   // The built state before the first step (initial_state_hash): a resume builds the scenario
   // again ([sample] packings included) and must arrive at the same grains.
   std::uint64_t initial_hash = 0;
+  // The [sample] packing as generated (PackedSample::checkpoint bytes; empty without [sample]):
+  // the resume builds from it instead of packing again.
+  std::string packed_sample;
   std::uint64_t step = 0;
   double time = 0;
 };

@@ -11,6 +11,7 @@
 
 #include "clumps/mass_properties.hpp"
 #include "core/error.hpp"
+#include "core/state_archive.hpp"
 #include "core/types.hpp"
 #include "sample/sphere_grid.hpp"
 #include "sim/simulation.hpp"
@@ -400,6 +401,11 @@ GrowthScene growth_scene(const Container& container, const std::vector<double>& 
 
 }  // namespace
 
+void PackedSample::checkpoint(StateArchive& a) {
+  a(centers, radii, clump, template_clumps, grain_diameters, porosity, nominal_porosity,
+    max_overlap, coordination_number, steps, seconds, scale_factor);
+}
+
 PackedSample generate_packing(const Container& container, std::vector<double> diameters,
                               const PackingSettings& settings, double* scale_factor) {
   const auto start = std::chrono::steady_clock::now();
@@ -503,6 +509,7 @@ PackedSample generate_packing(const Container& container, std::vector<double> di
       static_cast<double>(n);
   out.steps = steps;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.scale_factor = factor;
   return out;
 }
 

@@ -9,6 +9,8 @@
 
 namespace micpdem {
 
+class StateArchive;
+
 // The vessel a sample is generated in. A cylinder stands on z = 0 with its axis on z; a box spans
 // [-size_x/2, size_x/2] x [-size_y/2, size_y/2] x [0, size_z].
 struct Container {
@@ -78,6 +80,10 @@ struct PackedSample {
   double coordination_number = 0;
   std::uint64_t steps = 0;  // DEM steps of growth and relaxation
   double seconds = 0;       // wall-clock time of the generation
+  double scale_factor = 1;  // factor applied to the requested diameters to fill the container
+
+  // Every field, so that a checkpoint can carry the packing and a resume skips the generation.
+  void checkpoint(StateArchive& a);
 };
 
 // Generates a packing of spheres with the given diameters in the container at the target

@@ -74,6 +74,11 @@ restart_case() {  # $1 name, $2 N, $3 M, $4 M1, $5 M2
     rc=$(run "$out" --resume --max-steps "$n" --threads "$2")
     [ "$rc" -eq 0 ] || fail "$name: the resumed run exited $rc: $(tail -2 "$out.stderr")"
     grep -q "resumed from checkpoint.bin at step" "$out.stdout" || fail "$name: no resume line"
+    # A [sample] is built from the packing in the checkpoint, not packed again.
+    if grep -q '^\[sample\]' "$scenario"; then
+      grep -q "packing from the checkpoint, not packed again" "$out.stdout" ||
+        fail "$name: the resume packed the [sample] again"
+    fi
     [ "$(field_of "$out" resumes)" = "1" ] || fail "$name: summary resumes != 1"
     same_results "$work/$name-ref" "$out" "$name resumed once ($1 then $2 threads)"
   done
