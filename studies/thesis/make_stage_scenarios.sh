@@ -6,7 +6,9 @@
 # calibration changes; the files name the values they were written with.
 #   studies/thesis/make_stage_scenarios.sh FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS \
 #       [COHESION_MULTIPLIER MODULUS_MULTIPLIER ROLLING_LIMIT_MULTIPLIER \
-#        [COHESION_LEVEL_EXPONENT MODULUS_LEVEL_EXPONENT]]
+#        [COHESION_LEVEL_EXPONENT MODULUS_LEVEL_EXPONENT [STRENGTH_WEIBULL_MODULUS]]]
+# STRENGTH_WEIBULL_MODULUS > 0 spreads the bond strengths ([bonds] strength_weibull_modulus); 0 or
+# absent: no spread.
 # Writes:
 #   triaxial/cemented/triaxial_{20,35,55,70,88}.toml  the cemented calibration samples (3 000
 #       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
@@ -21,8 +23,8 @@
 #   triaxial/triaxial_cemented_stage.toml  the triaxial stage: the template at the five cemented
 #       levels x 3 seeds (micpdem sweep)
 set -euo pipefail
-if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ]; then
-  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP]]" >&2
+if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ] && [ $# != 9 ]; then
+  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP [STRENGTH_WEIBULL_MODULUS]]]" >&2
   exit 2
 fi
 for v in "${@:1:6}"; do
@@ -33,9 +35,13 @@ for v in "${@:7:2}"; do
   python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and abs(x)<=10 else 1)" "$v" 2>/dev/null \
     || { echo "error: level exponent '$v' is not a number from -10 to 10" >&2; exit 2; }
 done
+for v in "${@:9:1}"; do
+  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>=0 else 1)" "$v" 2>/dev/null \
+    || { echo "error: strength Weibull modulus '$v' is not a number >= 0" >&2; exit 2; }
+done
 friction=$1 rolling=$2 modulus=$3
 cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
-cohesion_exp=${7:-0} modulus_exp=${8:-0}
+cohesion_exp=${7:-0} modulus_exp=${8:-0} weibull=${9:-0}
 here="$(cd "$(dirname "$0")" && pwd)"
 mkdir -p "$here/triaxial/cemented" "$here/triaxial/cemented_ductile" "$here/predict" "$here/ucs"
 
@@ -116,6 +122,9 @@ table = "$1/data/unitcell_bond_params.csv"
 friction = "friction_angle"
 moment_breakage = true
 TOML
+  if [ -n "$cohesion_mult" ] && [ "$weibull" != "0" ]; then
+    echo "strength_weibull_modulus = $weibull     # the cemented stage's spread of bond strengths"
+  fi
   if [ -n "$cohesion_mult" ]; then
     cat <<TOML
 
@@ -292,7 +301,7 @@ TOML
 #   micpdem sweep studies/thesis/predict/ucs_levels_tables.toml --out DIR --jobs 2
 # $samples_written
 TOML
-  sed -e '/^#/d' -e 's/^name = "predict-ucs"/name = "ucs-levels-tables"/' \
+  sed -e '/^#/d' -e '/^strength_weibull_modulus/d' -e 's/^name = "predict-ucs"/name = "ucs-levels-tables"/' \
     -e '/^\[bonds.table_scale\]/,/^$/d' -e '/^\[bonds.table_scale_exponent\]/,/^$/d' \
     "$here/predict/ucs.toml"
   cat <<TOML
