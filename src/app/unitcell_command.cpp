@@ -1,13 +1,16 @@
 #include "app/unitcell_command.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <mutex>
 
+#include "app/process_settings.hpp"
 #include "core/error.hpp"
 #include "unitcell/config.hpp"
+#include "unitcell/material.hpp"
 #include "unitcell/pipeline.hpp"
 
 namespace micpdem {
@@ -20,7 +23,16 @@ int unitcell_command(const UnitCellOptions& options) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
-  omp_set_num_threads(options.threads);
+  prepare_process_for_unit_cell(options.threads, unitcell::uses_implicit_gradient(config.cement));
+  // MICPDEM_UNITCELL_TRACE=1: one line per increment of every load case on stderr
+  // (docs/unitcell.md).
+  std::mutex trace_mutex;
+  if (const char* trace = std::getenv("MICPDEM_UNITCELL_TRACE"); trace && std::string(trace) == "1") {
+    config.load.trace = [&trace_mutex](const std::string& line) {
+      const std::lock_guard<std::mutex> lock(trace_mutex);
+      fmt::print(stderr, "{}\n", line);
+    };
+  }
   const auto start = std::chrono::steady_clock::now();
   try {
     auto say = [&](const std::string& line) {

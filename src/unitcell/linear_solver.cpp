@@ -1,15 +1,10 @@
 #include "unitcell/linear_solver.hpp"
 
-#include <dlfcn.h>
 #include <omp.h>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/UmfPackSupport>
-#include <limits>
 #include <mutex>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 namespace micpdem::unitcell {
 
@@ -23,24 +18,6 @@ struct SparseSolver::Impl {
 };
 
 namespace {
-
-// CHOLMOD's supernodal factorisation calls the system BLAS. Debian's OpenBLAS (pthreads) runs its
-// own threads in every call; they spin-wait (sched_yield) between calls and compete with the
-// element loop's OpenMP threads (measured: 438 s of system time in a 12-minute run on 2 cores).
-// One BLAS thread is faster here. OpenBLAS is looked up at run time, so another BLAS works
-// unchanged.
-void use_single_threaded_blas() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    using SetThreads = void (*)(int);
-    if (void* f = dlsym(RTLD_DEFAULT, "openblas_set_num_threads")) {
-      // An OpenMP build of OpenBLAS also sets the OpenMP thread count: keep --threads.
-      const int threads = omp_get_max_threads();
-      reinterpret_cast<SetThreads>(f)(1);
-      omp_set_num_threads(threads);
-    }
-  });
-}
 
 // CHOLMOD 3 opens OpenMP regions of a fixed 4 threads (CHOLMOD_OMP_NUM_THREADS, not settable at
 // run time) around small loops of every supernode, whatever --threads says: on 2 cores their
@@ -76,28 +53,8 @@ void with_ordering_lock(Call&& call) {
 
 }  // namespace
 
-// Every factorisation allocates its factor afresh (UMFPACK: one block of tens to hundreds of MB)
-// and frees the previous one. glibc serves blocks that large by mmap and returns them with munmap,
-// and trims or unmaps the heaps of its per-thread arenas, so the kernel zero-fills every page of
-// every factor again. Measured on 60 % shear with the gradient: 13 s of system time in a 78 s run
-// at --threads 1, 59 s and 0.3 s of system time without mmap and trimming; with two cases on two
-// threads still 14 s of system time (5.4 million page faults) in 88 s, 0.9 s and 73 s with one
-// arena as well (the same user time: no contention seen). Freed memory therefore stays in the one
-// heap and is reused; the peak memory is that of the largest factors alive at once, as before.
-void keep_freed_memory() {
-#ifdef __GLIBC__
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_ARENA_MAX, 1);
-    mallopt(M_MMAP_MAX, 0);
-    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
-  });
-#endif
-}
-
 SparseSolver::SparseSolver() {
   impl_ = std::make_unique<Impl>();
-  use_single_threaded_blas();
   // A softening tangent that is not positive definite is expected (LDL^T takes over): no
   // CHOLMOD warning on stderr for it.
   impl_->cholesky.cholmod().print = 0;
@@ -125,7 +82,6 @@ void SparseSolver::set_unsymmetric(bool unsymmetric) {
   //   residual of a solve stays below 1e-12, the Newton tolerance is 1e-9).
   // The orderings run under the ordering lock like CHOLMOD's.
   if (!unsymmetric) return;
-  keep_freed_memory();
   auto& control = impl_->lu.umfpackControl();
   control(UMFPACK_ORDERING) = UMFPACK_ORDERING_METIS;
   control(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;

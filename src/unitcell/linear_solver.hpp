@@ -5,15 +5,11 @@
 
 namespace micpdem::unitcell {
 
-// Makes glibc keep freed memory for reuse (one arena, no mmap, no trimming; linear_solver.cpp
-// says why). Takes effect for threads that have not allocated yet: call it before they start.
-// SparseSolver::set_unsymmetric(true) calls it too (the LU factors are the ones allocated afresh).
-void keep_freed_memory();
-
 // Sparse direct solver: CHOLMOD supernodal Cholesky (SuiteSparse, with the system BLAS) while the
 // matrix is positive definite; CHOLMOD simplicial LDL^T once a softening tangent makes it
 // indefinite, UMFPACK LU if that meets a zero pivot. The symbolic analysis is done once per
-// sparsity pattern.
+// sparsity pattern. The caller sets the process up (app/process_settings.hpp: one BLAS thread,
+// glibc keeping freed memory); the results do not depend on it, the speed does.
 class SparseSolver {
  public:
   SparseSolver();

@@ -1,10 +1,10 @@
 #include "unitcell/load_cases.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 namespace micpdem::unitcell {
@@ -174,8 +174,6 @@ class PathFollower {
                        std::max(options.softening_steps, 1);
     dissipation_step = base_dissipation;
     can_switch = follow_softening && base_dissipation > 0;
-    const char* trace_variable = std::getenv("MICPDEM_UNITCELL_TRACE");
-    trace = trace_variable != nullptr && std::string(trace_variable) == "1";
   }
 
   // Once the probe has given the stiffness: the final displacement and the first increment.
@@ -321,15 +319,16 @@ class PathFollower {
   bool by_dissipation = false;
 
  private:
-  // Attempts that are not accepted, for the MICPDEM_UNITCELL_TRACE trace.
+  // Attempts that are not accepted, for LoadCaseOptions::trace.
   void trace_rejected(const char* why, double dissipation_or_step) const {
-    if (!trace) return;
-    std::fprintf(stderr,
-                 "unitcell trace: a/R %.3f %s rejected (%s) at %.6e newton %d tangents %d "
-                 "%.1f s\n",
-                 cell_.geometry.bridge_radius_ratio, to_string(load_case_).c_str(), why,
-                 dissipation_or_step, model.last_iterations(), model.last_tangents(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    if (!options.trace) return;
+    options.trace(fmt::format(
+        "unitcell trace: a/R {:.3f} {} rejected ({}) at {:.6e} newton {} tangents {} {:.1f} s",
+        cell_.geometry.bridge_radius_ratio, to_string(load_case_), why, dissipation_or_step,
+        model.last_iterations(), model.last_tangents(), elapsed_seconds()));
+  }
+  double elapsed_seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
   double accept(double next) {
     const double previous_force = result.curve.back().force;
@@ -337,16 +336,14 @@ class PathFollower {
     u = next;
     record(u);
     const double f = result.curve.back().force;
-    // MICPDEM_UNITCELL_TRACE=1: one line per accepted increment on stderr (docs/unitcell.md).
-    if (trace) {
-      std::fprintf(stderr,
-                   "unitcell trace: a/R %.3f %s u %.6e force %.6e dissipated %.6e J newton %d "
-                   "tangents %d %s %.1f s plastic points %d\n",
-                   cell_.geometry.bridge_radius_ratio, to_string(load_case_).c_str(), u, f,
-                   model.dissipated_energy(), model.last_iterations(), model.last_tangents(),
-                   by_dissipation ? "dissipation" : "displacement",
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(),
-                   model.plastic_points());
+    if (options.trace) {
+      options.trace(fmt::format(
+          "unitcell trace: a/R {:.3f} {} u {:.6e} force {:.6e} dissipated {:.6e} J newton {} "
+          "tangents {} {} {:.1f} s plastic points {}",
+          cell_.geometry.bridge_radius_ratio, to_string(load_case_), u, f,
+          model.dissipated_energy(), model.last_iterations(), model.last_tangents(),
+          by_dissipation ? "dissipation" : "displacement", elapsed_seconds(),
+          model.plastic_points()));
     }
     if (std::abs(f) > result.peak) {
       result.peak = std::abs(f);
@@ -367,7 +364,7 @@ class PathFollower {
   double strength_estimate_;
   double final_displacement = 0, base_step = 0, step = 0;
   int cutbacks = 0;
-  bool softening_cement = false, can_switch = false, trace = false;
+  bool softening_cement = false, can_switch = false;
   double base_dissipation = 0, dissipation_step = 0;
   double last_dd = 0;  // dissipation of the last accepted increment
   double predictor_cap = kPredictorCap;

@@ -1,4 +1,6 @@
 #pragma once
+#include <functional>
+#include <string>
 #include <limits>
 #include <string>
 #include <vector>
@@ -54,6 +56,9 @@ struct LoadCaseOptions {
   // max_increments in all.
   int softening_steps = 40;
   int max_increments = 400;
+  // One line per accepted or rejected increment (Newton iterations, tangents, time), for
+  // diagnosing a load case; empty: none. Called from the case's thread (cases run concurrently).
+  std::function<void(const std::string&)> trace;
 };
 
 struct LoadCaseResult {

@@ -16,7 +16,6 @@
 #include "core/csv.hpp"
 #include "core/process.hpp"
 #include "micpdem/version.hpp"
-#include "unitcell/linear_solver.hpp"
 
 namespace micpdem::unitcell {
 
@@ -29,12 +28,7 @@ const LoadCaseResult* LevelResult::find(LoadCase c) const {
 
 std::vector<LevelResult> run_levels(const UnitCellConfig& config,
                                     const std::function<void(const std::string&)>& progress) {
-  // The LU factors of the gradient model are allocated afresh in every factorisation: keep freed
-  // memory, before the worker threads allocate (linear_solver.hpp). Not for CHOLMOD, which reuses
-  // its factor: the cut-off example took 4 min 12-16 s with it and 3 min 52 s without (one run
-  // each, user time +5 %), so it is not set there.
-  if (uses_implicit_gradient(config.cement)) keep_freed_memory();
-  // Gmsh's initialisation sets the OpenMP thread count to its own (one): keep the caller's.
+  // The caller's thread count, read before Gmsh's initialisation sets the process's to its own.
   const int threads = std::max(1, omp_get_max_threads());
   const std::vector<MaterialParameters> materials = {config.grain, config.grain, config.cement};
   // Meshing first, one level after the other (Gmsh is a process-wide singleton)...
@@ -53,11 +47,10 @@ std::vector<LevelResult> run_levels(const UnitCellConfig& config,
     r.cases.resize(config.cases.size());
     out.push_back(std::move(r));
   }
-  omp_set_num_threads(threads);
   // ... then the load cases of all levels concurrently, one per thread, the largest levels first
-  // (dynamic schedule). Each case is solved on one thread (nested OpenMP regions are inactive),
-  // so every result has the same bits at any thread count (docs/unitcell.md "Threads").
-  omp_set_max_active_levels(1);
+  // (dynamic schedule). Each case is solved on one thread (nested OpenMP regions are inactive:
+  // one active level, OpenMP's default, which app/process_settings.hpp makes sure of), so every
+  // result has the same bits at any thread count (docs/unitcell.md "Threads").
   std::vector<std::pair<std::size_t, std::size_t>> tasks;  // (level, case)
   for (std::size_t l = out.size(); l-- > 0;) {
     for (std::size_t c = 0; c < config.cases.size(); ++c) tasks.emplace_back(l, c);

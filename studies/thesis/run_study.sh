@@ -54,7 +54,7 @@ if stage_on triaxial; then
   "$micpdem" sweep "$here/triaxial/triaxial_loose_full.toml" --out "$out/triaxial_loose_full" --jobs "$jobs"
   folders+=("$out/triaxial_loose_full")
   if [ "$calibrate" = 1 ]; then
-    "$micpdem" calibrate "$here/triaxial/triaxial_cemented_calibration.toml" \
+    "$micpdem" calibrate "$here/triaxial/triaxial_cemented_spread_calibration.toml" \
       --out "$out/triaxial_cemented_calibration" --jobs "$jobs"
     folders+=("$out/triaxial_cemented_calibration")
   fi

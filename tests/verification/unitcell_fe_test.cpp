@@ -198,9 +198,14 @@ TEST(UnitCellVerification, TensionPlateauOfTheBridgeIsTheLimitLoad) {
   // The same bridge stopped on the elastic branch has no peak: the flag is not always set.
   LoadCaseOptions elastic = o;
   elastic.final_multiple = 0.3;
+  // The trace seam: one line per accepted increment, handed to the caller (nothing printed).
+  std::vector<std::string> trace;
+  elastic.trace = [&trace](const std::string& line) { trace.push_back(line); };
   const LoadCaseResult e = run_load_case(cell, {grain, grain, cement}, LoadCase::kTension, elastic);
   EXPECT_GT(e.end_tangent_ratio, 0.9);
   EXPECT_FALSE(e.peak_found);
+  ASSERT_GE(trace.size(), e.curve.size() - 2);
+  for (const std::string& line : trace) EXPECT_EQ(line.rfind("unitcell trace: a/R 0.600 ", 0), 0u) << line;
 }
 
 namespace {
