@@ -58,11 +58,6 @@ struct BuiltScenario {
   std::vector<std::string> warnings;
 };
 
-// Parameters of a bond of cementation level `level` between grains of radii r1, r2 from one table
-// row (YADE CohFrictMat meaning: k_n = 2 E R1 R2 / (R1 + R2), k_s = ratio k_n,
-// a_n = C_n min(R)^2, a_s = C_s min(R)^2, k_r = beta k_s R1 R2, plastic moment eta min(R) |F_n|).
-BondParameters bond_parameters_from_row(const BondTableRow& row, double r1, double r2,
-                                        const BondConfig& config);
 
 // Generates the [sample] packing (sizes, scaling, packing, clumping) and appends its grains to
 // `particles`, its container walls to `walls` and its clumps (particle ids) to `clump_groups`.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bonds/bond_parameters.hpp"
 #include "bonds/cementation.hpp"
 #include "core/types.hpp"
 #include "damage/damage_config.hpp"
@@ -73,8 +74,9 @@ struct OutputConfig {
   std::vector<std::uint64_t> track_particles;
 };
 
-// [bonds]: when and which pairs are bonded, and where their parameters come from.
-struct BondConfig {
+// [bonds]: when and which pairs are bonded, and where their parameters come from; the keys that
+// enter the bond law are BondLawOptions' (bonds/bond_parameters.hpp).
+struct BondConfig : BondLawOptions {
   bool enabled = false;
   double create_at_time = 0.0;  // s
   double time_step = 0.0;       // s: the time step from bond creation on; 0 keeps [simulation]'s
@@ -83,45 +85,28 @@ struct BondConfig {
   // How a new bond's reference state is set (BondCreation::Reference, docs/bonds.md).
   enum class Reference { kKeepCompression, kStressFree, kYade };
   Reference reference = Reference::kKeepCompression;
-  bool moment_breakage = false;
   std::vector<std::string> walls;  // names of walls that grains are bonded to (default none)
   LevelRule level_rule = LevelRule::kMin;
   bool explicit_parameters = false;  // parameters = "explicit" instead of "table"
   std::filesystem::path table;       // parameters = "table"
   LevelInterpolation interpolation = LevelInterpolation::kLinear;
-  bool friction_from_angle = false;  // friction = "friction_angle" instead of "sliding_coefficient"
   bool bond_zero_level = false;      // bond pairs whose level is 0 (with the table's 0 % row)
   // [bonds.table_scale]: column name -> multiplier on every row (a calibrated set's multipliers).
   std::vector<std::pair<std::string, double>> table_scale;
   // [bonds.table_scale_exponent]: column name -> p; each row's value also times
   // (row level / 50 %)^p (BondTable::scaled).
   std::vector<std::pair<std::string, double>> table_scale_exponent;
-  double rolling_stiffness_coefficient = 0;  // k_r = coeff k_s R1 R2 on bonds
-  double twist_stiffness_coefficient = 0;
-  // Given in [bonds]: then they override a table's rolling/twist_stiffness_coeff columns.
-  bool rolling_stiffness_given = false, twist_stiffness_given = false;
   // How cohesions follow [sample] scaling = "grain_size" by s (docs/bonds.md "Bonds and gravity"):
   // "stress" keeps C (Pa): bond stresses, and so the confined and compressive response, are
   // unchanged; "bond_number" multiplies every cohesion by s, so that a bond holds the same number
   // of its grains' weights as at the real size (heaps, slumps, spalling under gravity).
   bool cohesion_scaling_bond_number = false;
-  // Weibull modulus m of the bond-to-bond spread of strengths (bonds/strength_spread.hpp): every
-  // bond's strengths times a factor of mean 1 drawn per pair from [simulation] seed; 0: no spread.
-  double strength_weibull_modulus = 0;
-  // fragile = false: ductile bonds (BondParameters::fragile); they break once their plastic
-  // separation exceeds this fraction of min(R1, R2) (+inf: never).
-  bool fragile = true;
-  double max_plastic_separation_ratio = std::numeric_limits<double>::infinity();
   // parameters = "explicit" (one set for every bond):
   double normal_cohesion = 0, shear_cohesion = 0;  // Pa
   double contact_modulus = 0;                      // Pa
   double stiffness_ratio = 0;
   double friction_angle = 0;  // rad
   double rolling_friction_coefficient = std::numeric_limits<double>::infinity();
-  // Plastic twist limit |M_tw| <= coeff min(R) |F_n| for every bond (both modes); +inf: elastic
-  // (YADE etaTwist = -1). In table mode it overrides the table's twist_resistance_coeff column.
-  double twist_friction_coefficient = std::numeric_limits<double>::infinity();
-  bool twist_friction_given = false;
 };
 
 // [cementation]: how levels are spread over the grains.
