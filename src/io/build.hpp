@@ -3,36 +3,13 @@
 
 #include "bonds/cementation.hpp"
 #include "io/scenario.hpp"
+#include "sample/sample_builder.hpp"
 #include "sim/simulation.hpp"
 #include "sim/time_step.hpp"
 
 namespace micpdem {
 
 // What [sample] generated, for the summary and the output folder.
-struct SampleReport {
-  bool generated = false;
-  std::string distribution;          // describe() of the target (real sizes)
-  std::string scaling;               // "none", "grain_size", "sample_size"
-  double grain_scale_factor = 1;     // diameters / real diameters
-  double geometry_scale_factor = 1;  // container / requested container (sample_size)
-  Container container;               // as generated
-  std::size_t grains = 0;
-  double target_porosity = 0;
-  PackedSample packing;
-  double d50 = 0;                    // m, of the generated grains (by mass)
-  double sample_to_grain_ratio = 0;  // smallest container dimension / d50
-  double max_grading_deviation = 0;  // fraction passing, generated vs target (scaled)
-  std::string grading_csv;
-  std::size_t spheres = 0;  // grains + extra members of template clumps
-  std::size_t template_clumps = 0;
-  std::size_t clumps = 0;  // random clumps
-  std::size_t grains_in_clumps = 0;
-  double clump_fraction_requested = 0, clump_fraction_achieved = 0;
-  int clump_size = 0;
-  std::string packing_text;  // the saved packing file ("" if not saved)
-  std::string save_name;
-};
-
 struct BuiltScenario {
   std::unique_ptr<Simulation> simulation;
   CriticalTimeStep critical;
@@ -58,14 +35,6 @@ struct BuiltScenario {
   std::vector<std::string> warnings;
 };
 
-
-// Generates the [sample] packing (sizes, scaling, packing, clumping) and appends its grains to
-// `particles`, its container walls to `walls` and its clumps (particle ids) to `clump_groups`.
-// `packed`, when given, is this scenario's packing as generated before (a resume's checkpoint
-// carries it): it is used instead of packing again, the rest is done as always.
-void generate_sample(const Scenario& scenario, MaterialIndex material, ParticleStore& particles,
-                     std::vector<Wall>& walls, std::vector<std::vector<ParticleId>>& clump_groups,
-                     SampleReport& report, const PackedSample* packed = nullptr);
 
 // Turns a validated scenario into engine objects: reads particle files, generates lattices, checks
 // the time step against the critical estimate. Throws InputError. `packed`: as generate_sample.
