@@ -55,10 +55,16 @@ struct BondForce {
   double trial_shear_force = 0;   // |F_s| before any cap, N (recorded at a break)
   double trial_normal_force = 0;  // signed F_n before a shear break zeroes a tension, N
   // |M_b| and |M_tw| of this step (the previous step's where the break came before the moments),
-  // N m (recorded at a break).
+  // N m: set when the bond breaks only (0 otherwise; the square roots cost every step).
   double trial_bending_moment = 0;
   double trial_twist_moment = 0;
 };
+
+// At a break before this step's moments: the moments of the previous step, for the crack record.
+[[gnu::always_inline]] inline void record_previous_moments(const BondState& s, BondForce& out) {
+  out.trial_bending_moment = s.rolling_moment.norm();
+  out.trial_twist_moment = s.twist_moment.norm();
+}
 
 // The shear force of this step before any cap: last step's, rotated with the contact, then
 // incremented by -k_s v_t dt.
@@ -102,6 +108,7 @@ inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKin
     fn = -p.normal_adhesion;
     if (s.plastic_separation > p.max_plastic_separation) {
       out.broken = BondBreak::kTension;
+      record_previous_moments(s, out);
       out.force = {Vec3::Zero(), Vec3::Zero()};
       s.normal_force = fn;
       return out;
@@ -123,8 +130,6 @@ inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKin
   if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
     Vec3 mb = s.rolling_moment, mt = s.twist_moment;
     increment_moments(p.rolling_stiffness, p.twist_stiffness, k, rotation, dt, mb, mt);
-    out.trial_bending_moment = mb.norm();
-    out.trial_twist_moment = mt.norm();
     if (p.moment_breakage) {
       cap_magnitude(mb, std::max(0.0, rolling_strength(p, fn)));
       cap_magnitude(mt, std::max(0.0, twist_strength(p, fn)));
@@ -147,8 +152,6 @@ inline BondForce evaluate_ductile_bond(const BondParameters& p, const ContactKin
 inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics& k, BondState& s,
                                double dt) {
   BondForce out;
-  out.trial_bending_moment = s.rolling_moment.norm();
-  out.trial_twist_moment = s.twist_moment.norm();
   const Vec3& n = k.normal;
   double fn = p.normal_stiffness * (k.penetration - s.reference_penetration);
   out.trial_normal_force = fn;
@@ -156,6 +159,7 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   if (-fn > p.normal_adhesion) {
     // Tensile failure: YADE deletes the interaction in this step; nothing is applied.
     out.broken = BondBreak::kTension;
+    record_previous_moments(s, out);
     out.force = {Vec3::Zero(), Vec3::Zero()};
     s.normal_force = fn;
     return out;
@@ -167,6 +171,7 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   out.trial_shear_force = fs_norm;
   if (fs_norm > fs_max) {
     out.broken = BondBreak::kShear;
+    record_previous_moments(s, out);
     fs_max = std::max(0.0, fn * p.friction_coefficient);  // purely frictional from now on
     fs *= fs_max / fs_norm;
     if (fn < 0.0) fn = 0.0;  // YADE 2023.02a: no tension is applied while sliding
@@ -180,12 +185,13 @@ inline BondForce evaluate_bond(const BondParameters& p, const ContactKinematics&
   if (p.rolling_stiffness > 0.0 || p.twist_stiffness > 0.0) {
     Vec3 mb = s.rolling_moment, mt = s.twist_moment;
     increment_moments(p.rolling_stiffness, p.twist_stiffness, k, rotation, dt, mb, mt);
-    out.trial_bending_moment = mb.norm();
-    out.trial_twist_moment = mt.norm();
     if (p.moment_breakage) {
-      if ((p.rolling_stiffness > 0.0 && mb.norm() > std::max(0.0, rolling_strength(p, fn))) ||
-          (p.twist_stiffness > 0.0 && mt.norm() > std::max(0.0, twist_strength(p, fn)))) {
+      const double mb_norm = mb.norm(), mt_norm = mt.norm();
+      if ((p.rolling_stiffness > 0.0 && mb_norm > std::max(0.0, rolling_strength(p, fn))) ||
+          (p.twist_stiffness > 0.0 && mt_norm > std::max(0.0, twist_strength(p, fn)))) {
         out.broken = BondBreak::kMoment;
+        out.trial_bending_moment = mb_norm;
+        out.trial_twist_moment = mt_norm;
         // The contact continues as a frictional one: shear onto the frictional limit.
         cap_magnitude(s.shear_force, std::max(0.0, fn * p.friction_coefficient));
         if (fn < 0.0) fn = 0.0;

@@ -70,14 +70,15 @@ struct ContactRotation {
   bool fresh = true;
   Vec3 rotation_axis = Vec3::Zero();
   Vec3 twist_axis = Vec3::Zero();
-  ContactRotation(const Vec3& previous_normal, const ContactKinematics& k, double dt)
+  [[gnu::always_inline]] ContactRotation(const Vec3& previous_normal, const ContactKinematics& k,
+                                         double dt)
       : fresh(previous_normal.isZero(0.0)) {
     if (fresh) return;
     rotation_axis = previous_normal.cross(k.normal);
     twist_axis = (0.5 * dt * previous_normal.dot(k.angular_velocity_1 + k.angular_velocity_2)) *
                  previous_normal;
   }
-  void apply(Vec3& v) const {
+  [[gnu::always_inline]] void apply(Vec3& v) const {
     if (fresh) return;
     v -= v.cross(rotation_axis);
     v -= v.cross(twist_axis);
@@ -99,9 +100,11 @@ inline void cap_moment(Vec3& moment, double limit_length, double abs_normal_forc
 
 // Incremental bending and twisting moments (on body 2): rotated with the contact, then
 // M_r -= k_r w_bending dt and M_tw -= k_tw w_normal dt with the relative spin w2 - w1.
-inline void increment_moments(double rolling_stiffness, double twist_stiffness,
-                              const ContactKinematics& k, const ContactRotation& rotation, double dt,
-                              Vec3& rolling_moment, Vec3& twist_moment) {
+[[gnu::always_inline]] inline void increment_moments(double rolling_stiffness,
+                                                    double twist_stiffness,
+                                                    const ContactKinematics& k,
+                                                    const ContactRotation& rotation, double dt,
+                                                    Vec3& rolling_moment, Vec3& twist_moment) {
   const Vec3 relative_spin = k.angular_velocity_2 - k.angular_velocity_1;
   const Vec3 spin_normal = k.normal.dot(relative_spin) * k.normal;
   rotation.apply(rolling_moment);
