@@ -145,6 +145,24 @@ ContactParameters Simulation::material_contact_parameters(std::size_t i, std::si
   return k;
 }
 
+// The wall is body 1 and does not spin; it moves at its velocity once its motion has started.
+[[gnu::always_inline]] inline ContactKinematics Simulation::wall_kinematics(std::size_t i,
+                                                                            const Wall& wall,
+                                                                            const Vec3& normal,
+                                                                            double distance) const {
+  const ParticleStore& p = particles_;
+  const double r = p.radius[i];
+  ContactKinematics k;
+  k.normal = normal;
+  k.penetration = r - distance;
+  k.angular_velocity_1 = Vec3::Zero();
+  k.angular_velocity_2 = p.angular_velocity[i];
+  const Vec3 dv = p.velocity[i] - (time_ >= wall.motion_start_time ? wall.velocity : Vec3::Zero());
+  k.normal_velocity = dv.dot(normal);
+  k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
+  return k;
+}
+
 void Simulation::start_contact(ContactSlots& slots, std::size_t e,
                                const ContactParameters& params) {
   slots.active[e] = 1;
@@ -217,14 +235,7 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
                   make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
                                           p.fixed[i] ? 0.0 : p.mass[i]));
   }
-  ContactKinematics k;
-  k.normal = normal;
-  k.penetration = r - distance;
-  k.angular_velocity_1 = Vec3::Zero();
-  k.angular_velocity_2 = p.angular_velocity[i];
-  const Vec3 dv = p.velocity[i] - (time_ >= wall.motion_start_time ? wall.velocity : Vec3::Zero());
-  k.normal_velocity = dv.dot(normal);
-  k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
+  const ContactKinematics k = wall_kinematics(i, wall, normal, distance);
   const ContactForce f = evaluate(slots, e, k);
   force = f.force;
   torque = -(r - 0.5 * k.penetration) * normal.cross(f.force) + f.moment;
@@ -788,15 +799,7 @@ void Simulation::apply_wall_bonds() {
       normal = state.normal;
       distance = r - state.reference_penetration;
     }
-    ContactKinematics k;
-    k.normal = normal;
-    k.penetration = r - distance;
-    k.angular_velocity_1 = Vec3::Zero();
-    k.angular_velocity_2 = p.angular_velocity[i];
-    const Vec3 dv =
-        p.velocity[i] - (time_ >= wall.motion_start_time ? wall.velocity : Vec3::Zero());
-    k.normal_velocity = dv.dot(normal);
-    k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
+    const ContactKinematics k = wall_kinematics(i, wall, normal, distance);
     const BondParameters& bp = wall_bonds_.parameters[b];
     auto apply = [&](const ContactForce& cf) {
       const Vec3 torque = -(r - 0.5 * k.penetration) * normal.cross(cf.force) + cf.moment;
