@@ -12,7 +12,7 @@ sanitize="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame
 # would load the sanitized library into an unsanitized interpreter.
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS="$sanitize" \
-  -DCMAKE_EXE_LINKER_FLAGS="$sanitize" -DMICPDEM_PYTHON=OFF
+  -DCMAKE_EXE_LINKER_FLAGS="$sanitize" -DMICPDEM_PYTHON=OFF -DMICPDEM_TEST_TIMEOUT_SCALE=4
 cmake --build build-sanitize -j"$jobs" --target micpdem unit_tests verification_tests
 
 # Leaks are reported too; halt at the first report of any kind.
@@ -22,6 +22,13 @@ export OMP_WAIT_POLICY=PASSIVE
 # The unit label (C++ unit tests and the command-line checks: bad input, reliability, sweeps,
 # fuzz) and short verification cases of the contact law, bonds, clumps and determinism.
 verification='^(ElasticNormalImpact|FreeFall|ObliqueImpact|RollingResistance|SlidingToRolling|Bond|WallBond|Clump|Determinism|WallTorque|PrescribedMotion)\.'
-ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -L unit -E '^cli_report_chromium$' "$@"
-ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -R "$verification" "$@"
+# Both sets run whatever the first gives, then the script fails if either did.
+status=0
+ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -L unit -E '^cli_report_chromium$' "$@" ||
+  status=1
+ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -R "$verification" "$@" || status=1
+if [ "$status" != 0 ]; then
+  echo "sanitize: failures above" >&2
+  exit 1
+fi
 echo "sanitize: clean"

@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Sanitizer builds (scripts/sanitize.sh) run several times slower: their long CLI tests get this
+# factor on their time limits.
+set(MICPDEM_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor on the time limits of the long CLI tests")
+math(EXPR MICPDEM_LONG_TIMEOUT "300 * ${MICPDEM_TEST_TIMEOUT_SCALE}")
+
 function(micpdem_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE micpdem_core micpdem_unitcell micpdem_calibration micpdem_report
@@ -26,7 +31,7 @@ foreach(case ucs triaxial heap refusals signal)
   add_test(NAME cli_restart_${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/restart_test.sh $<TARGET_FILE:micpdem>
                    ${CMAKE_CURRENT_SOURCE_DIR}/cli ${case})
-  set_tests_properties(cli_restart_${case} PROPERTIES LABELS unit TIMEOUT 300
+  set_tests_properties(cli_restart_${case} PROPERTIES LABELS unit TIMEOUT ${MICPDEM_LONG_TIMEOUT}
                        ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endforeach()
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
@@ -44,7 +49,7 @@ set_tests_properties(cli_set_override PROPERTIES LABELS unit)
 add_test(NAME cli_scenario_fuzz
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenario_fuzz.py $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli_scenario_fuzz PROPERTIES LABELS unit TIMEOUT 300
+set_tests_properties(cli_scenario_fuzz PROPERTIES LABELS unit TIMEOUT ${MICPDEM_LONG_TIMEOUT}
                      ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # The shipped examples run end to end (the default pour shortened; the bonded column in full).
@@ -143,7 +148,7 @@ set_tests_properties(calibrate_synthetic_recovery PROPERTIES LABELS calibration
 add_test(NAME cli_calibrate_signal
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate_signal_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli_calibrate_signal PROPERTIES LABELS calibration TIMEOUT 300
+set_tests_properties(cli_calibrate_signal PROPERTIES LABELS calibration TIMEOUT ${MICPDEM_LONG_TIMEOUT}
                      ENVIRONMENT "OMP_NUM_THREADS=1")
 # The HTML report renders in headless Chromium (Debian chromium, scripts/install-deps.sh);
 # the screenshot is kept in build/tests/report_screenshot/.

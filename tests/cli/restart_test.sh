@@ -292,7 +292,8 @@ PY
       [ "$rc" -eq 0 ] || fail "signal: the uninterrupted run exited $rc"
       "$micpdem" run "$scenario" --out "$work/sig" --quiet --max-steps 20000 >/dev/null 2>"$work/sig.stderr" &
       pid=$!
-      for _ in $(seq 100); do [ -f "$work/sig/grading.csv" ] && break; sleep 0.1; done
+      # The sample is written once it is packed (a sanitizer build packs many times slower).
+      for _ in $(seq 1200); do [ -f "$work/sig/grading.csv" ] && break; sleep 0.1; done
       sleep 1
       kill -TERM "$pid"
       wait "$pid"
