@@ -22,6 +22,7 @@
 #   ucs/ucs_stage.toml  the UCS stage: the template at 20, 35, 70 % x 3 seeds (micpdem sweep)
 #   triaxial/triaxial_cemented_stage.toml  the triaxial stage: the template at the five cemented
 #       levels x 3 seeds (micpdem sweep)
+#   triaxial/triaxial_cemented_full.toml  the same on the 10 000-grain sample at 20, 55, 88 %
 set -euo pipefail
 if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ] && [ $# != 9 ]; then
   echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP [STRENGTH_WEIBULL_MODULUS]]]" >&2
@@ -235,7 +236,26 @@ TOML
 "cementation.level" = [20, 35, 55, 70, 88]
 "simulation.seed" = [1, 2, 3]
 TOML
-} >"$here/triaxial/triaxial_cemented_stage.toml"
+} >"$here/triaxial/triaxial_cemented_stage.toml, $here/triaxial/triaxial_cemented_full.toml"
+
+# The full-size check: the template on the study's 10 000-grain sample at the calibrated levels.
+{
+  cat <<TOML
+# Stage 2 of the study, cemented, on the full sample (docs/reproduction.md): the stage's scenario
+# on 10 000 grains instead of the calibration's 3 000, at the three calibrated levels, three seeds:
+# do the calibrated curves hold at full size (peak within 5 % of the calibration size)?
+#   micpdem sweep studies/thesis/triaxial/triaxial_cemented_full.toml --out DIR --jobs 2
+# $written
+TOML
+  sed -e '/^#/d' -e 's/^name = "predict-triaxial"/name = "thesis-triaxial-cemented-full"/' \
+    -e 's/^grains = 3000$/grains = 10000/' "$here/predict/triaxial.toml"
+  cat <<TOML
+
+[sweep]
+"cementation.level" = [20, 55, 88]
+"simulation.seed" = [1, 2, 3]
+TOML
+} >"$here/triaxial/triaxial_cemented_full.toml"
 
 ucs_body() {  # $1 the path from the file's folder to the project root, $2 the level
   output_block
@@ -343,4 +363,4 @@ TOML
 "simulation.seed" = [1, 2, 3]
 TOML
 } >"$here/ucs/ucs_stage.toml"
-echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/ucs/cemented/ucs_{20,35,70}.toml, $here/predict/ucs_levels{,_tables}.toml, $here/triaxial/triaxial_cemented_stage.toml"
+echo "wrote $here/triaxial/cemented/triaxial_{20,35,55,70,88}.toml, $here/predict/{triaxial,ucs}.toml, $here/ucs/ucs_stage.toml, $here/ucs/cemented/ucs_{20,35,70}.toml, $here/predict/ucs_levels{,_tables}.toml, $here/triaxial/triaxial_cemented_stage.toml, $here/triaxial/triaxial_cemented_full.toml"

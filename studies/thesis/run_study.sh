@@ -59,7 +59,8 @@ if stage_on triaxial; then
     folders+=("$out/triaxial_cemented_calibration")
   fi
   "$micpdem" sweep "$here/triaxial/triaxial_cemented_stage.toml" --out "$out/triaxial_cemented" --jobs "$jobs"
-  folders+=("$out/triaxial_cemented")
+  "$micpdem" sweep "$here/triaxial/triaxial_cemented_full.toml" --out "$out/triaxial_cemented_full" --jobs "$jobs"
+  folders+=("$out/triaxial_cemented" "$out/triaxial_cemented_full")
   experiments+=(--experiment "$root/data/experiments/triaxial_experiments.csv")
 fi
 if stage_on ucs; then
