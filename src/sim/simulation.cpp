@@ -244,63 +244,135 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
 }
 
 void Simulation::compute_forces() {
-  ParticleStore& p = particles_;
-  const std::size_t n = p.size();
-  const NeighborList& nl = neighbors_;
-  const bool bonded = bonds_.size() > 0;
   for (Wall& w : walls_) {
     w.force.setZero();
     w.torque.setZero();
     w.radial_force = 0;
   }
-
   if (omp_get_max_threads() == 1) {
-    // Serial path: accumulate directly. For every particle the contributions arrive in increasing
-    // entry order, pairs before walls: exactly the order of the parallel gather below, so both
-    // paths give the same bits.
-    for (std::size_t i = 0; i < n; ++i) {
-      p.force[i].setZero();
-      p.torque[i].setZero();
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-        if (bonded && pair_bonded_[e]) continue;
-        Vec3 f, t1, t2;
-        if (!evaluate_pair(i, e, f, t1, t2)) continue;
-        const std::uint32_t j = nl.pair_partner[e];
-        p.force[i] += -f;
-        p.torque[i] += t1;
-        p.force[j] += f;
-        p.torque[j] += t2;
-      }
-    }
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {
-      Vec3 f, t1, t2;
-      if (!evaluate_bond_at(b, f, t1, t2)) continue;
-      p.force[bond_index_1_[b]] += -f;
-      p.torque[bond_index_1_[b]] += t1;
-      p.force[bond_index_2_[b]] += f;
-      p.torque[bond_index_2_[b]] += t2;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
-        Vec3 f, t;
-        double fn;
-        if (!evaluate_wall(i, e, f, t, fn)) continue;
-        p.force[i] += f;
-        p.torque[i] += t;
-        Wall& w = walls_[nl.wall_index[e]];
-        w.force += -f;
-        w.torque += -((p.position[i] - w.origin).cross(f) + t);
-        w.radial_force += fn;
-      }
-    }
-    if (bonded) finish_broken_bonds();
-    if (wall_bonds_.size() > 0) apply_wall_bonds();
-    apply_external_forces();
-    return;
+    accumulate_forces_serial();
+  } else {
+    accumulate_forces_parallel();
   }
+  if (bonds_.size() > 0) finish_broken_bonds();
+  if (wall_bonds_.size() > 0) apply_wall_bonds();
+  apply_external_forces();
+}
 
+// Serial path: accumulate directly. For every particle the contributions arrive in increasing
+// entry order, pairs before walls: exactly the order of the parallel gather, so both paths give
+// the same bits.
+void Simulation::accumulate_forces_serial() {
+  ParticleStore& p = particles_;
+  const std::size_t n = p.size();
+  const NeighborList& nl = neighbors_;
+  const bool bonded = bonds_.size() > 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.force[i].setZero();
+    p.torque[i].setZero();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+      if (bonded && pair_bonded_[e]) continue;
+      Vec3 f, t1, t2;
+      if (!evaluate_pair(i, e, f, t1, t2)) continue;
+      const std::uint32_t j = nl.pair_partner[e];
+      p.force[i] += -f;
+      p.torque[i] += t1;
+      p.force[j] += f;
+      p.torque[j] += t2;
+    }
+  }
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    Vec3 f, t1, t2;
+    if (!evaluate_bond_at(b, f, t1, t2)) continue;
+    p.force[bond_index_1_[b]] += -f;
+    p.torque[bond_index_1_[b]] += t1;
+    p.force[bond_index_2_[b]] += f;
+    p.torque[bond_index_2_[b]] += t2;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+      Vec3 f, t;
+      double fn;
+      if (!evaluate_wall(i, e, f, t, fn)) continue;
+      p.force[i] += f;
+      p.torque[i] += t;
+      Wall& w = walls_[nl.wall_index[e]];
+      w.force += -f;
+      w.torque += -((p.position[i] - w.origin).cross(f) + t);
+      w.radial_force += fn;
+    }
+  }
+}
+
+// Balances the threads' row ranges by work, estimated from the contacts carried over by the
+// neighbour build.
+void Simulation::plan_thread_ranges(int threads) {
+  const std::size_t n = particles_.size();
+  const NeighborList& nl = neighbors_;
+  // A contact in touch costs about eight times a Verlet entry that only tests the distance
+  // (instruction counts of the settle benchmark, docs/performance.md), walls alike, plus a
+  // little per particle. The split only moves work between threads: the bits stay the same.
+  constexpr double kEntry = 1.0, kContact = 7.0, kRow = 0.5;
+  range_cost_.resize(n + 1);
+  range_cost_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double c = kRow;
+    for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+      c += kEntry + kContact * pair_contacts_.active[e];
+    }
+    for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
+      c += kEntry + kContact * wall_contacts_.active[e];
+    }
+    range_cost_[i + 1] = range_cost_[i] + c;
+  }
+  range_start_.assign(static_cast<std::size_t>(threads) + 1, static_cast<std::uint32_t>(n));
+  range_start_[0] = 0;
+  std::size_t i = 0;
+  for (int t = 1; t < threads; ++t) {
+    const double target = range_cost_[n] * t / threads;
+    while (i < n && range_cost_[i] < target) ++i;
+    range_start_[t] = static_cast<std::uint32_t>(i);
+  }
+  range_build_ = neighbors_.build_count();
+  plans_.resize(static_cast<std::size_t>(threads));
+  wall_row_.resize(nl.wall_entry_count());
+}
+
+// The cross entries of the rows [first, last), and the stored contributions they receive from
+// earlier and later blocks (each list in (row, entry) order); fixed until the next neighbour build.
+void Simulation::build_thread_plan(ThreadPlan& plan, std::uint32_t first, std::uint32_t last) {
+  const NeighborList& nl = neighbors_;
+  const std::uint32_t block_first = nl.pair_start[first], block_last = nl.pair_start[last];
+  auto internal = [&](std::uint32_t j) { return j >= first && j < last; };
+  for (auto* v : {&plan.cross_row, &plan.cross_entry, &plan.before_row, &plan.before_entry,
+                  &plan.after_row, &plan.after_entry})
+    v->clear();
+  for (std::uint32_t i = first; i < last; ++i) {
+    for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
+      if (internal(nl.pair_partner[e])) continue;
+      plan.cross_row.push_back(i);
+      plan.cross_entry.push_back(e);
+    }
+    for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
+      const std::uint32_t e = nl.incoming_pair[k];
+      if (e < block_first) {
+        plan.before_row.push_back(i);
+        plan.before_entry.push_back(e);
+      } else if (e >= block_last) {
+        plan.after_row.push_back(i);
+        plan.after_entry.push_back(e);
+      }
+    }
+    for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) wall_row_[e] = i;
+  }
+}
+
+void Simulation::accumulate_forces_parallel() {
+  ParticleStore& p = particles_;
+  const NeighborList& nl = neighbors_;
+  const bool bonded = bonds_.size() > 0;
   // Parallel path. Each thread owns a contiguous range of rows (particles) and so a contiguous
   // block of pair entries. An entry whose two spheres are both in the thread's range ("internal")
   // is evaluated and accumulated directly, as in the serial path. An entry whose partner is in
@@ -313,68 +385,14 @@ void Simulation::compute_forces() {
   const int threads = omp_get_max_threads();
   const bool replan = range_start_.size() != static_cast<std::size_t>(threads) + 1 ||
                       range_build_ != neighbors_.build_count();
-  if (replan) {
-    // Balance the ranges by work, estimated from the contacts carried over by the build: a
-    // contact in touch costs about eight times a Verlet entry that only tests the distance
-    // (instruction counts of the settle benchmark, docs/performance.md), walls alike, plus a
-    // little per particle. The split only moves work between threads: the bits stay the same.
-    constexpr double kEntry = 1.0, kContact = 7.0, kRow = 0.5;
-    range_cost_.resize(n + 1);
-    range_cost_[0] = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      double c = kRow;
-      for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-        c += kEntry + kContact * pair_contacts_.active[e];
-      }
-      for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
-        c += kEntry + kContact * wall_contacts_.active[e];
-      }
-      range_cost_[i + 1] = range_cost_[i] + c;
-    }
-    range_start_.assign(static_cast<std::size_t>(threads) + 1, static_cast<std::uint32_t>(n));
-    range_start_[0] = 0;
-    std::size_t i = 0;
-    for (int t = 1; t < threads; ++t) {
-      const double target = range_cost_[n] * t / threads;
-      while (i < n && range_cost_[i] < target) ++i;
-      range_start_[t] = static_cast<std::uint32_t>(i);
-    }
-    range_build_ = neighbors_.build_count();
-    plans_.resize(static_cast<std::size_t>(threads));
-    wall_row_.resize(nl.wall_entry_count());
-  }
+  if (replan) plan_thread_ranges(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const std::uint32_t first = range_start_[t], last = range_start_[t + 1];
-    const std::uint32_t block_first = nl.pair_start[first], block_last = nl.pair_start[last];
     auto internal = [&](std::uint32_t j) { return j >= first && j < last; };
     ThreadPlan& plan = plans_[static_cast<std::size_t>(t)];
-    if (replan) {
-      // This range's cross entries, and the stored contributions it receives from earlier and
-      // later blocks (each list in (row, entry) order); fixed until the next neighbour build.
-      for (auto* v : {&plan.cross_row, &plan.cross_entry, &plan.before_row, &plan.before_entry,
-                      &plan.after_row, &plan.after_entry})
-        v->clear();
-      for (std::uint32_t i = first; i < last; ++i) {
-        for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-          if (internal(nl.pair_partner[e])) continue;
-          plan.cross_row.push_back(i);
-          plan.cross_entry.push_back(e);
-        }
-        for (std::uint32_t k = nl.incoming_start[i]; k < nl.incoming_start[i + 1]; ++k) {
-          const std::uint32_t e = nl.incoming_pair[k];
-          if (e < block_first) {
-            plan.before_row.push_back(i);
-            plan.before_entry.push_back(e);
-          } else if (e >= block_last) {
-            plan.after_row.push_back(i);
-            plan.after_entry.push_back(e);
-          }
-        }
-        for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) wall_row_[e] = i;
-      }
-    }
+    if (replan) build_thread_plan(plan, first, last);
     // Phase 1: cross entries of this block, and all bonds (gathered below in bond order).
     for (std::size_t k = 0; k < plan.cross_entry.size(); ++k) {
       const std::uint32_t e = plan.cross_entry[k];
@@ -460,9 +478,6 @@ void Simulation::compute_forces() {
     w.torque += -((p.position[wall_row_[e]] - w.origin).cross(r.force) + r.torque);
     w.radial_force += r.normal_force;
   }
-  if (bonded) finish_broken_bonds();
-  if (wall_bonds_.size() > 0) apply_wall_bonds();
-  apply_external_forces();
 }
 
 void Simulation::apply_external_forces() {

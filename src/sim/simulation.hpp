@@ -210,6 +210,9 @@ class Simulation {
  private:
   void rebuild_neighbors();
   void compute_forces();
+  void accumulate_forces_serial();
+  void accumulate_forces_parallel();
+  void plan_thread_ranges(int threads);
   void integrate();
   void advance_walls();
   void start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params);
@@ -262,6 +265,7 @@ class Simulation {
     std::vector<std::uint32_t> after_row, after_entry;
   };
   std::vector<ThreadPlan> plans_;
+  void build_thread_plan(ThreadPlan& plan, std::uint32_t first, std::uint32_t last);
   std::vector<std::uint32_t> wall_row_;  // row (particle) of each wall entry
   std::vector<double> range_cost_;       // estimated work of rows [0, i), for the split
   std::uint64_t range_build_ = 0;           // neighbour-list build the ranges were made for
