@@ -56,6 +56,9 @@ set_tests_properties(cli_scenario_fuzz PROPERTIES LABELS unit TIMEOUT ${MICPDEM_
 add_test(NAME example_pour
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/01_pour/pour.toml --max-steps 5000)
+add_test(NAME example_pour_hertz
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
+                 ${CMAKE_SOURCE_DIR}/examples/01_pour/pour_hertz.toml --max-steps 5000)
 add_test(NAME example_bonded_column_graded6
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/example_test.sh $<TARGET_FILE:micpdem>
                  ${CMAKE_SOURCE_DIR}/examples/05_bonded_column/graded6.toml)
@@ -91,7 +94,7 @@ set_tests_properties(example_heap_small PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 set_tests_properties(example_sample_small_column example_sample_column_triads
                      PROPERTIES LABELS examples ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
-set_tests_properties(example_pour example_bonded_column_graded6 PROPERTIES LABELS examples
+set_tests_properties(example_pour example_pour_hertz example_bonded_column_graded6 PROPERTIES LABELS examples
                      ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # Lab tools: plots (docs/plots.md), the Mohr-Coulomb fit (docs/mohr-coulomb.md), sweeps

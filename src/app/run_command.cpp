@@ -127,6 +127,12 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
          {"twist_stiffness_coefficient", m.twist_stiffness_coefficient},
          {"twist_friction_coefficient", finite_or_null(m.twist_friction_coefficient)},
          {"normal_restitution", m.normal_restitution}});
+    if (m.contact_model == Material::ContactModel::kHertzMindlin) {
+      // Only then, so that the parameters of linear-law runs read as before.
+      materials.back()["contact_model"] = "hertz_mindlin";
+      materials.back()["poisson_ratio"] = m.poisson_ratio;
+      materials.back().erase("stiffness_ratio");
+    }
   }
   p["materials"] = materials;
   json walls = json::array();

@@ -1,6 +1,8 @@
 #include "contact/contact_law.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace micpdem {
 
@@ -12,8 +14,21 @@ double series(double a, double b) {
 }  // namespace
 
 ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1,
-                                          double radius_2, double effective_mass) {
+                                          double radius_2, double effective_mass,
+                                          bool against_wall) {
   ContactParameters p;
+  if (pair.hertz_mindlin) {
+    const double r_eff = against_wall ? radius_1 : radius_1 * radius_2 / (radius_1 + radius_2);
+    const double root = std::sqrt(r_eff);
+    p.normal_stiffness = 4.0 / 3.0 * pair.effective_young_modulus * root;
+    p.shear_stiffness = 8.0 * pair.effective_shear_modulus * root;
+    p.friction_coefficient = pair.friction_coefficient;
+    p.normal_damping = 2.0 * std::sqrt(5.0 / 6.0) * std::abs(pair.hertz_damping_beta) *
+                       std::sqrt(2.0 * pair.effective_young_modulus * root * effective_mass);
+    p.rolling_limit_length = std::numeric_limits<double>::infinity();
+    p.twist_limit_length = std::numeric_limits<double>::infinity();
+    return p;
+  }
   const double er1 = pair.modulus_a * radius_1;
   const double er2 = pair.modulus_b * radius_2;
   p.normal_stiffness = series(er1, er2);

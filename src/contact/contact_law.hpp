@@ -55,9 +55,15 @@ struct ContactForce {
 
 // Combines two materials and two radii into contact parameters with YADE 2023.02a
 // Ip2_CohFrictMat_CohFrictMat_CohFrictPhys rules (harmonic means, min friction angle, min eta*R).
-// `effective_mass` is m1*m2/(m1+m2), or the sphere mass against a wall.
+// `effective_mass` is m1*m2/(m1+m2), or the sphere mass against a wall (`against_wall`: the wall
+// passes the sphere's radius twice, as YADE's Ig2_Wall_Sphere). For a Hertz-Mindlin pair the
+// fields hold the model's constants instead (evaluate_hertz_mindlin_contact): normal_stiffness
+// 4/3 E* sqrt(R*) (F_n = that u_n^1.5), shear_stiffness 8 G* sqrt(R*) (k_t = that u_n^0.5),
+// normal_damping 2 sqrt(5/6) |beta| sqrt(2 E* sqrt(R*) m*) (c_n = that u_n^0.25), with
+// R* = R1 R2 / (R1 + R2), or R against a wall; no rolling or twisting moment.
 ContactParameters make_contact_parameters(const MaterialPair& pair, double radius_1,
-                                          double radius_2, double effective_mass);
+                                          double radius_2, double effective_mass,
+                                          bool against_wall = false);
 
 // The frictional contact law: linear normal spring (+ viscous dashpot, repulsive only), incremental
 // tangential spring rotated with the contact and capped by Coulomb, incremental elastic-perfectly
@@ -148,6 +154,29 @@ inline void cap_moment(Vec3& moment, double limit_length, double abs_normal_forc
     out.moment = mb + mt;
   }
   return out;
+}
+
+// Hertz-Mindlin (no-slip Mindlin stiffness, incremental, as LIGGGHTS' hertz / tangential
+// history): F_n = K_n u^1.5 - c_n u^0.25 v_n >= 0 and k_t = K_t u^0.5 with the constants of
+// make_contact_parameters; the shear force is rotated with the contact and capped by Coulomb.
+[[gnu::always_inline]] inline ContactForce evaluate_hertz_mindlin_contact(
+    const NormalShearParameters& p, const ContactKinematics& k, ContactHistory& h, double dt) {
+  const Vec3& n = k.normal;
+  const double root = std::sqrt(k.penetration);
+  double fn = p.normal_stiffness * k.penetration * root -
+              p.normal_damping * std::sqrt(root) * k.normal_velocity;
+  if (fn < 0.0) fn = 0.0;
+  const ContactRotation rotation(h.normal, k, dt);
+  Vec3 fs = h.shear_force;
+  rotation.apply(fs);
+  const Vec3 tangential_velocity = k.relative_velocity - n.dot(k.relative_velocity) * n;
+  fs -= (p.shear_stiffness * root * dt) * tangential_velocity;
+  cap_magnitude(fs, p.friction_coefficient * fn);
+  h.shear_force = fs;
+  h.normal = n;
+  h.normal_force = fn;
+  h.penetration = k.penetration;
+  return {fn * n + fs, Vec3::Zero()};
 }
 
 }  // namespace micpdem

@@ -42,6 +42,29 @@ void check_top_level(const toml::table& root, const std::string& file) {
 
 // The scenario in `root`, parsed from `path` (or given as text under that name). The tables are
 // read in this order, so that of two errors in a file the same one is always reported.
+// One contact model per scene, and Hertz-Mindlin without bonds (their hand-over to friction and
+// their sliding contacts use the linear law).
+void check_contact_models(const Scenario& s, const std::string& file) {
+  using Model = Material::ContactModel;
+  auto name = [](Model m) { return m == Model::kHertzMindlin ? "hertz_mindlin" : "linear"; };
+  for (const Material& m : s.materials) {
+    if (m.contact_model != s.materials.front().contact_model) {
+      throw InputError(fmt::format(
+          "{}: [[material]] '{}' has contact_model = \"{}\" and '{}' \"{}\": every material of a "
+          "scenario takes the same contact model",
+          file, s.materials.front().name, name(s.materials.front().contact_model), m.name,
+          name(m.contact_model)));
+    }
+  }
+  if (!s.materials.empty() && s.materials.front().contact_model == Model::kHertzMindlin &&
+      s.bonds.enabled) {
+    throw InputError(fmt::format(
+        "{}: [bonds] with contact_model = \"hertz_mindlin\": bonded scenarios take the linear "
+        "contact law (remove contact_model or the [bonds] table)",
+        file));
+  }
+}
+
 Scenario scenario_from_table(const toml::table& root, const std::filesystem::path& path) {
   const std::string file = path.string();
   check_top_level(root, file);
@@ -108,6 +131,7 @@ Scenario scenario_from_table(const toml::table& root, const std::filesystem::pat
     s.sample = read_sample(*t, file, folder, s.seed, materials);
   }
   check_wall_names(s, wall_references, file);
+  check_contact_models(s, file);
   return s;
 }
 

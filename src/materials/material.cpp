@@ -59,6 +59,19 @@ MaterialTable::MaterialTable(std::vector<Material> materials) : materials_(std::
       p.twist_friction_b = mb.twist_friction_coefficient;
       p.damping_ratio =
           damping_ratio_from_restitution(std::min(ma.normal_restitution, mb.normal_restitution));
+      p.hertz_mindlin = ma.contact_model == Material::ContactModel::kHertzMindlin &&
+                        mb.contact_model == Material::ContactModel::kHertzMindlin;
+      if (p.hertz_mindlin) {
+        const double na = ma.poisson_ratio, nb = mb.poisson_ratio;
+        p.effective_young_modulus =
+            1.0 / ((1.0 - na * na) / ma.contact_modulus + (1.0 - nb * nb) / mb.contact_modulus);
+        p.effective_shear_modulus = 1.0 / (2.0 * (2.0 - na) * (1.0 + na) / ma.contact_modulus +
+                                           2.0 * (2.0 - nb) * (1.0 + nb) / mb.contact_modulus);
+        const double e = std::min(ma.normal_restitution, mb.normal_restitution);
+        const double log_e = std::log(e);
+        p.hertz_damping_beta =
+            e >= 1.0 ? 0.0 : log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+      }
     }
   }
 }

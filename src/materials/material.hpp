@@ -22,6 +22,12 @@ struct Material {
   // Normal viscous damping set by the restitution coefficient of a two-body normal impact
   // (1 = no viscous damping).
   double normal_restitution = 1.0;
+  // The contact law between grains of this material (docs/scenario-format.md): YADE's linear
+  // springs (contact_modulus is E_c, stiffness_ratio k_s/k_n) or Hertz-Mindlin (contact_modulus is
+  // Young's modulus E, with poisson_ratio). Every material of a scene takes the same one.
+  enum class ContactModel : std::uint8_t { kLinear, kHertzMindlin };
+  ContactModel contact_model = ContactModel::kLinear;
+  double poisson_ratio = 0.25;  // hertz_mindlin only
 };
 
 using MaterialIndex = std::uint16_t;
@@ -37,6 +43,11 @@ struct MaterialPair {
   double rolling_friction_a = 0, rolling_friction_b = 0;  // eta of each side (may be +inf)
   double twist_friction_a = 0, twist_friction_b = 0;
   double damping_ratio = 0;  // zeta from min(restitution a, b)
+  // Hertz-Mindlin (both materials): 1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b and
+  // 1/G* = 2 (2 - nu_a)(1 + nu_a)/E_a + 2 (2 - nu_b)(1 + nu_b)/E_b (Pa); beta = ln e /
+  // sqrt(ln^2 e + pi^2) from min(restitution a, b) (0: no damping).
+  bool hertz_mindlin = false;
+  double effective_young_modulus = 0, effective_shear_modulus = 0, hertz_damping_beta = 0;
 };
 
 class MaterialTable {

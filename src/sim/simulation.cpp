@@ -31,6 +31,16 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   for (const Material& m : materials_.materials()) {
     if (m.rolling_stiffness_coefficient > 0 || m.twist_stiffness_coefficient > 0) moments_ = true;
   }
+  // One contact model per scene (the scenario loader checks it): Hertz-Mindlin when the materials
+  // say so; moments and bonds are not combined with it.
+  hertz_mindlin_ = !materials_.materials().empty();
+  for (const Material& m : materials_.materials()) {
+    if (m.contact_model != Material::ContactModel::kHertzMindlin) hertz_mindlin_ = false;
+  }
+  if (hertz_mindlin_ && moments_) {
+    throw std::invalid_argument(
+        "Simulation: Hertz-Mindlin contacts carry no rolling or twisting moment");
+  }
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.fixed[i]) fixed_ids_.push_back(particles_.id[i]);
   }
@@ -180,6 +190,10 @@ void Simulation::start_contact(ContactSlots& slots, std::size_t e,
     return evaluate_contact(slots.parameters[e], &slots.moment_parameters[e], k, slots.history[e],
                             &slots.moment_history[e], settings_.time_step);
   }
+  if (hertz_mindlin_) {
+    return evaluate_hertz_mindlin_contact(slots.parameters[e], k, slots.history[e],
+                                          settings_.time_step);
+  }
   return evaluate_contact(slots.parameters[e], nullptr, k, slots.history[e], nullptr,
                           settings_.time_step);
 }
@@ -233,7 +247,7 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
     // an infinite mass.
     start_contact(slots, e,
                   make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
-                                          p.fixed[i] ? 0.0 : p.mass[i]));
+                                          p.fixed[i] ? 0.0 : p.mass[i], true));
   }
   const ContactKinematics k = wall_kinematics(i, wall, normal, distance);
   const ContactForce f = evaluate(slots, e, k);
@@ -1047,12 +1061,21 @@ double Simulation::kinetic_energy() const {
 }
 
 namespace {
-double slot_elastic_energy(const ContactSlots& slots) {
+// Linear springs: k u^2 / 2 and F_s^2 / 2 k_s. Hertz-Mindlin: 2/5 K_n u^2.5 and F_s^2 / 2 k_t(u).
+double slot_elastic_energy(const ContactSlots& slots, bool hertz_mindlin) {
   double e = 0;
   for (std::size_t k = 0; k < slots.active.size(); ++k) {
     if (!slots.active[k]) continue;
     const NormalShearParameters& p = slots.parameters[k];
     const ContactHistory& h = slots.history[k];
+    if (hertz_mindlin) {
+      const double u = std::max(h.penetration, 0.0), root = std::sqrt(u);
+      e += 0.4 * p.normal_stiffness * u * u * root;
+      if (p.shear_stiffness > 0 && root > 0) {
+        e += 0.5 * h.shear_force.squaredNorm() / (p.shear_stiffness * root);
+      }
+      continue;
+    }
     e += 0.5 * p.normal_stiffness * h.penetration * h.penetration;
     if (p.shear_stiffness > 0) e += 0.5 * h.shear_force.squaredNorm() / p.shear_stiffness;
     if (!slots.has_moments()) continue;
@@ -1066,7 +1089,8 @@ double slot_elastic_energy(const ContactSlots& slots) {
 }  // namespace
 
 double Simulation::elastic_energy() const {
-  return slot_elastic_energy(pair_contacts_) + slot_elastic_energy(wall_contacts_);
+  return slot_elastic_energy(pair_contacts_, hertz_mindlin_) +
+         slot_elastic_energy(wall_contacts_, hertz_mindlin_);
 }
 
 ContactStatistics Simulation::contact_statistics() const {

@@ -206,6 +206,9 @@ class Simulation {
   // Cementation level of each grain (by id), for output; empty without a cementation model.
   void set_grain_levels(std::vector<double> levels) { grain_level_ = std::move(levels); }
   const std::vector<double>& grain_levels() const { return grain_level_; }
+  // The frictional contacts follow Hertz-Mindlin (Material::contact_model) instead of the linear
+  // law: their parameters hold that model's constants (make_contact_parameters).
+  bool hertz_mindlin() const { return hertz_mindlin_; }
 
  private:
   void rebuild_neighbors();
@@ -312,6 +315,7 @@ class Simulation {
   double boundary_work_ = 0;              // J, see boundary_work()
   std::vector<ParticleId> fixed_ids_;     // fixed spheres (they may be driven), ascending ids
   bool moments_ = false;                  // some material pair has rolling or twisting stiffness
+  bool hertz_mindlin_ = false;            // every material takes Hertz-Mindlin contacts
 };
 
 }  // namespace micpdem

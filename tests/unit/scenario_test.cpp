@@ -422,3 +422,69 @@ TEST_F(ScenarioFiles, PlasticSeparationNeedsDuctileBondsAndARange) {
                {"[bonds]", "'max_plastic_separation_ratio'", "[0, 10]"});
   expect_error(kValid + kExplicitBonds + "fragile = \"no\"\n", {"[bonds]", "'fragile'"});
 }
+
+namespace {
+
+const std::string kHertzScene = R"(
+[stop]
+max_steps = 10
+[[material]]
+name = "glass"
+density = 2500.0
+contact_modulus = 6e10
+contact_model = "hertz_mindlin"
+poisson_ratio = 0.25
+friction_angle_deg = 20
+[[particles]]
+type = "sphere"
+center = [0, 0, 0.0011]
+radius = 0.001
+material = "glass"
+[[wall]]
+type = "plane"
+name = "floor"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "glass"
+)";
+
+}  // namespace
+
+// contact_model = "hertz_mindlin": built with the model's parameters and the Rayleigh time step.
+TEST_F(ScenarioFiles, HertzMindlinSceneBuildsWithTheRayleighTimeStep) {
+  const BuiltScenario b = build_simulation(load_scenario(write("h.toml", kHertzScene)));
+  EXPECT_TRUE(b.simulation->hertz_mindlin());
+  const double g = 6e10 / (2.0 * 1.25), rayleigh = M_PI * 0.001 * std::sqrt(2500.0 / g) /
+                                                     (0.1631 * 0.25 + 0.8766);
+  EXPECT_NEAR(b.critical.value, rayleigh, 1e-12 * rayleigh);
+}
+
+TEST_F(ScenarioFiles, HertzMindlinKeysAreChecked) {
+  std::string mixed = kHertzScene + R"(
+[[material]]
+name = "sand"
+density = 2650.0
+contact_modulus = 1e7
+)";
+  expect_error(mixed, {"every material of a scenario takes the same contact model", "'sand'"});
+  std::string with_ratio = kHertzScene;
+  with_ratio.replace(with_ratio.find("poisson_ratio"), 0, "stiffness_ratio = 0.3\n");
+  expect_error(with_ratio, {"stiffness_ratio", "must be absent with contact_model"});
+  std::string linear_poisson = kHertzScene;
+  linear_poisson.replace(linear_poisson.find("contact_model = \"hertz_mindlin\"\n"),
+                         std::string("contact_model = \"hertz_mindlin\"\n").size(), "");
+  expect_error(linear_poisson, {"poisson_ratio", "must be absent with the linear contact law"});
+  std::string bad_model = kHertzScene;
+  bad_model.replace(bad_model.find("hertz_mindlin"), 13, "hertz");
+  expect_error(bad_model, {"contact_model", "\"linear\"", "\"hertz_mindlin\""});
+  expect_error(kHertzScene + R"(
+[bonds]
+parameters = "explicit"
+normal_cohesion = 1e5
+shear_cohesion = 1e5
+contact_modulus = 1e8
+stiffness_ratio = 0.3
+friction_angle_deg = 30
+)",
+               {"[bonds] with contact_model = \"hertz_mindlin\""});
+}

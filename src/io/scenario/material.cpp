@@ -35,6 +35,26 @@ Material read_material(TableReader& r) {
   m.normal_restitution = r.number(
       "normal_restitution", 1.0, [](double v) { return v > 0.0 && v <= 1.0; },
       "must be a number in (0, 1] (1: no viscous damping)");
+  using Model = Material::ContactModel;
+  m.contact_model = r.choice("contact_model", Model::kLinear,
+                             {{"linear", Model::kLinear}, {"hertz_mindlin", Model::kHertzMindlin}});
+  m.poisson_ratio = r.number(
+      "poisson_ratio", 0.25, [](double v) { return v >= 0.0 && v < 0.5; },
+      "must be a number in [0, 0.5) (hertz_mindlin: E* and G* from contact_modulus = E)");
+  if (m.contact_model == Model::kHertzMindlin) {
+    // The linear law's stiffness keys have no meaning for Hertz-Mindlin, and its contacts carry
+    // no moments (docs/contact-models.md).
+    for (const char* key : {"stiffness_ratio", "rolling_stiffness_coefficient",
+                            "twist_stiffness_coefficient"}) {
+      if (r.has(key)) {
+        r.fail_node(key, "must be absent with contact_model = \"hertz_mindlin\" (it takes "
+                         "poisson_ratio and has no rolling or twisting stiffness)");
+      }
+    }
+  } else if (r.has("poisson_ratio")) {
+    r.fail_node("poisson_ratio", "must be absent with the linear contact law (it takes "
+                                 "stiffness_ratio); give contact_model = \"hertz_mindlin\" to use it");
+  }
   r.finish();
   return m;
 }
