@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "clumps/mass_properties.hpp"
+#include "contact/geometry.hpp"
 #include "core/state_hash.hpp"
 #include "integrate/leapfrog.hpp"
 
@@ -131,48 +132,6 @@ ContactParameters Simulation::material_contact_parameters(std::size_t i, std::si
                                  p.radius[j], effective_mass);
 }
 
-[[gnu::always_inline]] inline ContactKinematics Simulation::pair_kinematics(std::size_t i,
-                                                                            std::size_t j,
-                                                                            const Vec3& d,
-                                                                            double distance) const {
-  const ParticleStore& p = particles_;
-  const double r1 = p.radius[i], r2 = p.radius[j];
-  const double sum = r1 + r2;
-  ContactKinematics k;
-  // d / l rather than d * (1/l): an axis-aligned pair then has an exactly axial normal, as in
-  // YADE (a multiply by the reciprocal leaves ~1e-16 sideways components, i.e. spurious shear).
-  k.normal = d.squaredNorm() > 0.0 ? Vec3(d / distance) : Vec3::UnitZ();
-  k.penetration = sum - distance;
-  // YADE's objective form (avoidGranularRatcheting): translational part scaled by (r1+r2)/l,
-  // rotational part with the radii as lever arms.
-  const double alpha = sum / distance;
-  k.angular_velocity_1 = p.angular_velocity[i];
-  k.angular_velocity_2 = p.angular_velocity[j];
-  const Vec3 dv = p.velocity[j] - p.velocity[i];
-  k.normal_velocity = dv.dot(k.normal);
-  k.relative_velocity =
-      alpha * dv - (r1 * k.angular_velocity_1 + r2 * k.angular_velocity_2).cross(k.normal);
-  return k;
-}
-
-// The wall is body 1 and does not spin; it moves at its velocity once its motion has started.
-[[gnu::always_inline]] inline ContactKinematics Simulation::wall_kinematics(std::size_t i,
-                                                                            const Wall& wall,
-                                                                            const Vec3& normal,
-                                                                            double distance) const {
-  const ParticleStore& p = particles_;
-  const double r = p.radius[i];
-  ContactKinematics k;
-  k.normal = normal;
-  k.penetration = r - distance;
-  k.angular_velocity_1 = Vec3::Zero();
-  k.angular_velocity_2 = p.angular_velocity[i];
-  const Vec3 dv = p.velocity[i] - (time_ >= wall.motion_start_time ? wall.velocity : Vec3::Zero());
-  k.normal_velocity = dv.dot(normal);
-  k.relative_velocity = dv - r * k.angular_velocity_2.cross(normal);
-  return k;
-}
-
 void Simulation::start_contact(ContactSlots& slots, std::size_t e,
                                const ContactParameters& params) {
   slots.active[e] = 1;
@@ -219,7 +178,7 @@ void Simulation::start_contact(ContactSlots& slots, std::size_t e,
     // Contact creation: parameters from the two materials and radii (YADE Ip2 semantics).
     start_contact(slots, e, material_contact_parameters(i, j));
   }
-  const ContactKinematics k = pair_kinematics(i, j, d, distance);
+  const ContactKinematics k = sphere_sphere_kinematics(particles_, i, j, d, distance);
   const ContactForce f = evaluate(slots, e, k);
   // Torques about the centres, with lever arms to the middle of the overlap (r - u_n/2).
   const Vec3 n_cross_f = k.normal.cross(f.force);
@@ -249,7 +208,7 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
                   make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
                                           p.fixed[i] ? 0.0 : p.mass[i], true));
   }
-  const ContactKinematics k = wall_kinematics(i, wall, normal, distance);
+  const ContactKinematics k = sphere_wall_kinematics(particles_, i, wall, normal, distance, time_);
   const ContactForce f = evaluate(slots, e, k);
   force = f.force;
   torque = -(r - 0.5 * k.penetration) * normal.cross(f.force) + f.moment;
@@ -828,7 +787,7 @@ void Simulation::apply_wall_bonds() {
       normal = state.normal;
       distance = r - state.reference_penetration;
     }
-    const ContactKinematics k = wall_kinematics(i, wall, normal, distance);
+    const ContactKinematics k = sphere_wall_kinematics(particles_, i, wall, normal, distance, time_);
     const BondParameters& bp = wall_bonds_.parameters[b];
     auto apply = [&](const ContactForce& cf) {
       const Vec3 torque = -(r - 0.5 * k.penetration) * normal.cross(cf.force) + cf.moment;
@@ -948,7 +907,7 @@ bool Simulation::evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Ve
   const Vec3 d = p.position[j] - p.position[i];
   const double sum = p.radius[i] + p.radius[j];
   const double distance = std::max(d.norm(), 1e-12 * sum);
-  const ContactKinematics k = pair_kinematics(i, j, d, distance);
+  const ContactKinematics k = sphere_sphere_kinematics(particles_, i, j, d, distance);
   BondState& state = bonds_.state[b];
   ContactForce applied;
   if (sliding) {

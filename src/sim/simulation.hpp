@@ -220,11 +220,6 @@ class Simulation {
   void advance_walls();
   void start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params);
   ContactParameters material_contact_parameters(std::size_t i, std::size_t j) const;
-  ContactKinematics pair_kinematics(std::size_t i, std::size_t j, const Vec3& d,
-                                    double distance) const;
-  // Grain i against a wall at `distance` from its centre along `normal` (wall to grain).
-  ContactKinematics wall_kinematics(std::size_t i, const Wall& wall, const Vec3& normal,
-                                    double distance) const;
   // Bond b at this step: false if it is broken or breaks in tension (no force this step).
   bool evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2);
   void link_bonds();           // bond <-> pair entry and per-particle bond lists, after a build
