@@ -118,6 +118,10 @@ CompressionSummary CompressionTest::summary() const {
   for (std::size_t k = 0; k < records_.size(); ++k) {
     const CompressionRecord& r = records_[k];
     s.max_inertial_number = std::max(s.max_inertial_number, r.inertial_number);
+    if (r.axial_stress > s.max_stress) {
+      s.max_stress = r.axial_stress;
+      s.strain_at_max_stress = r.axial_strain;
+    }
     if (config_.peak_quasi_static &&
         !is_quasi_static_row(r, config_.quasi_static_tolerance,
                              config_.quasi_static_inertial_number)) {

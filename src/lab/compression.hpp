@@ -35,6 +35,9 @@ struct CompressionSummary {
   std::size_t quasi_static_rows = 0;  // rows that passed (all rows with "max")
   std::size_t rows = 0;
   double inertial_number_at_peak = 0;
+  // The largest platen stress of any row, quasi-static or not, and its strain: with
+  // peak = "quasi_static" a column that fails dynamically has no peak but still this maximum.
+  double max_stress = 0, strain_at_max_stress = 0;
 };
 
 // Whether a row counts for the peak under [compression] peak = "quasi_static": it carries load,

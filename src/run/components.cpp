@@ -248,6 +248,8 @@ class CompressionRun final : public LoadingTest {
         {"quasi_static_rows", c.quasi_static_rows},
         {"rows", c.rows},
         {"inertial_number_at_peak", c.inertial_number_at_peak},
+        {"max_stress", c.max_stress},
+        {"strain_at_max_stress", c.strain_at_max_stress},
         {"end", test_.end_reason()}};
   }
   void checkpoint(StateArchive& a) override { a(test_); }

@@ -17,5 +17,12 @@ assert c["peak_stress"] > 0
 assert c["broken_bond_fraction"] > 0
 assert c["love_weber_max_relative_difference_20_90_percent_of_peak"] < 0.05
 assert os.path.getsize(os.path.join(out, "compression.csv")) > 0
+# The curve's maximum over every row: the largest axial stress of compression.csv, at least the
+# (possibly quasi-static) peak.
+rows = [l.split(",") for l in open(os.path.join(out, "compression.csv")).read().splitlines()[1:]]
+largest = max(rows, key=lambda r: float(r[2]))
+assert abs(c["max_stress"] - float(largest[2])) <= 1e-9 * c["max_stress"], (c["max_stress"], largest)
+assert abs(c["strain_at_max_stress"] - float(largest[1])) <= 1e-12, largest
+assert c["max_stress"] >= c["peak_stress"]
 print("ucs_test: ok")
 PY
