@@ -143,7 +143,16 @@ Command add_sweep(CLI::App& app) {
   cmd->add_option("--threads-per-job", sweep->threads_per_job,
                   "OpenMP threads per case (default: hardware threads / jobs, at least 1)");
   cmd->add_option("--max-steps", *max_steps, "Override [stop] max_steps in every case");
+  cmd->add_flag("--resume", sweep->resume,
+                "Keep the cases in --out that completed with this micpdem build from the same case "
+                "scenario (an earlier run of this sweep); run only the others");
   return {cmd, [cmd, sweep, max_steps] {
+            if (sweep->resume && cmd->count("--max-steps")) {
+              fmt::print(stderr,
+                         "error: sweep --resume with --max-steps: the kept cases ran to their own "
+                         "stop; resume without --max-steps, or run the sweep anew\n");
+              return 2;
+            }
             if (cmd->count("--max-steps")) {
               sweep->max_steps = steps_option(*max_steps, "sweep");
               if (!sweep->max_steps) return 2;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <deque>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <cmath>
 #include <map>
@@ -18,6 +19,7 @@
 #include "core/stop_signals.hpp"
 #include "io/sweep.hpp"
 #include "lab/plots.hpp"
+#include "micpdem/version.hpp"
 
 namespace micpdem {
 
@@ -38,6 +40,7 @@ struct CaseResult {
   double seconds = 0;  // wall time of the child process
   json summary;        // null when the case wrote none
   bool interrupted = false;  // not run, or stopped, by SIGINT / SIGTERM
+  bool kept = false;         // --resume: completed in an earlier run of this sweep, not rerun
   bool completed() const {
     return exit_code == 0 && summary.is_object() && summary.value("status", "") == "completed";
   }
@@ -263,6 +266,34 @@ std::string seed_statistics_csv(const SweepPlan& plan, const std::vector<CaseRes
 }
 
 
+// --resume: the case folder holds the results of a completed run of exactly this case scenario
+// by this micpdem build; they are read as if the case had just run.
+bool keep_earlier_case(CaseResult& result, const std::string& scenario_text) {
+  std::ifstream scenario(result.folder / "scenario.toml", std::ios::binary);
+  if (!scenario) return false;
+  const std::string written((std::istreambuf_iterator<char>(scenario)),
+                            std::istreambuf_iterator<char>());
+  if (written != scenario_text) return false;
+  std::ifstream in(result.folder / "summary.json");
+  if (!in) return false;
+  json summary;
+  try {
+    summary = json::parse(in);
+  } catch (const json::exception&) {
+    return false;
+  }
+  if (!summary.is_object() || summary.value("status", "") != "completed" ||
+      summary.value("version", "") != kVersion ||
+      summary.value("git_revision", "") != kGitRevision) {
+    return false;
+  }
+  result.summary = std::move(summary);
+  result.exit_code = 0;
+  result.seconds = result.summary.value("wall_seconds", 0.0);
+  result.kept = true;
+  return true;
+}
+
 // Runs every case as a child `micpdem run`, `jobs` at once, and fills in `results` (exit code,
 // seconds, summary.json); SIGINT / SIGTERM: forwarded to the running cases, nothing more is
 // started, the cases stopped or not run are marked "interrupted".
@@ -271,7 +302,9 @@ void run_cases(const SweepPlan& plan, const SweepOptions& options,
   const std::size_t n = results.size();
   using clock = std::chrono::steady_clock;
   std::deque<std::size_t> waiting;
-  for (std::size_t c = 0; c < n; ++c) waiting.push_back(c);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (!results[c].kept) waiting.push_back(c);
+  }
   std::vector<ChildProcess> running;
   std::vector<std::size_t> running_case;
   std::vector<clock::time_point> started;
@@ -480,12 +513,18 @@ int sweep_command(const SweepOptions& requested) {
   const std::size_t n = plan.cases.size();
   const int width = std::max<int>(3, static_cast<int>(std::to_string(n - 1).size()));
   std::vector<CaseResult> results(n);
+  std::size_t kept = 0;
   try {
     for (std::size_t c = 0; c < n; ++c) {
       results[c].name = fmt::format("case_{:0{}}", c, width);
       results[c].folder = options.out / results[c].name;
+      const std::string text = case_scenario_text(plan, c);
+      if (options.resume && keep_earlier_case(results[c], text)) {
+        ++kept;
+        continue;
+      }
       std::filesystem::create_directories(results[c].folder);
-      write_file_atomically(results[c].folder / "scenario.toml", case_scenario_text(plan, c));
+      write_file_atomically(results[c].folder / "scenario.toml", text);
     }
   } catch (const std::exception& e) {
     fmt::print(stderr, "error: writing the cases in {}: {}\n", options.out.string(), e.what());
@@ -494,6 +533,10 @@ int sweep_command(const SweepOptions& requested) {
   fmt::print("micpdem sweep: {} cases of {} in {} ({} at once, {} thread(s) each)\n", n,
              options.scenario.string(), options.out.string(), options.jobs,
              options.threads_per_job);
+  if (options.resume) {
+    fmt::print("  --resume: {} of {} cases kept from the earlier run, {} to run\n", kept, n,
+               n - kept);
+  }
 
   const auto sweep_start = std::chrono::steady_clock::now();
   run_cases(plan, options, self, results);

@@ -78,6 +78,32 @@ assert len(hashes) == 6, "the swept values did not change the runs"
 s = json.load(open(os.path.join(root, "one", "sweep.json")))
 assert s["failed"] == 0 and [c["case"] for c in s["cases"]] == [r["case"] for r in one]
 PY
+# --resume keeps the completed cases of an earlier run (their files untouched) and runs the rest:
+# case_001 lost its summary (as if the sweep had been cut short there) and is run again.
+touch -d "2020-01-01" "$work/elsewhere/one/case_000/summary.json"
+rm "$work/elsewhere/one/case_001/summary.json"
+(cd "$work/elsewhere" && "$micpdem" sweep ../scenarios/s.toml --out one --jobs 1 --resume >resume.log 2>&1) ||
+  fail "sweep --resume failed: $(cat "$work/elsewhere/resume.log")"
+grep -q -- "--resume: 5 of 6 cases kept from the earlier run, 1 to run" "$work/elsewhere/resume.log" ||
+  fail "resume did not keep 5 cases: $(cat "$work/elsewhere/resume.log")"
+[ "$(stat -c %Y "$work/elsewhere/one/case_000/summary.json")" = "$(date -d 2020-01-01 +%s)" ] ||
+  fail "resume rewrote a kept case"
+python3 - "$work/elsewhere" <<'PY' || fail "resumed sweep.csv differs from the uninterrupted one"
+import csv, os, sys
+root = sys.argv[1]
+def rows(name):
+    out = []
+    for r in csv.DictReader(open(os.path.join(root, name, "sweep.csv"))):
+        r.pop("wall_seconds")
+        out.append(r)
+    return out
+assert rows("one") == rows("three"), (rows("one"), rows("three"))
+PY
+"$micpdem" sweep "$work/scenarios/s.toml" --out "$work/elsewhere/one" --resume --max-steps 10 >/dev/null 2>"$work/stderr" &&
+  fail "--resume with --max-steps accepted"
+[ "$(wc -l <"$work/stderr")" -eq 1 ] && grep -q "resume with --max-steps" "$work/stderr" ||
+  fail "--resume with --max-steps: $(cat "$work/stderr")"
+
 # A case file runs on its own and gives the same state as in the sweep.
 "$micpdem" run "$work/elsewhere/one/case_004/scenario.toml" --out "$work/alone" --quiet >/dev/null 2>&1 ||
   fail "a case scenario does not run alone"
