@@ -34,10 +34,7 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   }
   // One contact model per scene (the scenario loader checks it): Hertz-Mindlin when the materials
   // say so; moments and bonds are not combined with it.
-  hertz_mindlin_ = !materials_.materials().empty();
-  for (const Material& m : materials_.materials()) {
-    if (m.contact_model != Material::ContactModel::kHertzMindlin) hertz_mindlin_ = false;
-  }
+  hertz_mindlin_ = materials_.hertz_mindlin();
   if (hertz_mindlin_ && moments_) {
     throw std::invalid_argument(
         "Simulation: Hertz-Mindlin contacts carry no rolling or twisting moment");

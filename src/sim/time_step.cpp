@@ -28,17 +28,12 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const Mater
   // Hertz-Mindlin has no fixed stiffness: the Rayleigh-wave time of the smallest grain,
   // pi R sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)), as LIGGGHTS and EDEM
   // estimate it (one step is a fraction of it: time_step_safety).
-  bool hertz = !materials.materials().empty();
-  for (const Material& m : materials.materials()) {
-    if (m.contact_model != Material::ContactModel::kHertzMindlin) hertz = false;
-  }
-  if (hertz) {
+  if (materials.hertz_mindlin()) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.fixed[i]) continue;
       const Material& m = materials[p.material[i]];
       const double shear_modulus = m.contact_modulus / (2.0 * (1.0 + m.poisson_ratio));
-      const double density = p.mass[i] / (4.0 / 3.0 * M_PI * p.radius[i] * p.radius[i] * p.radius[i]);
-      const double rayleigh = M_PI * p.radius[i] * std::sqrt(density / shear_modulus) /
+      const double rayleigh = M_PI * p.radius[i] * std::sqrt(m.density / shear_modulus) /
                               (0.1631 * m.poisson_ratio + 0.8766);
       if (!std::isfinite(rayleigh)) out.overflow = true;
       out.normal = std::min(out.normal, rayleigh);

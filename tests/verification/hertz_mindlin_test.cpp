@@ -38,30 +38,44 @@ struct HertzCase {
   double stiffness() const { return 4.0 / 3.0 * effective_young * std::sqrt(effective_radius); }
 };
 
+// Runs the impact and checks duration, peak force and restitution against the closed forms;
+// `e` gives the restitution from the simulation after separation.
+template <typename Restitution>
+void expect_hertz_impact(Simulation& sim, const HertzCase& c, double v, double dt,
+                         const char* what, Restitution e_of) {
+  const double u_max = c.max_overlap(v);
+  const double t_c = hertz_duration_factor() * u_max / v;
+  const ImpactRecord rec = run_through_impact(sim, 4000);
+  ASSERT_TRUE(rec.separated);
+  const double duration = static_cast<double>(rec.contact_steps) * dt;
+  const double e = e_of(sim);
+  const double f_max = c.stiffness() * u_max * std::sqrt(u_max);
+  std::printf("  Hertz %s: t_c %.6e s (closed form %.6e), F_max %.6e N (%.6e), e %.7f\n", what,
+              duration, t_c, rec.max_normal_force, f_max, e);
+  EXPECT_NEAR(duration, t_c, 2.0 * dt);
+  EXPECT_NEAR(rec.max_normal_force, f_max, 1e-4 * f_max);
+  EXPECT_NEAR(e, 1.0, 1e-3);
+}
+
+double impact_time_step(const HertzCase& c, double v) {
+  return hertz_duration_factor() * c.max_overlap(v) / v / 400.3;
+}
+
 TEST(HertzMindlinImpact, SphereSphereMatchesHertz) {
   const double r = 0.01, v = 0.2;
   MaterialTable materials({hertz_material()});
   const double m = sphere_mass(r, kDensity);
   const HertzCase c{m / 2.0, r / 2.0, kYoung / (2.0 * (1.0 - kPoisson * kPoisson))};
-  const double u_max = c.max_overlap(v);
-  const double t_c = hertz_duration_factor() * u_max / v;
-  const double dt = t_c / 400.3;
+  const double dt = impact_time_step(c, v);
   ParticleStore p;
   p.add(Vec3(0, 0, 0), r, kDensity, 0, Vec3(v / 2, 0, 0));
   p.add(Vec3(2 * r + 20.5 * v * dt, 0, 0), r, kDensity, 0, Vec3(-v / 2, 0, 0));
   Simulation sim(materials, p, {}, make_settings(dt));
   ASSERT_TRUE(sim.hertz_mindlin());
-  const ImpactRecord rec = run_through_impact(sim, 4000);
-  ASSERT_TRUE(rec.separated);
-  const double duration = static_cast<double>(rec.contact_steps) * dt;
-  const auto& q = sim.particles();
-  const double e = (q.velocity[q.index_of(1)].x() - q.velocity[q.index_of(0)].x()) / v;
-  const double f_max = c.stiffness() * u_max * std::sqrt(u_max);
-  std::printf("  Hertz sphere-sphere: t_c %.6e s (closed form %.6e), F_max %.6e N (%.6e), e %.7f\n",
-              duration, t_c, rec.max_normal_force, f_max, e);
-  EXPECT_NEAR(duration, t_c, 2.0 * dt);
-  EXPECT_NEAR(rec.max_normal_force, f_max, 1e-4 * f_max);
-  EXPECT_NEAR(e, 1.0, 1e-3);
+  expect_hertz_impact(sim, c, v, dt, "sphere-sphere", [v](const Simulation& s) {
+    const auto& q = s.particles();
+    return (q.velocity[q.index_of(1)].x() - q.velocity[q.index_of(0)].x()) / v;
+  });
 }
 
 TEST(HertzMindlinImpact, SphereWallMatchesHertz) {
@@ -70,22 +84,12 @@ TEST(HertzMindlinImpact, SphereWallMatchesHertz) {
   const double m = sphere_mass(r, kDensity);
   // The wall is of the same material, rigid in mass and radius: R* = R, E* from both sides.
   const HertzCase c{m, r, kYoung / (2.0 * (1.0 - kPoisson * kPoisson))};
-  const double u_max = c.max_overlap(v);
-  const double t_c = hertz_duration_factor() * u_max / v;
-  const double dt = t_c / 400.3;
+  const double dt = impact_time_step(c, v);
   ParticleStore p;
   p.add(Vec3(0, 0, r + 20.5 * v * dt), r, kDensity, 0, Vec3(0, 0, -v));
   Simulation sim(materials, p, {plane_wall(Vec3::Zero(), Vec3::UnitZ())}, make_settings(dt));
-  const ImpactRecord rec = run_through_impact(sim, 4000);
-  ASSERT_TRUE(rec.separated);
-  const double duration = static_cast<double>(rec.contact_steps) * dt;
-  const double e = sim.particles().velocity[0].z() / v;
-  const double f_max = c.stiffness() * u_max * std::sqrt(u_max);
-  std::printf("  Hertz sphere-wall: t_c %.6e s (closed form %.6e), F_max %.6e N (%.6e), e %.7f\n",
-              duration, t_c, rec.max_normal_force, f_max, e);
-  EXPECT_NEAR(duration, t_c, 2.0 * dt);
-  EXPECT_NEAR(rec.max_normal_force, f_max, 1e-4 * f_max);
-  EXPECT_NEAR(e, 1.0, 1e-3);
+  expect_hertz_impact(sim, c, v, dt, "sphere-wall",
+                      [v](const Simulation& s) { return s.particles().velocity[0].z() / v; });
 }
 
 // A damped impact loses energy (restitution below 1) and the linear law's material gives another
@@ -95,7 +99,7 @@ TEST(HertzMindlinImpact, DampingLowersTheRestitution) {
   MaterialTable materials({hertz_material(0.5)});
   const double m = sphere_mass(r, kDensity);
   const HertzCase c{m, r, kYoung / (2.0 * (1.0 - kPoisson * kPoisson))};
-  const double dt = hertz_duration_factor() * c.max_overlap(v) / v / 400.3;
+  const double dt = impact_time_step(c, v);
   ParticleStore p;
   p.add(Vec3(0, 0, r + 20.5 * v * dt), r, kDensity, 0, Vec3(0, 0, -v));
   Simulation sim(materials, p, {plane_wall(Vec3::Zero(), Vec3::UnitZ())}, make_settings(dt));
