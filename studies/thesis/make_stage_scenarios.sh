@@ -6,9 +6,12 @@
 # calibration changes; the files name the values they were written with.
 #   studies/thesis/make_stage_scenarios.sh FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS \
 #       [COHESION_MULTIPLIER MODULUS_MULTIPLIER ROLLING_LIMIT_MULTIPLIER \
-#        [COHESION_LEVEL_EXPONENT MODULUS_LEVEL_EXPONENT [STRENGTH_WEIBULL_MODULUS]]]
+#        [COHESION_LEVEL_EXPONENT MODULUS_LEVEL_EXPONENT [STRENGTH_WEIBULL_MODULUS \
+#         [UCS_COHESION_FACTOR UCS_COHESION_LEVEL_EXPONENT UCS_MODULUS_FACTOR]]]]
 # STRENGTH_WEIBULL_MODULUS > 0 spreads the bond strengths ([bonds] strength_weibull_modulus); 0 or
-# absent: no spread.
+# absent: no spread. The three UCS numbers (ucs/ucs_calibration.toml) act on the UCS template,
+# stage and level sweep only: the cohesions and the bond modulus times the factors, the cohesions'
+# level exponent replaced; absent: the UCS files have the triaxial numbers.
 # Writes:
 #   triaxial/cemented/triaxial_{20,35,55,70,88}.toml  the cemented calibration samples (3 000
 #       grains, no multipliers: triaxial_cemented_calibration.toml varies them)
@@ -24,8 +27,8 @@
 #       levels x 3 seeds (micpdem sweep)
 #   triaxial/triaxial_cemented_full.toml  the same on the 10 000-grain sample at 20, 55, 88 %
 set -euo pipefail
-if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ] && [ $# != 9 ]; then
-  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP [STRENGTH_WEIBULL_MODULUS]]]" >&2
+if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ] && [ $# != 9 ] && [ $# != 12 ]; then
+  echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP [STRENGTH_WEIBULL_MODULUS [UCS_COHESION_FACTOR UCS_COHESION_EXP UCS_MODULUS_FACTOR]]]]" >&2
   exit 2
 fi
 for v in "${@:1:6}"; do
@@ -36,6 +39,14 @@ for v in "${@:7:2}"; do
   python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and abs(x)<=10 else 1)" "$v" 2>/dev/null \
     || { echo "error: level exponent '$v' is not a number from -10 to 10" >&2; exit 2; }
 done
+for v in "${@:10:1}" "${@:12:1}"; do
+  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>0 else 1)" "$v" 2>/dev/null \
+    || { echo "error: UCS factor '$v' is not a number > 0" >&2; exit 2; }
+done
+for v in "${@:11:1}"; do
+  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and abs(x)<=10 else 1)" "$v" 2>/dev/null \
+    || { echo "error: UCS level exponent '$v' is not a number from -10 to 10" >&2; exit 2; }
+done
 for v in "${@:9:1}"; do
   python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>=0 else 1)" "$v" 2>/dev/null \
     || { echo "error: strength Weibull modulus '$v' is not a number >= 0" >&2; exit 2; }
@@ -43,6 +54,14 @@ done
 friction=$1 rolling=$2 modulus=$3
 cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
 cohesion_exp=${7:-0} modulus_exp=${8:-0} weibull=${9:-0}
+# The UCS files' numbers: the triaxial ones, or those times the UCS refit's factors.
+ucs_cohesion_mult=$cohesion_mult ucs_cohesion_exp=$cohesion_exp ucs_modulus_mult=$modulus_mult
+if [ $# = 12 ]; then
+  product() { python3 -c "import sys; print(f'{float(sys.argv[1]) * float(sys.argv[2]):.4g}')" "$1" "$2"; }
+  ucs_cohesion_mult=$(product "$cohesion_mult" "${10}")
+  ucs_cohesion_exp=${11}
+  ucs_modulus_mult=$(product "$modulus_mult" "${12}")
+fi
 here="$(cd "$(dirname "$0")" && pwd)"
 mkdir -p "$here/triaxial/cemented" "$here/triaxial/cemented_ductile" "$here/predict" "$here/ucs"
 
@@ -236,7 +255,7 @@ TOML
 "cementation.level" = [20, 35, 55, 70, 88]
 "simulation.seed" = [1, 2, 3]
 TOML
-} >"$here/triaxial/triaxial_cemented_stage.toml, $here/triaxial/triaxial_cemented_full.toml"
+} >"$here/triaxial/triaxial_cemented_stage.toml"
 
 # The full-size check: the template on the study's 10 000-grain sample at the calibrated levels.
 {
@@ -257,11 +276,15 @@ TOML
 TOML
 } >"$here/triaxial/triaxial_cemented_full.toml"
 
-ucs_body() {  # $1 the path from the file's folder to the project root, $2 the level
+ucs_body() {  # $1 the path from the file's folder to the project root, $2 the level, $3 "ucs": the UCS numbers
   output_block
   grains_block 3000
   echo
-  bonds_block "$1"
+  if [ "${3:-}" = ucs ]; then
+    cohesion_mult=$ucs_cohesion_mult cohesion_exp=$ucs_cohesion_exp modulus_mult=$ucs_modulus_mult bonds_block "$1"
+  else
+    bonds_block "$1"
+  fi
   cat <<TOML
 
 [cementation]
@@ -287,15 +310,16 @@ TOML
 {
   cat <<TOML
 # Prediction template: cemented sand in unconfined compression (docs/reproduction.md,
-# "Predictions"). The triaxial stage's sample, grains and bonds (the same calibrated sets), with
-# platens only. Inputs (the values below are the defaults):
+# "Predictions"). The triaxial stage's sample and grains, with platens only; the bonds: cohesions
+# x $ucs_cohesion_mult (level exponent $ucs_cohesion_exp), bond modulus x $ucs_modulus_mult (level exponent $modulus_exp) on
+# the unit cell's table. Inputs (the values below are the defaults):
 #   cementation.level  0-100 % (the unit cell's level table, interpolated)
 #   simulation.seed    the sample; run 3 seeds for a mean and a scatter
 #   micpdem run studies/thesis/predict/ucs.toml --out DIR --set cementation.level=60
 # $written
 TOML
   simulation_block "predict-ucs"
-  ucs_body "../../.." 50
+  ucs_body "../../.." 50 ucs
 } >"$here/predict/ucs.toml"
 
 # Peak vs level (docs/reproduction.md, "Predictions"): the UCS template from 0 to 100 %, and the
@@ -349,13 +373,13 @@ done
 {
   cat <<TOML
 # Stage 3 of the study (docs/reproduction.md): UCS at the three measured levels (thesis Table 5.2:
-# 20, 35, 70 %) with the triaxial stage's calibrated sets, three seeds each. The same scenario as
-# predict/ucs.toml, swept.
+# 20, 35, 70 %) with the UCS numbers (cohesions x $ucs_cohesion_mult, level exponent $ucs_cohesion_exp;
+# bond modulus x $ucs_modulus_mult), three seeds each. The same scenario as predict/ucs.toml, swept.
 #   micpdem sweep studies/thesis/ucs/ucs_stage.toml --out DIR/ucs --jobs 2
 # $written
 TOML
   simulation_block "thesis-ucs"
-  ucs_body "../../.." 50
+  ucs_body "../../.." 50 ucs
   cat <<TOML
 
 [sweep]

@@ -44,4 +44,17 @@ for sweep in ucs_levels ucs_levels_tables; do
     done
   done
 done
+# The stage files are what make_stage_scenarios.sh writes from the numbers they name: a copy of
+# the study regenerated with those numbers is identical to the committed files.
+args=$(sed -n 's/^# Written by make_stage_scenarios.sh \(.*\)\.$/\1/p' "$study/predict/triaxial.toml")
+[ -n "$args" ] || fail "predict/triaxial.toml names no make_stage_scenarios.sh numbers"
+mkdir -p "$work/thesis"
+cp -r "$study/." "$work/thesis/"
+# shellcheck disable=SC2086
+out=$(bash "$work/thesis/make_stage_scenarios.sh" $args 2>&1) || fail "make_stage_scenarios.sh $args: $out"
+diff -r "$study" "$work/thesis" >"$work/diff.txt" || fail "regenerated stage files differ: $(head -20 "$work/diff.txt")"
+err=$(bash "$work/thesis/make_stage_scenarios.sh" 36 0.2 8e8 2 1e-3 1 0 0 1 2 -1 2>&1)
+[ $? = 2 ] || fail "11 arguments accepted: $err"
+err=$(bash "$work/thesis/make_stage_scenarios.sh" 36 0.2 8e8 2 1e-3 1 0 0 1 2 -1 -3 2>&1)
+[ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || fail "a negative UCS modulus factor accepted: $err"
 echo PASS
