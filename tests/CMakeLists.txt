@@ -36,6 +36,10 @@ foreach(case ucs triaxial heap refusals signal)
 endforeach()
 add_test(NAME cli_bond_weight COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bond_weight_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli_bond_weight PROPERTIES LABELS unit)
+# The source's layout: no include cycle between folders, no function over 150 lines.
+add_test(NAME source_include_layers COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/include_layers.py ${PROJECT_SOURCE_DIR}/src)
+add_test(NAME source_function_lengths COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/function_lengths.py --over 150 ${PROJECT_SOURCE_DIR}/src)
+set_tests_properties(source_include_layers source_function_lengths PROPERTIES LABELS unit)
 # The study's prediction templates load for any level and pressure.
 add_test(NAME study_templates COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_templates_test.sh $<TARGET_FILE:micpdem> ${PROJECT_SOURCE_DIR})
 set_tests_properties(study_templates PROPERTIES LABELS unit)

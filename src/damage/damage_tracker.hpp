@@ -4,13 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "core/point_array.hpp"
 #include "damage/damage_config.hpp"
 #include "damage/failure_modes.hpp"
 #include "damage/gnuplot.hpp"
 #include "damage/grain_strain.hpp"
 #include "damage/pair_distance.hpp"
 #include "damage/surface_map.hpp"
-#include "io/output.hpp"
 #include "sim/simulation.hpp"
 
 namespace micpdem {

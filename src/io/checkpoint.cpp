@@ -99,10 +99,8 @@ void Simulation::checkpoint(StateArchive& a) {
   const std::size_t walls_before = walls_.size();
   a(particles_, walls_, settings_, neighbors_, pair_contacts_, wall_contacts_);
   a(time_, step_count_, time_origin_, step_origin_, builds_since_sort_);
-  a(bonds_, bond_index_1_, bond_index_2_, bond_entry_, pair_bonded_, bond_start_, bond_list_);
-  a(sliding_parameters_, wall_sliding_parameters_);
-  a(wall_bonds_, wall_bond_index_, wall_bond_entry_, wall_entry_bonded_);
-  a(external_forces_, cracks_, clumps_, radius_growth_since_build_, moments_, boundary_work_,
+  a(bond_network_);
+  a(external_forces_, clumps_, radius_growth_since_build_, moments_, boundary_work_,
     fixed_ids_);
   if (!a.loading()) return;
   // The rebuilt scene must be the one the checkpoint was taken from.
@@ -112,11 +110,18 @@ void Simulation::checkpoint(StateArchive& a) {
         particles_.size(), walls_.size(), particles_before, walls_before));
   }
   // Scratch of the force loop: sized here, filled by every step.
-  bond_results_.assign(bonds_.size(), BondResult{});
   pair_results_.clear();
   wall_results_.clear();
   range_start_.clear();
   range_build_ = 0;
+}
+
+void BondNetwork::checkpoint(StateArchive& a) {
+  a(bonds_, bond_index_1_, bond_index_2_, bond_entry_, pair_bonded_, bond_start_, bond_list_);
+  a(sliding_parameters_, wall_sliding_parameters_);
+  a(wall_bonds_, wall_bond_index_, wall_bond_entry_, wall_entry_bonded_, cracks_);
+  // Scratch of the force loop: sized here, filled by every step.
+  if (a.loading()) results_.assign(bonds_.size(), BondResult{});
 }
 
 void CompressionTest::checkpoint(StateArchive& a) {

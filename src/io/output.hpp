@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/point_array.hpp"
 #include "sim/simulation.hpp"
 
 namespace micpdem {
@@ -37,14 +38,6 @@ class HistoryWriter {
   std::size_t rows_ = 0;
   std::uint64_t bytes_written_ = 0;
   std::vector<ParticleId> tracked_;
-};
-
-// Extra per-particle data for particles_NNNNNN.vtu (id order, `components` values per particle),
-// e.g. the damage analysis's strain.
-struct PointArray {
-  std::string name;
-  int components = 1;
-  std::vector<double> values;
 };
 
 // ParaView output: particles_NNNNNN.vtu and contacts_NNNNNN.vtu snapshots plus .pvd collections.

@@ -97,7 +97,7 @@ void Simulation::rebuild_neighbors() {
   pair_contacts_.prepare(neighbors_.pair_count(), moments_);
   wall_contacts_.prepare(neighbors_.wall_entry_count(), moments_);
   if (first) {
-    link_bonds();
+    bond_network_.link(bond_scene());
     return;
   }
 
@@ -115,29 +115,7 @@ void Simulation::rebuild_neighbors() {
         neighbors_.wall_start[i], neighbors_.wall_start[i + 1],
         [&](std::uint32_t e) { return neighbors_.wall_index[e]; });
   }
-  link_bonds();
-}
-
-ContactParameters Simulation::material_contact_parameters(std::size_t i, std::size_t j) const {
-  const ParticleStore& p = particles_;
-  const bool fixed_1 = p.fixed[i], fixed_2 = p.fixed[j];
-  const double m1 = p.mass[i], m2 = p.mass[j];
-  // A fixed body acts as an infinite mass (so a restitution coefficient holds against it too).
-  const double effective_mass =
-      fixed_1 ? (fixed_2 ? 0.0 : m2) : (fixed_2 ? m1 : m1 * m2 / (m1 + m2));
-  return make_contact_parameters(materials_.pair(p.material[i], p.material[j]), p.radius[i],
-                                 p.radius[j], effective_mass);
-}
-
-void Simulation::start_contact(ContactSlots& slots, std::size_t e,
-                               const ContactParameters& params) {
-  slots.active[e] = 1;
-  slots.history[e] = ContactHistory{};
-  slots.parameters[e] = params;
-  if (slots.has_moments()) {
-    slots.moment_history[e] = MomentHistory{};
-    slots.moment_parameters[e] = params;
-  }
+  bond_network_.link(bond_scene());
 }
 
 [[gnu::always_inline]] inline ContactForce Simulation::evaluate(ContactSlots& slots, std::size_t e,
@@ -173,7 +151,7 @@ void Simulation::start_contact(ContactSlots& slots, std::size_t e,
   ContactSlots& slots = pair_contacts_;
   if (!slots.active[e]) {
     // Contact creation: parameters from the two materials and radii (YADE Ip2 semantics).
-    start_contact(slots, e, material_contact_parameters(i, j));
+    start_contact(slots, e, sphere_pair_contact_parameters(materials_, particles_, i, j));
   }
   const ContactKinematics k = sphere_sphere_kinematics(particles_, i, j, d, distance);
   const ContactForce f = evaluate(slots, e, k);
@@ -192,7 +170,7 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   const double r = p.radius[i];
   Vec3 normal;
   double distance;
-  if ((!wall_entry_bonded_.empty() && wall_entry_bonded_[e]) || !wall.active ||
+  if (bond_network_.wall_entry_bonded(e) || !wall.active ||
       !wall.closest(p.position[i], r, normal, distance)) {
     wall_contacts_.active[e] = 0;
     return false;
@@ -201,9 +179,7 @@ bool Simulation::evaluate_wall(std::size_t i, std::size_t e, Vec3& force, Vec3& 
   if (!slots.active[e]) {
     // The wall takes the sphere's radius in the stiffness formulas (YADE Ig2_Wall_Sphere) and
     // an infinite mass.
-    start_contact(slots, e,
-                  make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
-                                          p.fixed[i] ? 0.0 : p.mass[i], true));
+    start_contact(slots, e, sphere_wall_contact_parameters(materials_, particles_, i, wall));
   }
   const ContactKinematics k = sphere_wall_kinematics(particles_, i, wall, normal, distance, time_);
   const ContactForce f = evaluate(slots, e, k);
@@ -224,8 +200,7 @@ void Simulation::compute_forces() {
   } else {
     accumulate_forces_parallel();
   }
-  if (bonds_.size() > 0) finish_broken_bonds();
-  if (wall_bonds_.size() > 0) apply_wall_bonds();
+  bond_network_.finish_step(bond_scene());
   apply_external_forces();
 }
 
@@ -236,14 +211,14 @@ void Simulation::accumulate_forces_serial() {
   ParticleStore& p = particles_;
   const std::size_t n = p.size();
   const NeighborList& nl = neighbors_;
-  const bool bonded = bonds_.size() > 0;
+  const bool bonded = bond_network_.has_pair_bonds();
   for (std::size_t i = 0; i < n; ++i) {
     p.force[i].setZero();
     p.torque[i].setZero();
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
-      if (bonded && pair_bonded_[e]) continue;
+      if (bonded && bond_network_.pair_entry_bonded(e)) continue;
       Vec3 f, t1, t2;
       if (!evaluate_pair(i, e, f, t1, t2)) continue;
       const std::uint32_t j = nl.pair_partner[e];
@@ -253,14 +228,7 @@ void Simulation::accumulate_forces_serial() {
       p.torque[j] += t2;
     }
   }
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    Vec3 f, t1, t2;
-    if (!evaluate_bond_at(b, f, t1, t2)) continue;
-    p.force[bond_index_1_[b]] += -f;
-    p.torque[bond_index_1_[b]] += t1;
-    p.force[bond_index_2_[b]] += f;
-    p.torque[bond_index_2_[b]] += t2;
-  }
+  if (bonded) bond_network_.evaluate_and_apply_serial(p, settings_.time_step);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
       Vec3 f, t;
@@ -342,7 +310,7 @@ void Simulation::build_thread_plan(ThreadPlan& plan, std::uint32_t first, std::u
 void Simulation::accumulate_forces_parallel() {
   ParticleStore& p = particles_;
   const NeighborList& nl = neighbors_;
-  const bool bonded = bonds_.size() > 0;
+  const bool bonded = bond_network_.has_pair_bonds();
   // Parallel path. Each thread owns a contiguous range of rows (particles) and so a contiguous
   // block of pair entries. An entry whose two spheres are both in the thread's range ("internal")
   // is evaluated and accumulated directly, as in the serial path. An entry whose partner is in
@@ -366,15 +334,11 @@ void Simulation::accumulate_forces_parallel() {
     // Phase 1: cross entries of this block, and all bonds (gathered below in bond order).
     for (std::size_t k = 0; k < plan.cross_entry.size(); ++k) {
       const std::uint32_t e = plan.cross_entry[k];
-      if (bonded && pair_bonded_[e]) continue;
+      if (bonded && bond_network_.pair_entry_bonded(e)) continue;
       PairResult& r = pair_results_[e];
       evaluate_pair(plan.cross_row[k], e, r.force, r.torque_1, r.torque_2);
     }
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < bonds_.size(); ++b) {
-      BondResult& r = bond_results_[b];
-      evaluate_bond_at(b, r.force, r.torque_1, r.torque_2);
-    }
+    bond_network_.evaluate_in_team(p, settings_.time_step);
 #pragma omp barrier
     // Phase 2a: contributions from earlier blocks (a prefix of each incoming list).
     for (std::uint32_t i = first; i < last; ++i) {
@@ -392,7 +356,7 @@ void Simulation::accumulate_forces_parallel() {
     for (std::uint32_t i = first; i < last; ++i) {
       for (std::uint32_t e = nl.pair_start[i]; e < nl.pair_start[i + 1]; ++e) {
         const std::uint32_t j = nl.pair_partner[e];
-        if (bonded && pair_bonded_[e]) continue;
+        if (bonded && bond_network_.pair_entry_bonded(e)) continue;
         if (internal(j)) {
           Vec3 f, t1, t2;
           if (!evaluate_pair(i, e, f, t1, t2)) continue;
@@ -418,19 +382,7 @@ void Simulation::accumulate_forces_parallel() {
         p.force[i] += pair_results_[e].force;
         p.torque[i] += pair_results_[e].torque_2;
       }
-      if (bonded) {
-        for (std::uint32_t k = bond_start_[i]; k < bond_start_[i + 1]; ++k) {
-          const BondResult& r = bond_results_[bond_list_[k]];
-          if (!r.applied) continue;
-          if (bond_index_1_[bond_list_[k]] == i) {
-            p.force[i] += -r.force;
-            p.torque[i] += r.torque_1;
-          } else {
-            p.force[i] += r.force;
-            p.torque[i] += r.torque_2;
-          }
-        }
-      }
+      if (bonded) bond_network_.gather_into(i, p.force[i], p.torque[i]);
       for (std::uint32_t e = nl.wall_start[i]; e < nl.wall_start[i + 1]; ++e) {
         WallResult& r = wall_results_[e];
         if (!evaluate_wall(i, e, r.force, r.torque, r.normal_force)) continue;
@@ -496,7 +448,7 @@ void Simulation::integrate() {
 
 std::size_t Simulation::add_clump(const std::vector<ParticleId>& members) {
   if (members.size() < 2) throw std::invalid_argument("a clump needs at least two spheres");
-  if (!bonds_.id_1.empty() || !wall_bonds_.id.empty()) {
+  if (bond_network_.made()) {
     throw std::invalid_argument("clumps must be made before bonds");
   }
   std::vector<ParticleId> sorted = members;
@@ -616,393 +568,9 @@ void Simulation::set_time_step(double time_step) {
   settings_.time_step = time_step;
 }
 
-namespace {
-constexpr std::uint32_t kNoEntry = 0xffffffffu;
-
-// State of a new bond at overlap `penetration` (negative: a gap), made on the contact `existing`
-// (nullptr: none in touch). The normal-force reference follows BondCreation::Reference;
-// keep_compression and yade keep an existing contact's shear force (YADE 2023.02a bonding does not
-// touch it), stress_free starts from zero.
-BondState initial_bond_state(BondCreation::Reference reference, double penetration,
-                             const ContactHistory* existing) {
-  BondState state;
-  switch (reference) {
-    case BondCreation::Reference::kStressFree:
-      state.reference_penetration = penetration;
-      return state;
-    case BondCreation::Reference::kKeepCompression:
-      state.reference_penetration = std::min(penetration, 0.0);  // unp = min(u_n, 0)
-      break;
-    case BondCreation::Reference::kYade:
-      break;  // unp = 0
-  }
-  if (existing) {
-    state.shear_force = existing->shear_force;
-    state.normal = existing->normal;
-  }
-  return state;
-}
-}  // namespace
-
 std::size_t Simulation::create_bonds(const BondCreation& rule, const BondFactory& make) {
   if (neighbors_.build_count() == 0) rebuild_neighbors();
-  // Candidate pairs from a list whose skin reaches factor * (R1 + R2).
-  double max_radius = 0;
-  for (double r : particles_.radius) max_radius = std::max(max_radius, r);
-  NeighborList candidates;
-  candidates.build(particles_, {},
-                   std::max(settings_.skin, (rule.distance_factor - 1.0) * 2.0 * max_radius));
-  struct NewBond {
-    ParticleId a, b;
-    std::uint32_t i, j;
-    double distance;
-  };
-  std::vector<NewBond> found;
-  const ParticleStore& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t e = candidates.pair_start[i]; e < candidates.pair_start[i + 1]; ++e) {
-      const std::uint32_t j = candidates.pair_partner[e];
-      const double distance = (p.position[j] - p.position[i]).norm();
-      if (distance <= rule.distance_factor * (p.radius[i] + p.radius[j])) {
-        found.push_back({p.id[i], p.id[j], static_cast<std::uint32_t>(i), j, distance});
-      }
-    }
-  }
-  // Bond order fixes the summation order of bond forces: make it independent of storage order.
-  std::sort(found.begin(), found.end(),
-            [](const NewBond& x, const NewBond& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
-  std::size_t created = create_wall_bonds(rule, make);
-  for (const NewBond& nb : found) {
-    const std::optional<BondParameters> params = make(nb.a, nb.b);
-    if (!params) continue;
-    const double penetration = p.radius[nb.i] + p.radius[nb.j] - nb.distance;
-    const ContactHistory* existing = nullptr;
-    for (std::uint32_t e = neighbors_.pair_start[nb.i]; e < neighbors_.pair_start[nb.i + 1]; ++e) {
-      if (neighbors_.pair_partner_id[e] == nb.b && pair_contacts_.active[e]) {
-        existing = &pair_contacts_.history[e];
-      }
-    }
-    const BondState state = initial_bond_state(rule.reference, penetration, existing);
-    bonds_.id_1.push_back(nb.a);
-    bonds_.id_2.push_back(nb.b);
-    bonds_.parameters.push_back(*params);
-    bonds_.state.push_back(state);
-    bonds_.intact.push_back(1);
-    bonds_.sliding.push_back(0);
-    ++created;
-  }
-  link_bonds();
-  return created;
-}
-
-std::size_t Simulation::create_wall_bonds(const BondCreation& rule, const BondFactory& make) {
-  struct NewWallBond {
-    ParticleId id;
-    std::uint16_t wall;
-    std::uint32_t i;
-    double penetration;
-  };
-  std::vector<NewWallBond> found;
-  const ParticleStore& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (const std::uint16_t w : rule.walls) {
-      const Wall& wall = walls_[w];
-      if (!wall.active) continue;
-      const double reach = rule.distance_factor * p.radius[i];
-      Vec3 normal;
-      double distance;
-      if (!wall.closest(p.position[i], reach, normal, distance) || distance > reach) continue;
-      found.push_back({p.id[i], w, static_cast<std::uint32_t>(i), p.radius[i] - distance});
-    }
-  }
-  std::sort(found.begin(), found.end(), [](const NewWallBond& x, const NewWallBond& y) {
-    return x.id != y.id ? x.id < y.id : x.wall < y.wall;
-  });
-  std::size_t created = 0;
-  for (const NewWallBond& nb : found) {
-    const std::optional<BondParameters> params = make(nb.id, nb.id);
-    if (!params) continue;
-    const ContactHistory* existing = nullptr;
-    for (std::uint32_t e = neighbors_.wall_start[nb.i]; e < neighbors_.wall_start[nb.i + 1]; ++e) {
-      if (neighbors_.wall_index[e] == nb.wall && wall_contacts_.active[e]) {
-        existing = &wall_contacts_.history[e];
-      }
-    }
-    const BondState state = initial_bond_state(rule.reference, nb.penetration, existing);
-    wall_bonds_.id.push_back(nb.id);
-    wall_bonds_.wall.push_back(nb.wall);
-    wall_bonds_.parameters.push_back(*params);
-    wall_bonds_.state.push_back(state);
-    wall_bonds_.intact.push_back(1);
-    wall_bonds_.sliding.push_back(0);
-    ++created;
-  }
-  return created;
-}
-
-std::size_t Simulation::intact_bond_count() const {
-  std::size_t n = 0;
-  for (std::uint8_t v : bonds_.intact) n += v;
-  for (std::uint8_t v : wall_bonds_.intact) n += v;
-  return n;
-}
-
-void Simulation::link_wall_bonds() {
-  wall_entry_bonded_.assign(wall_bonds_.size() > 0 ? neighbors_.wall_entry_count() : 0, 0);
-  const std::size_t nb = wall_bonds_.size();
-  wall_bond_index_.resize(nb);
-  wall_bond_entry_.assign(nb, kNoEntry);
-  for (std::size_t b = 0; b < nb; ++b) {
-    const std::uint32_t i = particles_.index_of(wall_bonds_.id[b]);
-    wall_bond_index_[b] = i;
-    if (!wall_bonds_.intact[b] && !wall_bonds_.sliding[b]) continue;
-    for (std::uint32_t e = neighbors_.wall_start[i]; e < neighbors_.wall_start[i + 1]; ++e) {
-      if (neighbors_.wall_index[e] != wall_bonds_.wall[b]) continue;
-      wall_bond_entry_[b] = e;
-      wall_entry_bonded_[e] = 1;
-      wall_contacts_.active[e] = 0;
-    }
-  }
-}
-
-void Simulation::apply_wall_bonds() {
-  ParticleStore& p = particles_;
-  for (std::size_t b = 0; b < wall_bonds_.size(); ++b) {
-    const bool sliding = !wall_bonds_.intact[b] && wall_bonds_.sliding[b];
-    if (!wall_bonds_.intact[b] && !sliding) continue;
-    Wall& wall = walls_[wall_bonds_.wall[b]];
-    if (!wall.active) continue;  // a removed wall holds nothing; the bond stays in the record
-    const std::uint32_t i = wall_bond_index_[b];
-    const double r = p.radius[i];
-    BondState& state = wall_bonds_.state[b];
-    Vec3 normal;
-    double distance;
-    // A bond holds at any distance: query with an unbounded reach. Only a grain exactly on a
-    // cylinder's axis has no closest point; it keeps the previous normal for this step.
-    if (!wall.closest(p.position[i], std::numeric_limits<double>::infinity(), normal, distance)) {
-      if (state.normal.isZero()) continue;
-      normal = state.normal;
-      distance = r - state.reference_penetration;
-    }
-    const ContactKinematics k = sphere_wall_kinematics(particles_, i, wall, normal, distance, time_);
-    const BondParameters& bp = wall_bonds_.parameters[b];
-    auto apply = [&](const ContactForce& cf) {
-      const Vec3 torque = -(r - 0.5 * k.penetration) * normal.cross(cf.force) + cf.moment;
-      p.force[i] += cf.force;
-      p.torque[i] += torque;
-      wall.force += -cf.force;
-      wall.torque += -((p.position[i] - wall.origin).cross(cf.force) + torque);
-      wall.radial_force += state.normal_force;
-    };
-    if (sliding) {
-      ContactForce cf;
-      const ContactParameters& cp = wall_sliding_parameters_[b];
-      if (evaluate_sliding_bond(cp, &cp, k, state, settings_.time_step, cf)) {
-        apply(cf);
-        continue;
-      }
-      wall_bonds_.sliding[b] = 0;  // separated: a later contact starts afresh
-      if (wall_bond_entry_[b] != kNoEntry) wall_entry_bonded_[wall_bond_entry_[b]] = 0;
-      continue;
-    }
-    const BondForce f = evaluate_bond(bp, k, state, settings_.time_step);
-    if (f.broken != BondBreak::kTension) apply(f.force);
-    if (f.broken == BondBreak::kNone) continue;
-    wall_bonds_.intact[b] = 0;
-    CrackRecord crack;
-    crack.time = time_;
-    crack.step = step_count_;
-    crack.id_1 = crack.id_2 = wall_bonds_.id[b];
-    crack.wall = wall_bonds_.wall[b];
-    crack.position = p.position[i] - (r - 0.5 * k.penetration) * normal;
-    crack.mode = f.broken;
-    crack.normal_force = f.trial_normal_force;
-    crack.shear_force = f.trial_shear_force;
-    crack.bending_moment = f.trial_bending_moment;
-    crack.twist_moment = f.trial_twist_moment;
-    crack.level = bp.level;
-    cracks_.push_back(crack);
-    if (f.broken != BondBreak::kTension && state.reference_penetration != 0.0) {
-      // The wall entry stays skipped while the bond slides (see finish_broken_bonds).
-      if (wall_sliding_parameters_.empty()) wall_sliding_parameters_.resize(wall_bonds_.size());
-      wall_sliding_parameters_[b] = sliding_contact_parameters(
-          bp, make_contact_parameters(materials_.pair(wall.material, p.material[i]), r, r,
-                                      p.fixed[i] ? 0.0 : p.mass[i]));
-      state.rolling_moment.setZero();
-      state.twist_moment.setZero();
-      wall_bonds_.sliding[b] = 1;
-      continue;
-    }
-    const std::uint32_t e = wall_bond_entry_[b];
-    if (e == kNoEntry) continue;
-    wall_entry_bonded_[e] = 0;
-    // As for grain-grain bonds: after shear or bending the grain keeps sliding on the wall with
-    // the bond's stiffnesses, friction and shear force; after tension a contact starts afresh.
-    if (f.broken == BondBreak::kTension || k.penetration <= 0.0) continue;
-    ContactParameters cp = make_contact_parameters(materials_.pair(wall.material, p.material[i]), r,
-                                                   r, p.fixed[i] ? 0.0 : p.mass[i]);
-    cp.normal_stiffness = bp.normal_stiffness;
-    cp.shear_stiffness = bp.shear_stiffness;
-    cp.friction_coefficient = bp.friction_coefficient;
-    start_contact(wall_contacts_, e, cp);
-    ContactHistory& h = wall_contacts_.history[e];
-    h.normal = normal;
-    h.shear_force = state.shear_force;
-    h.normal_force = state.normal_force;
-    h.penetration = k.penetration;
-  }
-}
-
-void Simulation::link_bonds() {
-  link_wall_bonds();
-  const std::size_t nb = bonds_.size();
-  const std::size_t n = particles_.size();
-  pair_bonded_.assign(neighbors_.pair_count(), 0);
-  if (nb == 0) return;
-  bond_index_1_.resize(nb);
-  bond_index_2_.resize(nb);
-  bond_entry_.assign(nb, kNoEntry);
-  bond_results_.resize(nb);
-  bond_start_.assign(n + 1, 0);
-  for (std::size_t b = 0; b < nb; ++b) {
-    const std::uint32_t i = particles_.index_of(bonds_.id_1[b]);
-    const std::uint32_t j = particles_.index_of(bonds_.id_2[b]);
-    bond_index_1_[b] = i;
-    bond_index_2_[b] = j;
-    ++bond_start_[i + 1];
-    ++bond_start_[j + 1];
-    if (!bonds_.intact[b] && !bonds_.sliding[b]) continue;
-    // The pair entry (rows are sorted by partner id): an intact or sliding bond acts instead.
-    const auto first = neighbors_.pair_partner_id.begin() + neighbors_.pair_start[i];
-    const auto last = neighbors_.pair_partner_id.begin() + neighbors_.pair_start[i + 1];
-    const auto it = std::lower_bound(first, last, bonds_.id_2[b]);
-    if (it != last && *it == bonds_.id_2[b]) {
-      const auto e = static_cast<std::uint32_t>(it - neighbors_.pair_partner_id.begin());
-      bond_entry_[b] = e;
-      pair_bonded_[e] = 1;
-      pair_contacts_.active[e] = 0;
-    }
-  }
-  std::partial_sum(bond_start_.begin(), bond_start_.end(), bond_start_.begin());
-  bond_list_.resize(2 * nb);
-  std::vector<std::uint32_t> fill(bond_start_.begin(), bond_start_.end() - 1);
-  for (std::uint32_t b = 0; b < nb; ++b) {
-    bond_list_[fill[bond_index_1_[b]]++] = b;
-    bond_list_[fill[bond_index_2_[b]]++] = b;
-  }
-}
-
-bool Simulation::evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2) {
-  BondResult& result = bond_results_[b];
-  result.broken = BondBreak::kNone;
-  result.applied = false;
-  result.ended = false;
-  const bool sliding = !bonds_.intact[b] && bonds_.sliding[b];
-  if (!bonds_.intact[b] && !sliding) return false;
-  const std::uint32_t i = bond_index_1_[b], j = bond_index_2_[b];
-  const ParticleStore& p = particles_;
-  const Vec3 d = p.position[j] - p.position[i];
-  const double sum = p.radius[i] + p.radius[j];
-  const double distance = std::max(d.norm(), 1e-12 * sum);
-  const ContactKinematics k = sphere_sphere_kinematics(particles_, i, j, d, distance);
-  BondState& state = bonds_.state[b];
-  ContactForce applied;
-  if (sliding) {
-    const ContactParameters& cp = sliding_parameters_[b];
-    if (!evaluate_sliding_bond(cp, &cp, k, state, settings_.time_step, applied)) {
-      result.ended = true;
-      return false;
-    }
-  } else {
-    const BondForce f = evaluate_bond(bonds_.parameters[b], k, state, settings_.time_step);
-    result.broken = f.broken;
-    result.normal_force = f.trial_normal_force;
-    result.shear_force = f.trial_shear_force;
-    result.bending_moment = f.trial_bending_moment;
-    result.twist_moment = f.trial_twist_moment;
-    if (f.broken == BondBreak::kTension) return false;
-    applied = f.force;
-  }
-  const Vec3 n_cross_f = k.normal.cross(applied.force);
-  force = applied.force;
-  torque_1 = -(p.radius[i] - 0.5 * k.penetration) * n_cross_f - applied.moment;
-  torque_2 = -(p.radius[j] - 0.5 * k.penetration) * n_cross_f + applied.moment;
-  result.applied = true;
-  return true;
-}
-
-void Simulation::finish_broken_bonds() {
-  ParticleStore& p = particles_;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    const BondResult& result = bond_results_[b];
-    if (result.ended) {
-      // A sliding bond separated (u_n < u_ref): YADE erases the interaction; a later contact of
-      // the pair starts afresh on its pair entry.
-      bonds_.sliding[b] = 0;
-      if (bond_entry_[b] != kNoEntry) pair_bonded_[bond_entry_[b]] = 0;
-      continue;
-    }
-    if (!bonds_.intact[b] || result.broken == BondBreak::kNone) continue;
-    bonds_.intact[b] = 0;
-    const std::uint32_t i = bond_index_1_[b], j = bond_index_2_[b];
-    const Vec3 d = p.position[j] - p.position[i];
-    const double distance = d.norm();
-    const Vec3 n = distance > 0 ? Vec3(d / distance) : Vec3::UnitZ();
-    const double penetration = p.radius[i] + p.radius[j] - distance;
-    CrackRecord crack;
-    crack.time = time_;
-    crack.step = step_count_;
-    crack.id_1 = bonds_.id_1[b];
-    crack.id_2 = bonds_.id_2[b];
-    crack.position = p.position[i] + (p.radius[i] - 0.5 * penetration) * n;
-    crack.mode = result.broken;
-    crack.normal_force = result.normal_force;
-    crack.shear_force = result.shear_force;
-    crack.bending_moment = result.bending_moment;
-    crack.twist_moment = result.twist_moment;
-    crack.level = bonds_.parameters[b].level;
-    cracks_.push_back(crack);
-    BondState& state = bonds_.state[b];
-    if (result.broken != BondBreak::kTension && state.reference_penetration != 0.0) {
-      // The frictional contact keeps the bond's normal reference (YADE keeps unp): the bond slot
-      // goes on as that contact, and its pair entry stays skipped, until u_n < u_ref. With a zero
-      // reference this is exactly the pair entry's law, so the hand-over below is kept.
-      if (sliding_parameters_.empty()) sliding_parameters_.resize(bonds_.size());
-      sliding_parameters_[b] =
-          sliding_contact_parameters(bonds_.parameters[b], material_contact_parameters(i, j));
-      state.rolling_moment.setZero();
-      state.twist_moment.setZero();
-      bonds_.sliding[b] = 1;
-      continue;
-    }
-    const std::uint32_t e = bond_entry_[b];
-    if (e == kNoEntry) continue;  // beyond the Verlet reach: the grains are apart
-    pair_bonded_[e] = 0;
-    // A bond broken in shear or bending while the grains overlap continues as a frictional contact
-    // with the bond's stiffnesses and friction and its current shear force (YADE keeps the
-    // interaction). After tension the contact starts afresh if the grains still touch.
-    if (result.broken == BondBreak::kTension || penetration <= 0.0) continue;
-    const BondParameters& bp = bonds_.parameters[b];
-    ContactParameters cp = material_contact_parameters(i, j);
-    cp.normal_stiffness = bp.normal_stiffness;
-    cp.shear_stiffness = bp.shear_stiffness;
-    cp.friction_coefficient = bp.friction_coefficient;
-    start_contact(pair_contacts_, e, cp);
-    ContactHistory& h = pair_contacts_.history[e];
-    h.normal = n;
-    h.shear_force = bonds_.state[b].shear_force;
-    h.normal_force = bonds_.state[b].normal_force;
-    h.penetration = penetration;
-  }
-}
-
-ContactParameters Simulation::sliding_contact_parameters(const BondParameters& bond,
-                                                         ContactParameters material) const {
-  material.normal_stiffness = bond.normal_stiffness;
-  material.shear_stiffness = bond.shear_stiffness;
-  material.friction_coefficient = bond.friction_coefficient;
-  material.normal_damping = 0.0;  // YADE's cohesive-frictional law has no dashpot
-  return material;
+  return bond_network_.create(rule, make, bond_scene(), settings_.skin);
 }
 
 double Simulation::kinetic_energy() const {

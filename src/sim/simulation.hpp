@@ -5,10 +5,11 @@
 #include <string>
 #include <vector>
 
-#include "bonds/bond_law.hpp"
+#include "bonds/bond_network.hpp"
 #include "core/vector_path.hpp"
 #include "clumps/clump_store.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/contact_slots.hpp"
 #include "core/types.hpp"
 #include "materials/material.hpp"
 #include "neighbor/neighbor_list.hpp"
@@ -25,87 +26,6 @@ struct SimulationSettings {
   double local_damping = 0.0;        // Cundall non-viscous coefficient lambda, [0, 1)
   double skin = 0.0;                 // Verlet skin, m (0: 0.1 * mean radius... set by builder)
   int sort_interval = 20;            // neighbour-list builds between spatial re-sorts; 0 never
-};
-
-// Per-entry contact data that lives alongside a neighbour list (pairs or sphere-wall entries). The
-// moment arrays stay empty in a scene whose materials have no rolling or twisting stiffness.
-struct ContactSlots {
-  std::vector<ContactHistory> history;
-  std::vector<NormalShearParameters> parameters;
-  std::vector<MomentHistory> moment_history;
-  std::vector<MomentParameters> moment_parameters;
-  std::vector<std::uint8_t> active;  // 1 while the bodies overlap (parameters valid)
-  // Sizes for a new list; entries are initialised when a contact starts, so only `active` is set.
-  void prepare(std::size_t n, bool moments) {
-    active.assign(n, 0);
-    history.resize(n);
-    parameters.resize(n);
-    moment_history.resize(moments ? n : 0);
-    moment_parameters.resize(moments ? n : 0);
-  }
-  bool has_moments() const { return !moment_parameters.empty(); }
-};
-
-// Cemented bonds: created once (Simulation::create_bonds), afterwards they only break. Sorted by
-// (id_1, id_2), id_1 < id_2; body 1 is the smaller id, as for pair contacts.
-struct BondSlots {
-  std::vector<ParticleId> id_1, id_2;
-  std::vector<BondParameters> parameters;
-  std::vector<BondState> state;
-  std::vector<std::uint8_t> intact;
-  // Broken in shear or bending with a non-zero normal reference: still acting as the frictional
-  // contact of the same interaction (bond_law.hpp evaluate_sliding_bond) until u_n < u_ref.
-  std::vector<std::uint8_t> sliding;
-  std::size_t size() const { return id_1.size(); }
-};
-
-// Cemented bonds between a grain and a wall (BondCreation::walls), sorted by (id, wall). The wall
-// is body 1 (normal from the wall into the grain), as in a frictional wall contact; a grain-wall
-// bond takes the grain's radius for both bodies (YADE Ig2_Wall_Sphere) and the grain's level.
-struct WallBondSlots {
-  std::vector<ParticleId> id;
-  std::vector<std::uint16_t> wall;
-  std::vector<BondParameters> parameters;
-  std::vector<BondState> state;
-  std::vector<std::uint8_t> intact;
-  std::vector<std::uint8_t> sliding;  // as BondSlots::sliding
-  std::size_t size() const { return id.size(); }
-};
-
-// One bond failure, for cracks.csv and the crack point set.
-struct CrackRecord {
-  double time = 0;                // s, time of the step in which it broke
-  std::uint64_t step = 0;         // index of that step (0 = the first step)
-  ParticleId id_1 = 0, id_2 = 0;  // a grain-wall bond: id_1 = id_2 = the grain
-  int wall = -1;                  // index of the wall of a grain-wall bond, -1 for two grains
-  Vec3 position = Vec3::Zero();   // contact point, m
-  BondBreak mode = BondBreak::kNone;
-  double bending_moment = 0;  // N m, |M_b| at the break
-  double twist_moment = 0;    // N m, |M_tw| at the break
-  double normal_force = 0;  // N, signed (tension negative), at the break
-  double shear_force = 0;   // N, magnitude of the trial shear force at the break
-  double level = 0;         // %, the bond's cementation level
-};
-
-// Returns the parameters of a bond between two grains (ids), or nothing to leave the pair unbonded.
-using BondFactory = std::function<std::optional<BondParameters>(ParticleId, ParticleId)>;
-
-struct BondCreation {
-  // Pairs whose centre distance is at most factor * (R1 + R2) are bonded (YADE's
-  // interactionDetectionFactor); 1 bonds touching grains only.
-  double distance_factor = 1.0;
-  // The normal-force reference of a new bond (YADE's unp):
-  //  kKeepCompression (default): unp = min(u_n, 0): a bond made at a gap carries no force, one
-  //    made on an overlapping contact keeps its compression and its shear force (continuous with
-  //    the frictional contact before bonding and after breaking);
-  //  kStressFree: unp = u_n: every bond starts with zero normal force;
-  //  kYade: unp = 0 (YADE 2023.02a): a bond made at a gap starts in tension k_n u_n; an existing
-  //    contact keeps its shear force.
-  enum class Reference { kKeepCompression, kStressFree, kYade };
-  Reference reference = Reference::kKeepCompression;
-  // Walls (indices) that grains are bonded to: a grain whose centre is within factor * R of the
-  // wall surface. Empty (default): grain-wall contacts stay frictional.
-  std::vector<std::uint16_t> walls;
 };
 
 // Summary of the contact network after a step.
@@ -160,10 +80,11 @@ class Simulation {
   // near a wall in rule.walls for which make(id, id) does. Returns the number of new bonds (both
   // kinds). May be called once per simulation (bonds are made, then only break).
   std::size_t create_bonds(const BondCreation& rule, const BondFactory& make);
-  const BondSlots& bonds() const { return bonds_; }
-  const WallBondSlots& wall_bonds() const { return wall_bonds_; }
-  std::size_t intact_bond_count() const;  // grain-grain and grain-wall
-  const std::vector<CrackRecord>& cracks() const { return cracks_; }
+  const BondNetwork& bond_network() const { return bond_network_; }
+  const BondSlots& bonds() const { return bond_network_.bonds(); }
+  const WallBondSlots& wall_bonds() const { return bond_network_.wall_bonds(); }
+  std::size_t intact_bond_count() const { return bond_network_.intact_count(); }
+  const std::vector<CrackRecord>& cracks() const { return bond_network_.cracks(); }
   // Glues existing spheres (ids, at least two, none fixed or already in a clump) into one rigid
   // clump: mass, centre and inertia of the union of the spheres (overlaps counted once, see
   // clumps/mass_properties.hpp), at rest. Contacts and bonds between its members are dropped.
@@ -218,19 +139,10 @@ class Simulation {
   void plan_thread_ranges(int threads);
   void integrate();
   void advance_walls();
-  void start_contact(ContactSlots& slots, std::size_t e, const ContactParameters& params);
-  ContactParameters material_contact_parameters(std::size_t i, std::size_t j) const;
-  // Bond b at this step: false if it is broken or breaks in tension (no force this step).
-  bool evaluate_bond_at(std::size_t b, Vec3& force, Vec3& torque_1, Vec3& torque_2);
-  void link_bonds();           // bond <-> pair entry and per-particle bond lists, after a build
-  void finish_broken_bonds();  // crack records and hand-over to the frictional contact
-  void link_wall_bonds();
-  std::size_t create_wall_bonds(
-      const BondCreation& rule,
-      const BondFactory& make);  // wall bond <-> wall entry, after a build
-  // Grain-wall bonds, evaluated and applied serially after every other contribution (they are
-  // few), breaks recorded and handed over as for grain-grain bonds.
-  void apply_wall_bonds();
+  BondScene bond_scene() {
+    return {particles_,      walls_, materials_,  neighbors_, pair_contacts_,
+            wall_contacts_, time_,  step_count_, settings_.time_step};
+  }
   ContactForce evaluate(ContactSlots& slots, std::size_t e, const ContactKinematics& k);
   // Evaluates pair entry e (row of sphere i); false if the bodies do not touch.
   bool evaluate_pair(std::size_t i, std::size_t e, Vec3& force, Vec3& torque_1, Vec3& torque_2);
@@ -274,25 +186,7 @@ class Simulation {
   double time_origin_ = 0;
   std::uint64_t step_origin_ = 0;
   std::uint64_t builds_since_sort_ = 0;
-  BondSlots bonds_;
-  std::vector<std::uint32_t> bond_index_1_, bond_index_2_;  // storage indices of the two grains
-  std::vector<std::uint32_t> bond_entry_;                   // pair entry of each bond, or kNoEntry
-  std::vector<std::uint8_t> pair_bonded_;  // per pair entry: an intact bond acts there instead
-  std::vector<std::uint32_t> bond_start_, bond_list_;  // bonds of each particle, ascending
-  struct BondResult {
-    Vec3 force, torque_1, torque_2;
-    double normal_force, shear_force, bending_moment, twist_moment;
-    BondBreak broken;
-    bool applied;
-    bool ended;  // a sliding bond separated (u_n < u_ref) this step
-  };
-  // Contact parameters of sliding bonds (the bond's k_n, k_s and friction, the pair's moment
-  // law), set at the break; indexed like bonds_ / wall_bonds_, empty until a bond slides.
-  std::vector<ContactParameters> sliding_parameters_, wall_sliding_parameters_;
-  ContactParameters sliding_contact_parameters(const BondParameters& bond,
-                                               ContactParameters material) const;
-  std::vector<BondResult> bond_results_;
-  WallBondSlots wall_bonds_;
+  BondNetwork bond_network_;
   std::vector<ExternalForce> external_forces_;
   struct PrescribedMotion {
     ParticleId id;
@@ -300,10 +194,6 @@ class Simulation {
   };
   std::vector<PrescribedMotion> prescribed_motions_;
   void apply_external_forces();
-  std::vector<std::uint32_t> wall_bond_index_;   // storage index of each wall bond's grain
-  std::vector<std::uint32_t> wall_bond_entry_;   // its wall entry, or kNoEntry
-  std::vector<std::uint8_t> wall_entry_bonded_;  // per wall entry: an intact bond acts instead
-  std::vector<CrackRecord> cracks_;
   std::vector<double> grain_level_;
   ClumpStore clumps_;
   double radius_growth_since_build_ = 0;  // m, largest radius increase since the last build
