@@ -48,11 +48,7 @@ Eigen::Matrix<double, 4, 3> linear_gradients(const Eigen::Matrix<double, 10, 3>&
 }  // namespace
 
 FeModel::FeModel(const Mesh& mesh, std::vector<MaterialParameters> region_materials)
-    : mesh_(mesh), materials_(std::move(region_materials)) {
-  const std::size_t n = mesh.nodes.size();
-  node_target_.assign(n, {0, 0, 0});
-  node_prescribed_.assign(n, {false, false, false});
-  node_body_.assign(n, -1);
+    : mesh_(mesh), materials_(std::move(region_materials)), dofs_(mesh) {
   for (int r : mesh.region) {
     if (r < 0 || r >= static_cast<int>(materials_.size())) {
       throw std::invalid_argument("mesh region without a material");
@@ -62,91 +58,15 @@ FeModel::FeModel(const Mesh& mesh, std::vector<MaterialParameters> region_materi
 
 FeModel::~FeModel() = default;
 
-int FeModel::add_rigid_body(const std::vector<int>& nodes, const Vec3& reference_point) {
-  if (built_) throw std::logic_error("add_rigid_body after the first solve");
-  const int b = static_cast<int>(body_nodes_.size());
-  for (int node : nodes) {
-    if (node_body_[node] >= 0) throw std::invalid_argument("node coupled to two rigid bodies");
-    node_body_[node] = b;
-  }
-  body_nodes_.push_back(nodes);
-  body_reference_.push_back(reference_point);
-  body_control_.push_back({1, 1, 1, 1, 1, 1});
-  body_target_.push_back({0, 0, 0, 0, 0, 0});
-  return b;
-}
-
-void FeModel::set_rigid_dof_free(int body, int k) {
-  if (built_) throw std::logic_error("the control pattern is fixed at the first solve");
-  body_control_[body][k] = 0;
-}
-
-void FeModel::set_rigid_dof_target(int body, int k, double value) {
-  if (!body_control_[body][k]) throw std::logic_error("target on a free rigid-body DOF");
-  body_target_[body][k] = value;
-}
-
-void FeModel::set_node_target(int node, int component, double value) {
-  if (node_body_[node] >= 0) throw std::invalid_argument("node is coupled to a rigid body");
-  if (!node_prescribed_[node][component] && built_) {
-    throw std::logic_error("the control pattern is fixed at the first solve");
-  }
-  node_prescribed_[node][component] = true;
-  node_target_[node][component] = value;
-}
-
-void FeModel::build_dof_map() {
-  const int n = static_cast<int>(mesh_.nodes.size());
-  node_dof_.assign(n, {-1, -1, -1});
-  body_dof_.assign(body_nodes_.size(), {-1, -1, -1, -1, -1, -1});
-  // Nodes that carry the gradient field: the corners of its elements.
-  node_kappa_dof_.assign(n, -1);
+void FeModel::build() {
+  std::vector<char> gradient_element(mesh_.elements.size(), 0);
   gradient_ = false;
-  std::vector<char> has_kappa(n, 0);
   for (std::size_t e = 0; e < mesh_.elements.size(); ++e) {
-    const MaterialParameters& mat = materials_[mesh_.region[e]];
-    if (!uses_implicit_gradient(mat)) continue;
+    if (!uses_implicit_gradient(materials_[mesh_.region[e]])) continue;
+    gradient_element[e] = 1;
     gradient_ = true;
-    for (int a = 0; a < 4; ++a) has_kappa[mesh_.elements[e][a]] = 1;
   }
-  // Free DOFs first, in node order, then the free rigid-body DOFs and the gradient field; then the
-  // prescribed ones.
-  int next = 0;
-  for (int pass = 0; pass < 2; ++pass) {
-    const bool want_prescribed = pass == 1;
-    for (int i = 0; i < n; ++i) {
-      if (node_body_[i] >= 0) continue;
-      for (int c = 0; c < 3; ++c) {
-        if (node_prescribed_[i][c] == want_prescribed) node_dof_[i][c] = next++;
-      }
-    }
-    for (std::size_t b = 0; b < body_nodes_.size(); ++b) {
-      for (int k = 0; k < 6; ++k) {
-        if ((body_control_[b][k] == 1) == want_prescribed) body_dof_[b][k] = next++;
-      }
-    }
-    if (pass == 0) {
-      for (int i = 0; i < n; ++i) {
-        if (has_kappa[i]) node_kappa_dof_[i] = next++;
-      }
-      free_count_ = next;
-    }
-  }
-  dof_count_ = next;
-  full_dof_map_.assign(3 * n, {});
-  for (int i = 0; i < n; ++i) {
-    const int b = node_body_[i];
-    if (b < 0) {
-      for (int c = 0; c < 3; ++c) full_dof_map_[3 * i + c] = {{node_dof_[i][c], 1.0}};
-      continue;
-    }
-    const Vec3 d = mesh_.nodes[i] - body_reference_[b];
-    const auto& bd = body_dof_[b];
-    // u = U + theta x d
-    full_dof_map_[3 * i + 0] = {{bd[0], 1.0}, {bd[4], d.z()}, {bd[5], -d.y()}};
-    full_dof_map_[3 * i + 1] = {{bd[1], 1.0}, {bd[5], d.x()}, {bd[3], -d.z()}};
-    full_dof_map_[3 * i + 2] = {{bd[2], 1.0}, {bd[3], d.y()}, {bd[4], -d.x()}};
-  }
+  dofs_.number(gradient_element);
   const std::size_t ne = mesh_.elements.size();
   gradients_.assign(ne, std::vector<Eigen::Matrix<double, 10, 3>>(kGaussPoints));
   det_j_.assign(ne, {});
@@ -158,38 +78,11 @@ void FeModel::build_dof_map() {
       det_j_[e][q] = g.det_j;
     }
   }
-  // Each element's reduced DOFs and its 30 x m map from them to the element's nodal
-  // displacements (identity rows for free nodes, U + theta x d for coupled ones): fixed once the
-  // DOFs are numbered, so made once. So are the reduced stiffness matrices of elastic elements.
-  element_dofs_.assign(ne, {});
-  element_displacement_dofs_.assign(ne, 0);
-  element_map_.assign(ne, Eigen::MatrixXd());
+  // The reduced stiffness matrices of elastic elements: fixed once the DOFs are numbered.
   element_k_.assign(ne, Eigen::MatrixXd());
   element_r_.assign(ne, Eigen::VectorXd());
   for (std::size_t e = 0; e < ne; ++e) {
-    const Tet10& t = mesh_.elements[e];
-    std::vector<int>& dofs = element_dofs_[e];
-    Eigen::MatrixXd tr = Eigen::MatrixXd::Zero(30, 36);
-    for (int a = 0; a < 10; ++a) {
-      for (int c = 0; c < 3; ++c) {
-        for (const DofEntry& entry : full_dof_map_[3 * t[a] + c]) {
-          auto it = std::find(dofs.begin(), dofs.end(), entry.dof);
-          const int col = static_cast<int>(it - dofs.begin());
-          if (it == dofs.end()) {
-            dofs.push_back(entry.dof);
-            if (col >= tr.cols()) tr.conservativeResize(30, 2 * tr.cols());
-            tr.col(col).setZero();
-          }
-          tr(3 * a + c, col) += entry.coefficient;
-        }
-      }
-    }
-    element_map_[e] = tr.leftCols(static_cast<int>(dofs.size()));
-    element_displacement_dofs_[e] = static_cast<int>(dofs.size());
     const MaterialParameters& mat = materials_[mesh_.region[e]];
-    if (uses_implicit_gradient(mat)) {
-      for (int a = 0; a < 4; ++a) dofs.push_back(node_kappa_dof_[t[a]]);
-    }
     if (mat.model == MaterialModel::kElastic) {
       const Matrix6 c = elastic_matrix(mat.young_modulus, mat.poisson_ratio);
       Matrix30 ke = Matrix30::Zero();
@@ -197,7 +90,8 @@ void FeModel::build_dof_map() {
         const Eigen::Matrix<double, 6, 30> b = b_matrix(gradients_[e][q]);
         ke.noalias() += kGaussWeight * det_j_[e][q] * b.transpose() * c * b;
       }
-      element_k_[e] = element_map_[e].transpose() * ke * element_map_[e];
+      const Eigen::MatrixXd& tr = dofs_.element_map(e);
+      element_k_[e] = tr.transpose() * ke * tr;
     }
   }
   // Crack-band size: the edge of the regular tetrahedron of the element's volume (a layer of
@@ -214,11 +108,11 @@ void FeModel::build_dof_map() {
   }
   element_dissipation_.assign(ne, 0.0);
   element_dissipation_gradient_.assign(ne, Eigen::VectorXd());
-  pattern_ready_ = false;
+  tangent_.reset();
   committed_.assign(ne * kGaussPoints, PointState{});
   trial_ = committed_;
-  q_ = Eigen::VectorXd::Zero(dof_count_);
-  residual_ = Eigen::VectorXd::Zero(dof_count_);
+  q_ = Eigen::VectorXd::Zero(dofs_.dof_count());
+  residual_ = Eigen::VectorXd::Zero(dofs_.dof_count());
   // Force scale for the convergence test: E L^2 with the largest modulus and the model size.
   double e_max = 0;
   for (const auto& m : materials_) e_max = std::max(e_max, m.young_modulus);
@@ -241,7 +135,7 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
     }
   } timer{start, assembly_seconds_};
   const std::size_t ne = mesh_.elements.size();
-  residual_.setZero(dof_count_);
+  residual_.setZero(dofs_.dof_count());
   // Element contributions are computed in parallel into per-element slots and summed in element
   // order, so the result does not depend on the thread count.
   const int ne_int = static_cast<int>(ne);
@@ -251,8 +145,8 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
     const MaterialParameters mat =
         crack_band_material(materials_[mesh_.region[e]], element_size_[e]);
     const Matrix6& compliance = compliance_[mesh_.region[e]];
-    const std::vector<int>& dofs = element_dofs_[e];
-    const Eigen::MatrixXd& tr = element_map_[e];
+    const std::vector<int>& dofs = dofs_.element_dofs(e);
+    const Eigen::MatrixXd& tr = dofs_.element_map(e);
     const int m = static_cast<int>(dofs.size());
     Eigen::VectorXd qe(m);
     for (int j = 0; j < m; ++j) qe[j] = q[dofs[j]];
@@ -311,9 +205,9 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
   // Summed in element order, so the result does not depend on the thread count.
   // (Without the matrix the dissipation gradient is that of the last full assembly.)
   step_dissipation_ = 0;
-  if (with_matrix) dissipation_gradient_.setZero(dof_count_);
+  if (with_matrix) dissipation_gradient_.setZero(dofs_.dof_count());
   for (std::size_t e = 0; e < ne; ++e) {
-    const auto& dofs = element_dofs_[e];
+    const auto& dofs = dofs_.element_dofs(e);
     for (std::size_t i = 0; i < dofs.size(); ++i) residual_[dofs[i]] += element_r_[e][i];
     if (materials_[mesh_.region[e]].model == MaterialModel::kElastic) continue;
     step_dissipation_ += element_dissipation_[e];
@@ -323,80 +217,7 @@ void FeModel::assemble(const Eigen::VectorXd& q, bool with_matrix) {
     }
   }
   if (!with_matrix) return;
-  // The matrices' pattern is fixed: built once from triplets, then each assembly adds every
-  // element entry into its recorded slot of K_FF or K_FP (same order every time). Entries of
-  // rows of prescribed DOFs are not needed (the reactions come from the residual).
-  if (!pattern_ready_) build_matrix_pattern();
-  scatter_element_matrices();
-}
-
-void FeModel::build_matrix_pattern() {
-  const std::size_t ne = mesh_.elements.size();
-  std::vector<Eigen::Triplet<double>> ff, fp;
-  for (std::size_t e = 0; e < ne; ++e) {
-    const auto& dofs = element_dofs_[e];
-    for (int row : dofs) {
-      if (row >= free_count_) continue;
-      for (int col : dofs) {
-        if (col < free_count_) {
-          ff.emplace_back(row, col, 0.0);
-        } else {
-          fp.emplace_back(row, col - free_count_, 0.0);
-        }
-      }
-    }
-  }
-  k_free_.resize(free_count_, free_count_);
-  k_free_.setFromTriplets(ff.begin(), ff.end());
-  k_free_.makeCompressed();
-  k_coupling_.resize(free_count_, dof_count_ - free_count_);
-  k_coupling_.setFromTriplets(fp.begin(), fp.end());
-  k_coupling_.makeCompressed();
-  // Slot of each (element, i, j) entry: >= 0 in K_FF, < 0 as -(slot + 1) in K_FP, skipped rows
-  // of prescribed DOFs not stored.
-  matrix_slots_.clear();
-  for (std::size_t e = 0; e < ne; ++e) {
-    const auto& dofs = element_dofs_[e];
-    for (int col : dofs) {
-      for (int row : dofs) {
-        if (row >= free_count_) continue;
-        if (col < free_count_) {
-          matrix_slots_.push_back(
-              static_cast<std::int64_t>(&k_free_.coeffRef(row, col) - k_free_.valuePtr()));
-        } else {
-          matrix_slots_.push_back(
-              -1 - static_cast<std::int64_t>(&k_coupling_.coeffRef(row, col - free_count_) -
-                                             k_coupling_.valuePtr()));
-        }
-      }
-    }
-  }
-  pattern_ready_ = true;
-}
-
-void FeModel::scatter_element_matrices() {
-  const std::size_t ne = mesh_.elements.size();
-  double* ff_values = k_free_.valuePtr();
-  double* fp_values = k_coupling_.valuePtr();
-  std::fill(ff_values, ff_values + k_free_.nonZeros(), 0.0);
-  std::fill(fp_values, fp_values + k_coupling_.nonZeros(), 0.0);
-  std::size_t slot = 0;
-  for (std::size_t e = 0; e < ne; ++e) {
-    const auto& dofs = element_dofs_[e];
-    const Eigen::MatrixXd& ke = element_k_[e];
-    const int m = static_cast<int>(dofs.size());
-    for (int j = 0; j < m; ++j) {
-      for (int i = 0; i < m; ++i) {
-        if (dofs[i] >= free_count_) continue;
-        const std::int64_t at = matrix_slots_[slot++];
-        if (at >= 0) {
-          ff_values[at] += ke(i, j);
-        } else {
-          fp_values[-1 - at] += ke(i, j);
-        }
-      }
-    }
-  }
+  tangent_.assemble(dofs_, element_k_);
 }
 
 // A cement element with the implicit gradient: unknowns (reduced displacements, kappa_bar at the
@@ -407,9 +228,9 @@ void FeModel::scatter_element_matrices() {
 void FeModel::assemble_gradient_element(int e, const MaterialParameters& mat,
                                         const Matrix6& compliance, const Eigen::VectorXd& qe,
                                         bool with_matrix, bool& assembly_failed) {
-  const int mu = element_displacement_dofs_[e];
+  const int mu = dofs_.element_displacement_dofs(e);
   const int m = mu + 4;
-  const Eigen::MatrixXd& tr = element_map_[e];
+  const Eigen::MatrixXd& tr = dofs_.element_map(e);
   const Vector30 ue = tr * qe.head(mu);
   const Eigen::Vector4d kbar = qe.tail<4>();
   const double l2 = mat.nonlocal_length * mat.nonlocal_length;
@@ -483,22 +304,6 @@ void FeModel::assemble_gradient_element(int e, const MaterialParameters& mat,
   element_k_[e] = k;
 }
 
-Eigen::VectorXd FeModel::prescribed_targets() const {
-  const int np = dof_count_ - free_count_;
-  Eigen::VectorXd target(np);
-  for (std::size_t i = 0; i < mesh_.nodes.size(); ++i) {
-    for (int c = 0; c < 3; ++c) {
-      if (node_prescribed_[i][c]) target[node_dof_[i][c] - free_count_] = node_target_[i][c];
-    }
-  }
-  for (std::size_t b = 0; b < body_nodes_.size(); ++b) {
-    for (int k = 0; k < 6; ++k) {
-      if (body_control_[b][k]) target[body_dof_[b][k] - free_count_] = body_target_[b][k];
-    }
-  }
-  return target;
-}
-
 // Converged when the unbalanced force is negligible against the reactions, or the largest
 // reaction so far (a cracked bridge carries almost nothing), or the model's force scale when
 // nothing is loaded.
@@ -536,7 +341,7 @@ double FeModel::refresh_ratio() const {
 
 bool FeModel::factorize_tangent() {
   const auto start = std::chrono::steady_clock::now();
-  const bool ok = solver_->factorize(k_free_);
+  const bool ok = solver_->factorize(tangent_.free_block());
   solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ++factorizations_;
   ++last_tangents_;
@@ -557,15 +362,15 @@ Eigen::VectorXd FeModel::solve_tangent(const Eigen::VectorXd& rhs) {
 // The tangent is remade at the current iterate when convergence slows (see docs/unitcell.md
 // "Solver").
 bool FeModel::solve(int max_iterations, int stagnation_tangents) {
-  if (!built_) build_dof_map();
-  const int np = dof_count_ - free_count_;
-  const Eigen::VectorXd target = prescribed_targets();
+  if (!built_) build();
+  const int np = dofs_.dof_count() - dofs_.free_count();
+  const Eigen::VectorXd target = dofs_.prescribed_targets();
   Eigen::VectorXd q = q_;
   // First iteration: tangent at the committed state, prescribed increment applied through K_FP.
   assemble(q, true);
   const Eigen::VectorXd dqp = target - q.tail(np);
-  Eigen::VectorXd rhs = -residual_.head(free_count_);
-  if (np > 0) rhs -= k_coupling_ * dqp;
+  Eigen::VectorXd rhs = -residual_.head(dofs_.free_count());
+  if (np > 0) rhs -= tangent_.coupling_block() * dqp;
   last_iterations_ = 0;
   last_tangents_ = 0;
   int tangents = 0;
@@ -577,14 +382,14 @@ bool FeModel::solve(int max_iterations, int stagnation_tangents) {
   int mark_tangents = 0;
   for (int it = 0; it < kModifiedIterationsPerTangent * max_iterations; ++it) {
     ++last_iterations_;
-    if (free_count_ > 0) {
+    if (dofs_.free_count() > 0) {
       if (refresh) {
         if (++tangents > max_iterations || !factorize_tangent()) break;
         refresh = false;
       }
       const Eigen::VectorXd dq = solve_tangent(rhs);
       if (!dq.allFinite()) break;
-      q.head(free_count_) += dq;
+      q.head(dofs_.free_count()) += dq;
       if (it == 0) q.tail(np) = target;
       assemble(q, false);
       // Backtracking line search on the norm of the unbalanced forces: where a crack opens, the
@@ -596,14 +401,14 @@ bool FeModel::solve(int max_iterations, int stagnation_tangents) {
         double alpha = 1.0;
         // (Written as "not below" so that a NaN residual also backtracks.)
         for (int k = 0;
-             k < 4 && (assembly_failed_ || !(residual_.head(free_count_).norm() <= previous_norm));
+             k < 4 && (assembly_failed_ || !(residual_.head(dofs_.free_count()).norm() <= previous_norm));
              ++k) {
           alpha *= 0.5;
-          q.head(free_count_) -= alpha * dq;
+          q.head(dofs_.free_count()) -= alpha * dq;
           assemble(q, false);
         }
       }
-      previous_norm = residual_.head(free_count_).norm();
+      previous_norm = residual_.head(dofs_.free_count()).norm();
     } else {
       if (it == 0) q.tail(np) = target;
       assemble(q, false);
@@ -611,7 +416,7 @@ bool FeModel::solve(int max_iterations, int stagnation_tangents) {
     if (assembly_failed_) break;
     const double reaction = np > 0 ? residual_.tail(np).cwiseAbs().maxCoeff() : 0.0;
     const double unbalance =
-        free_count_ > 0 ? residual_.head(free_count_).cwiseAbs().maxCoeff() : 0.0;
+        dofs_.free_count() > 0 ? residual_.head(dofs_.free_count()).cwiseAbs().maxCoeff() : 0.0;
     if (converged(unbalance, reaction)) {
       commit(q, reaction);
       return true;
@@ -630,7 +435,7 @@ bool FeModel::solve(int max_iterations, int stagnation_tangents) {
       refresh = true;
     }
     previous_unbalance = unbalance;
-    rhs = -residual_.head(free_count_);
+    rhs = -residual_.head(dofs_.free_count());
   }
   // Restore the committed residual so that reactions still describe the committed state.
   assemble(q_, false);
@@ -639,8 +444,10 @@ bool FeModel::solve(int max_iterations, int stagnation_tangents) {
 
 bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_increment,
                                            double predictor_scale, int max_iterations) {
-  if (!built_) build_dof_map();
-  if (!body_control_[body][k]) throw std::logic_error("dissipation control of a free DOF");
+  if (!built_) build();
+  if (!dofs_.rigid_dof_prescribed(body, k)) {
+    throw std::logic_error("dissipation control of a free DOF");
+  }
   last_iterations_ = 0;
   last_tangents_ = 0;
   bool breakdown = false;
@@ -661,16 +468,16 @@ bool FeModel::solve_dissipation_controlled(int body, int k, double dissipation_i
 
 bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
                                  double predictor_scale, int max_iterations, bool& breakdown) {
-  const int np = dof_count_ - free_count_;
-  const int driven = body_dof_[body][k] - free_count_;  // among the prescribed DOFs
+  const int np = dofs_.dof_count() - dofs_.free_count();
+  const int driven = dofs_.body_dof(body, k) - dofs_.free_count();  // among the prescribed DOFs
   // Predictor: the last increment of every DOF, scaled. Moving only the driven DOF would unload
   // the crack elastically after a snap-back (no plastic point: no dissipation to control).
   Eigen::VectorXd q = q_;
   if (last_increment_.size() == q.size()) q += predictor_scale * last_increment_;
   // The other prescribed DOFs stay at their targets; the driven one is the load factor.
-  const double driven_predicted = q[free_count_ + driven];
-  q.tail(np) = prescribed_targets();
-  q[free_count_ + driven] = driven_predicted;
+  const double driven_predicted = q[dofs_.free_count() + driven];
+  q.tail(np) = dofs_.prescribed_targets();
+  q[dofs_.free_count() + driven] = driven_predicted;
   // On failure the committed residual is restored, so that reactions describe the committed state.
   auto fail = [&]() {
     assemble(q_, false);
@@ -716,11 +523,11 @@ bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
     assemble(q, refresh);
     if (assembly_failed_) return finish(break_down());
     const double reaction = residual_.tail(np).cwiseAbs().maxCoeff();
-    const double unbalance = residual_.head(free_count_).cwiseAbs().maxCoeff();
+    const double unbalance = residual_.head(dofs_.free_count()).cwiseAbs().maxCoeff();
     const double constraint = step_dissipation_ - dissipation_increment;
     if (converged(unbalance, reaction) && std::abs(constraint) <= 1e-6 * scale) {
       commit(q, reaction);
-      body_target_[body][k] = q[free_count_ + driven];
+      dofs_.set_rigid_dof_target(body, k, q[dofs_.free_count() + driven]);
       return finish(true);
     }
     // Both residuals in units of their tolerances: the tangent is remade when the larger one
@@ -752,18 +559,18 @@ bool FeModel::dissipation_newton(int body, int k, double dissipation_increment,
     if (refresh) {
       if (++tangents > max_iterations) return finish(fail());
       if (!factorize_tangent()) return finish(break_down());
-      x2 = solve_tangent(Eigen::VectorXd(k_coupling_.col(driven)));
-      a_free = dissipation_gradient_.head(free_count_);
-      a_driven = dissipation_gradient_[free_count_ + driven];
+      x2 = solve_tangent(Eigen::VectorXd(tangent_.coupling_block().col(driven)));
+      a_free = dissipation_gradient_.head(dofs_.free_count());
+      a_driven = dissipation_gradient_[dofs_.free_count() + driven];
       refresh = false;
     }
-    const Eigen::VectorXd x1 = solve_tangent(-residual_.head(free_count_));
+    const Eigen::VectorXd x1 = solve_tangent(-residual_.head(dofs_.free_count()));
     if (!x1.allFinite() || !x2.allFinite()) return finish(break_down());
     const double denominator = a_driven - a_free.dot(x2);
     if (!(std::abs(denominator) > 0)) return finish(break_down());
     const double dlambda = (-constraint - a_free.dot(x1)) / denominator;
-    q.head(free_count_) += x1 - dlambda * x2;
-    q[free_count_ + driven] += dlambda;
+    q.head(dofs_.free_count()) += x1 - dlambda * x2;
+    q[dofs_.free_count() + driven] += dlambda;
   }
   return finish(fail());
 }
@@ -772,7 +579,7 @@ FeModel::Snapshot FeModel::snapshot() const {
   return {q_,
           last_increment_,
           committed_,
-          body_target_,
+          dofs_.body_targets(),
           dissipated_energy_,
           last_step_dissipation_,
           peak_reaction_};
@@ -782,7 +589,7 @@ void FeModel::restore(const Snapshot& s) {
   q_ = s.q;
   last_increment_ = s.last_increment;
   committed_ = s.points;
-  body_target_ = s.body_target;
+  dofs_.set_body_targets(s.body_target);
   dissipated_energy_ = s.dissipated_energy;
   last_step_dissipation_ = s.last_step_dissipation;
   peak_reaction_ = s.peak_reaction;
@@ -791,28 +598,24 @@ void FeModel::restore(const Snapshot& s) {
 
 Eigen::Matrix<double, 6, 1> FeModel::rigid_body_reaction(int body) const {
   Eigen::Matrix<double, 6, 1> r;
-  for (int k = 0; k < 6; ++k) r[k] = built_ ? residual_[body_dof_[body][k]] : 0.0;
+  for (int k = 0; k < 6; ++k) r[k] = built_ ? residual_[dofs_.body_dof(body, k)] : 0.0;
   return r;
 }
 
 Eigen::Matrix<double, 6, 1> FeModel::rigid_body_displacement(int body) const {
   Eigen::Matrix<double, 6, 1> u;
-  for (int k = 0; k < 6; ++k) u[k] = built_ ? q_[body_dof_[body][k]] : 0.0;
+  for (int k = 0; k < 6; ++k) u[k] = built_ ? q_[dofs_.body_dof(body, k)] : 0.0;
   return u;
 }
 
 double FeModel::nodal_reaction_sum(const std::vector<int>& nodes, int component) const {
   double s = 0;
-  for (int n : nodes) s += residual_[node_dof_[n][component]];
+  for (int n : nodes) s += residual_[dofs_.node_dof(n, component)];
   return s;
 }
 
 Vec3 FeModel::node_displacement(int node) const {
-  Vec3 u = Vec3::Zero();
-  for (int c = 0; c < 3; ++c) {
-    for (const DofEntry& e : full_dof_map_[3 * node + c]) u[c] += e.coefficient * q_[e.dof];
-  }
-  return u;
+  return dofs_.node_displacement(node, q_);
 }
 
 int FeModel::plastic_points() const {

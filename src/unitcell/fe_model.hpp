@@ -6,8 +6,10 @@
 #include <memory>
 #include <vector>
 
+#include "unitcell/dof_map.hpp"
 #include "unitcell/material.hpp"
 #include "unitcell/mesh.hpp"
+#include "unitcell/reduced_tangent.hpp"
 
 namespace micpdem::unitcell {
 
@@ -26,12 +28,18 @@ class FeModel {
 
   // Couples the nodes to a rigid body with reference point x_ref; its DOFs (Ux, Uy, Uz, theta_x,
   // theta_y, theta_z) start prescribed at zero. Returns the body index. Call before solving.
-  int add_rigid_body(const std::vector<int>& nodes, const Vec3& reference_point);
+  int add_rigid_body(const std::vector<int>& nodes, const Vec3& reference_point) {
+    return dofs_.add_rigid_body(nodes, reference_point);
+  }
   // DOF k of body b: free (force zero) or prescribed at `value` (m or rad).
-  void set_rigid_dof_free(int body, int k);
-  void set_rigid_dof_target(int body, int k, double value);
+  void set_rigid_dof_free(int body, int k) { dofs_.set_rigid_dof_free(body, k); }
+  void set_rigid_dof_target(int body, int k, double value) {
+    dofs_.set_rigid_dof_target(body, k, value);
+  }
   // Prescribes one displacement component of a node that is not in a rigid body.
-  void set_node_target(int node, int component, double value);
+  void set_node_target(int node, int component, double value) {
+    dofs_.set_node_target(node, component, value);
+  }
 
   // Newton iterations from the committed state to the current targets; on success the state is
   // committed and true returned; on failure the committed state is kept. stagnation_tangents > 0:
@@ -85,7 +93,7 @@ class FeModel {
   double nodal_reaction_sum(const std::vector<int>& nodes, int component) const;
   Vec3 node_displacement(int node) const;
 
-  int free_dof_count() const { return free_count_; }
+  int free_dof_count() const { return dofs_.free_count(); }
   int last_iterations() const { return last_iterations_; }
   // Tangents made and factorised so far (Newton iterations reuse them: solve).
   int factorizations() const { return factorizations_; }
@@ -97,20 +105,13 @@ class FeModel {
   }  // Gauss points that yielded in the last committed step
 
  private:
-  struct DofEntry {
-    int dof;
-    double coefficient;
-  };
-  void build_dof_map();
+  // Numbers the DOFs (dofs_) and makes what depends on them: Gauss-point geometry, elastic
+  // element matrices, crack-band sizes, state vectors, the solver. At the first solve.
+  void build();
   void assemble(const Eigen::VectorXd& q, bool with_matrix);
-  // K_FF and K_FP's fixed sparsity pattern and each element entry's slot in it (once).
-  void build_matrix_pattern();
-  // Adds every element matrix into its slots of K_FF and K_FP (zeroed first).
-  void scatter_element_matrices();
   void assemble_gradient_element(int e, const MaterialParameters& material,
                                  const Matrix6& compliance, const Eigen::VectorXd& qe,
                                  bool with_matrix, bool& assembly_failed);
-  Eigen::VectorXd prescribed_targets() const;
   bool converged(double unbalance, double reaction) const;
   // The unbalance in units of the tolerance that converged() applies (the Newton merit).
   double unbalance_merit(double unbalance, double reaction) const;
@@ -136,35 +137,17 @@ class FeModel {
 
   const Mesh& mesh_;
   std::vector<MaterialParameters> materials_;
-  std::vector<std::vector<int>> body_nodes_;
-  std::vector<Vec3> body_reference_;
-  std::vector<std::array<int, 6>> body_control_;  // 1 prescribed, 0 free
-  std::vector<std::array<double, 6>> body_target_;
-  std::vector<std::array<double, 3>> node_target_;
-  std::vector<std::array<bool, 3>> node_prescribed_;
-  std::vector<int> node_body_;  // -1: not coupled
+  DofMap dofs_;
+  bool built_ = false;
   // Implicit gradient (MaterialParameters::nonlocal_length): one unknown kappa_bar per corner node
   // of the elements whose material has it, interpolated linearly (tet4 inside the tet10), free,
-  // numbered after the free displacement and rigid-body DOFs. Its equation is scaled by E / l so
-  // that its residual is a force-like quantity of the size of the others.
+  // numbered after the free displacement and rigid-body DOFs (DofMap). Its equation is scaled by
+  // E / l so that its residual is a force-like quantity of the size of the others.
   bool gradient_ = false;
-  std::vector<int> node_kappa_dof_;             // -1: none
-  std::vector<int> element_displacement_dofs_;  // leading entries of element_dofs_ that move nodes
-
-  // Reduced system: free DOFs first (0 .. free_count_-1), then prescribed ones.
-  bool built_ = false;
-  int free_count_ = 0, dof_count_ = 0;
-  std::vector<std::array<int, 3>> node_dof_;  // -1 for coupled nodes
-  std::vector<std::array<int, 6>> body_dof_;
-  std::vector<std::vector<DofEntry>> full_dof_map_;  // (node, component) -> reduced DOFs
   std::vector<std::vector<Eigen::Matrix<double, 10, 3>>> gradients_;  // per element, Gauss point
   std::vector<std::array<double, 4>> det_j_;
-  std::vector<std::vector<int>> element_dofs_;  // reduced DOFs of each element
-  std::vector<Eigen::MatrixXd> element_map_;    // 30 x m: element nodal displacements from them
   std::vector<Eigen::MatrixXd> element_k_;      // reduced element matrices (elastic: made once)
   std::vector<Eigen::VectorXd> element_r_;      // reduced element internal forces
-  std::vector<std::int64_t> matrix_slots_;      // value slot of each element matrix entry
-  bool pattern_ready_ = false;
   std::vector<PointState> committed_, trial_;
   std::vector<double> element_size_;         // (6 sqrt 2 V)^(1/3), for the crack band
   std::vector<Matrix6> compliance_;          // per region
@@ -177,7 +160,7 @@ class FeModel {
   Eigen::VectorXd q_;               // committed reduced displacements
   Eigen::VectorXd last_increment_;  // q_ minus the state committed before it
   Eigen::VectorXd residual_;        // internal force in reduced DOFs at the last assembly
-  Eigen::SparseMatrix<double> k_free_, k_coupling_;  // K_FF, K_FP
+  ReducedTangent tangent_;  // K_FF, K_FP of the last full assembly
   std::unique_ptr<SparseSolver> solver_;
   double force_scale_ = 0;
   int last_iterations_ = 0, factorizations_ = 0, last_tangents_ = 0;
