@@ -173,3 +173,6 @@ set_tests_properties(cli_sweep_seeds PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM
 add_test(NAME reproduction_triaxial_loose
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduction/triaxial_loose_test.sh $<TARGET_FILE:micpdem> ${CMAKE_SOURCE_DIR})
 set_tests_properties(reproduction_triaxial_loose PROPERTIES LABELS "reproduction;validation" TIMEOUT 1200)
+add_test(NAME reproduction_ucs_stage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduction/ucs_stage_test.sh $<TARGET_FILE:micpdem> ${CMAKE_SOURCE_DIR})
+set_tests_properties(reproduction_ucs_stage PROPERTIES LABELS "reproduction;validation" TIMEOUT 1200)
