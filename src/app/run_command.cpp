@@ -18,6 +18,7 @@
 #include "app/console_log.hpp"
 #include "app/plot_command.hpp"
 #include "app/progress.hpp"
+#include "contact/contact_models.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/state_archive.hpp"
@@ -129,7 +130,7 @@ json resolved_parameters(const Scenario& s, const BuiltScenario& b) {
          {"normal_restitution", m.normal_restitution}});
     if (m.contact_model == Material::ContactModel::kHertzMindlin) {
       // Only then, so that the parameters of linear-law runs read as before.
-      materials.back()["contact_model"] = "hertz_mindlin";
+      materials.back()["contact_model"] = contact_model_row(m.contact_model).name;
       materials.back()["poisson_ratio"] = m.poisson_ratio;
       materials.back().erase("stiffness_ratio");
     }

@@ -6,6 +6,7 @@
 #include <set>
 #include <string>
 
+#include "contact/contact_models.hpp"
 #include "core/error.hpp"
 #include "io/overrides.hpp"
 #include "io/scenario/sections.hpp"
@@ -40,31 +41,30 @@ void check_top_level(const toml::table& root, const std::string& file) {
   }
 }
 
-// The scenario in `root`, parsed from `path` (or given as text under that name). The tables are
-// read in this order, so that of two errors in a file the same one is always reported.
-// One contact model per scene, and Hertz-Mindlin without bonds (their hand-over to friction and
-// their sliding contacts use the linear law).
+// One contact model per scene, and bonds only with a model that takes them (ContactModelRow::bonds:
+// the bonds' hand-over to friction and their sliding contacts use the linear law).
 void check_contact_models(const Scenario& s, const std::string& file) {
-  using Model = Material::ContactModel;
-  auto name = [](Model m) { return m == Model::kHertzMindlin ? "hertz_mindlin" : "linear"; };
   for (const Material& m : s.materials) {
     if (m.contact_model != s.materials.front().contact_model) {
       throw InputError(fmt::format(
           "{}: [[material]] '{}' has contact_model = \"{}\" and '{}' \"{}\": every material of a "
           "scenario takes the same contact model",
-          file, s.materials.front().name, name(s.materials.front().contact_model), m.name,
-          name(m.contact_model)));
+          file, s.materials.front().name, contact_model_row(s.materials.front().contact_model).name,
+          m.name, contact_model_row(m.contact_model).name));
     }
   }
-  if (!s.materials.empty() && s.materials.front().contact_model == Model::kHertzMindlin &&
-      s.bonds.enabled) {
+  if (s.materials.empty() || !s.bonds.enabled) return;
+  const ContactModelRow& model = contact_model_row(s.materials.front().contact_model);
+  if (!model.bonds) {
     throw InputError(fmt::format(
-        "{}: [bonds] with contact_model = \"hertz_mindlin\": bonded scenarios take the linear "
-        "contact law (remove contact_model or the [bonds] table)",
-        file));
+        "{}: [bonds] with contact_model = \"{}\": bonded scenarios take the {} contact law "
+        "(remove contact_model or the [bonds] table)",
+        file, model.name, contact_models().front().name));
   }
 }
 
+// The scenario in `root`, parsed from `path` (or given as text under that name). The tables are
+// read in this order, so that of two errors in a file the same one is always reported.
 Scenario scenario_from_table(const toml::table& root, const std::filesystem::path& path) {
   const std::string file = path.string();
   check_top_level(root, file);

@@ -11,14 +11,12 @@ namespace micpdem {
 double wall_contact_stiffness(const Simulation& sim, std::size_t wall) {
   const NeighborList& nl = sim.neighbors();
   const ContactSlots& contacts = sim.wall_contacts();
-  const bool hertz = sim.hertz_mindlin();
+  const ContactModelRow& model = sim.contact_model();
   double stiffness = 0;
   for (std::size_t e = 0; e < nl.wall_entry_count(); ++e) {
     if (contacts.active[e] && nl.wall_index[e] == wall) {
-      // Hertz-Mindlin: the tangent dF_n/du = 1.5 K_n sqrt(u) at the current overlap.
-      stiffness += hertz ? 1.5 * contacts.parameters[e].normal_stiffness *
-                               std::sqrt(std::max(contacts.history[e].penetration, 0.0))
-                         : contacts.parameters[e].normal_stiffness;
+      // The tangent dF_n/du at the current overlap.
+      stiffness += model.normal_tangent(contacts.parameters[e], contacts.history[e].penetration);
     }
   }
   return stiffness;

@@ -60,13 +60,6 @@ class MaterialTable {
     return pairs_[static_cast<std::size_t>(a) * materials_.size() + b];
   }
   const std::vector<Material>& materials() const { return materials_; }
-  // Every material takes Hertz-Mindlin contacts (a scene has one contact model).
-  bool hertz_mindlin() const {
-    for (const Material& m : materials_) {
-      if (m.contact_model != Material::ContactModel::kHertzMindlin) return false;
-    }
-    return !materials_.empty();
-  }
 
  private:
   std::vector<Material> materials_;

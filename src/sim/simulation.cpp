@@ -34,10 +34,11 @@ Simulation::Simulation(MaterialTable materials, ParticleStore particles, std::ve
   }
   // One contact model per scene (the scenario loader checks it): Hertz-Mindlin when the materials
   // say so; moments and bonds are not combined with it.
-  hertz_mindlin_ = materials_.hertz_mindlin();
-  if (hertz_mindlin_ && moments_) {
-    throw std::invalid_argument(
-        "Simulation: Hertz-Mindlin contacts carry no rolling or twisting moment");
+  contact_model_ = &scene_contact_model(materials_);
+  hertz_mindlin_ = contact_model_->model == Material::ContactModel::kHertzMindlin;
+  if (moments_ && !contact_model_->moments) {
+    throw std::invalid_argument(fmt::format(
+        "Simulation: {} contacts carry no rolling or twisting moment", contact_model_->name));
   }
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.fixed[i]) fixed_ids_.push_back(particles_.id[i]);
@@ -585,23 +586,13 @@ double Simulation::kinetic_energy() const {
 }
 
 namespace {
-// Linear springs: k u^2 / 2 and F_s^2 / 2 k_s. Hertz-Mindlin: 2/5 K_n u^2.5 and F_s^2 / 2 k_t(u).
-double slot_elastic_energy(const ContactSlots& slots, bool hertz_mindlin) {
+// The model's normal and shear springs (ContactModelRow::elastic_energy), and the rolling and
+// twisting springs, M^2 / 2 k.
+double slot_elastic_energy(const ContactSlots& slots, const ContactModelRow& model) {
   double e = 0;
   for (std::size_t k = 0; k < slots.active.size(); ++k) {
     if (!slots.active[k]) continue;
-    const NormalShearParameters& p = slots.parameters[k];
-    const ContactHistory& h = slots.history[k];
-    if (hertz_mindlin) {
-      const double u = std::max(h.penetration, 0.0), root = std::sqrt(u);
-      e += 0.4 * p.normal_stiffness * u * u * root;
-      if (p.shear_stiffness > 0 && root > 0) {
-        e += 0.5 * h.shear_force.squaredNorm() / (p.shear_stiffness * root);
-      }
-      continue;
-    }
-    e += 0.5 * p.normal_stiffness * h.penetration * h.penetration;
-    if (p.shear_stiffness > 0) e += 0.5 * h.shear_force.squaredNorm() / p.shear_stiffness;
+    e += model.elastic_energy(slots.parameters[k], slots.history[k]);
     if (!slots.has_moments()) continue;
     const MomentParameters& m = slots.moment_parameters[k];
     const MomentHistory& mh = slots.moment_history[k];
@@ -613,8 +604,8 @@ double slot_elastic_energy(const ContactSlots& slots, bool hertz_mindlin) {
 }  // namespace
 
 double Simulation::elastic_energy() const {
-  return slot_elastic_energy(pair_contacts_, hertz_mindlin_) +
-         slot_elastic_energy(wall_contacts_, hertz_mindlin_);
+  return slot_elastic_energy(pair_contacts_, *contact_model_) +
+         slot_elastic_energy(wall_contacts_, *contact_model_);
 }
 
 ContactStatistics Simulation::contact_statistics() const {

@@ -9,6 +9,7 @@
 #include "core/vector_path.hpp"
 #include "clumps/clump_store.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/contact_models.hpp"
 #include "contact/contact_slots.hpp"
 #include "core/types.hpp"
 #include "materials/material.hpp"
@@ -130,6 +131,8 @@ class Simulation {
   // The frictional contacts follow Hertz-Mindlin (Material::contact_model) instead of the linear
   // law: their parameters hold that model's constants (make_contact_parameters).
   bool hertz_mindlin() const { return hertz_mindlin_; }
+  // The scene's contact model (contact/contact_models.hpp).
+  const ContactModelRow& contact_model() const { return *contact_model_; }
 
  private:
   void rebuild_neighbors();
@@ -201,6 +204,7 @@ class Simulation {
   std::vector<ParticleId> fixed_ids_;     // fixed spheres (they may be driven), ascending ids
   bool moments_ = false;                  // some material pair has rolling or twisting stiffness
   bool hertz_mindlin_ = false;            // every material takes Hertz-Mindlin contacts
+  const ContactModelRow* contact_model_ = nullptr;
 };
 
 }  // namespace micpdem

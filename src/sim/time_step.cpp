@@ -6,6 +6,7 @@
 #include <set>
 
 #include "contact/contact_law.hpp"
+#include "contact/contact_models.hpp"
 #include "sim/simulation.hpp"
 
 namespace micpdem {
@@ -28,7 +29,7 @@ CriticalTimeStep estimate_critical_time_step(const ParticleStore& p, const Mater
   // Hertz-Mindlin has no fixed stiffness: the Rayleigh-wave time of the smallest grain,
   // pi R sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)), as LIGGGHTS and EDEM
   // estimate it (one step is a fraction of it: time_step_safety).
-  if (materials.hertz_mindlin()) {
+  if (scene_contact_model(materials).time_step == TimeStepRule::kRayleighWave) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.fixed[i]) continue;
       const Material& m = materials[p.material[i]];

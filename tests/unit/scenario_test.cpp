@@ -469,11 +469,13 @@ contact_modulus = 1e7
   expect_error(mixed, {"every material of a scenario takes the same contact model", "'sand'"});
   std::string with_ratio = kHertzScene;
   with_ratio.replace(with_ratio.find("poisson_ratio"), 0, "stiffness_ratio = 0.3\n");
-  expect_error(with_ratio, {"stiffness_ratio", "must be absent with contact_model"});
+  expect_error(with_ratio, {"stiffness_ratio", "must be absent with contact_model = \"hertz_mindlin\"",
+                           "it takes poisson_ratio"});
   std::string linear_poisson = kHertzScene;
   linear_poisson.replace(linear_poisson.find("contact_model = \"hertz_mindlin\"\n"),
                          std::string("contact_model = \"hertz_mindlin\"\n").size(), "");
-  expect_error(linear_poisson, {"poisson_ratio", "must be absent with the linear contact law"});
+  expect_error(linear_poisson, {"poisson_ratio", "must be absent with contact_model = \"linear\"",
+                               "contact_model = \"hertz_mindlin\" takes poisson_ratio"});
   std::string bad_model = kHertzScene;
   bad_model.replace(bad_model.find("hertz_mindlin"), 13, "hertz");
   expect_error(bad_model, {"contact_model", "\"linear\"", "\"hertz_mindlin\""});

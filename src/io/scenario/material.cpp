@@ -1,11 +1,46 @@
 #include <fmt/format.h>
 
+#include <algorithm>
+
+#include "contact/contact_models.hpp"
 #include "core/error.hpp"
 #include "io/scenario/sections.hpp"
 
 namespace micpdem::scenario_sections {
 
 namespace {
+
+// contact_model: one of the rows of contact_models() (contact/contact_models.hpp).
+Material::ContactModel read_contact_model(TableReader& r) {
+  const std::vector<ContactModelRow>& rows = contact_models();
+  if (!r.has("contact_model")) return rows.front().model;
+  const std::string name = r.string("contact_model", "", "must name a contact model");
+  std::string valid;
+  for (const ContactModelRow& row : rows) {
+    if (name == row.name) return row.model;
+    valid += fmt::format("{}\"{}\"", valid.empty() ? "" : ", ", row.name);
+  }
+  r.fail_node("contact_model", "must be one of " + valid);
+}
+
+// A key that only another model takes has no meaning for this one: refused, naming who takes it.
+void refuse_other_models_keys(TableReader& r, Material::ContactModel model) {
+  const ContactModelRow& own = contact_model_row(model);
+  for (const ContactModelRow& other : contact_models()) {
+    if (other.model == model) continue;
+    for (const std::string& key : other.keys) {
+      if (std::find(own.keys.begin(), own.keys.end(), key) != own.keys.end() || !r.has(key)) {
+        continue;
+      }
+      std::string takes;
+      for (const std::string& k : own.keys) takes += (takes.empty() ? "" : ", ") + k;
+      r.fail_node(key, fmt::format("must be absent with contact_model = \"{}\" (it takes {}; "
+                                   "contact_model = \"{}\" takes {})",
+                                   own.name, takes.empty() ? "none of them" : takes, other.name,
+                                   key));
+    }
+  }
+}
 
 Material read_material(TableReader& r) {
   Material m;
@@ -35,26 +70,11 @@ Material read_material(TableReader& r) {
   m.normal_restitution = r.number(
       "normal_restitution", 1.0, [](double v) { return v > 0.0 && v <= 1.0; },
       "must be a number in (0, 1] (1: no viscous damping)");
-  using Model = Material::ContactModel;
-  m.contact_model = r.choice("contact_model", Model::kLinear,
-                             {{"linear", Model::kLinear}, {"hertz_mindlin", Model::kHertzMindlin}});
+  m.contact_model = read_contact_model(r);
   m.poisson_ratio = r.number(
       "poisson_ratio", 0.25, [](double v) { return v >= 0.0 && v < 0.5; },
       "must be a number in [0, 0.5) (hertz_mindlin: E* and G* from contact_modulus = E)");
-  if (m.contact_model == Model::kHertzMindlin) {
-    // The linear law's stiffness keys have no meaning for Hertz-Mindlin, and its contacts carry
-    // no moments (docs/contact-models.md).
-    for (const char* key : {"stiffness_ratio", "rolling_stiffness_coefficient",
-                            "twist_stiffness_coefficient"}) {
-      if (r.has(key)) {
-        r.fail_node(key, "must be absent with contact_model = \"hertz_mindlin\" (it takes "
-                         "poisson_ratio and has no rolling or twisting stiffness)");
-      }
-    }
-  } else if (r.has("poisson_ratio")) {
-    r.fail_node("poisson_ratio", "must be absent with the linear contact law (it takes "
-                                 "stiffness_ratio); give contact_model = \"hertz_mindlin\" to use it");
-  }
+  refuse_other_models_keys(r, m.contact_model);
   r.finish();
   return m;
 }
