@@ -15,6 +15,7 @@
 #include "app/run_command.hpp"
 #include "app/sweep_command.hpp"
 #include "app/unitcell_command.hpp"
+#include "app/process_settings.hpp"
 #include "core/process.hpp"
 #include "micpdem/version.hpp"
 

@@ -3,6 +3,9 @@
 #include <dlfcn.h>
 #include <omp.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <limits>
 #ifdef __GLIBC__
 #include <malloc.h>
@@ -44,6 +47,20 @@ void prepare_process_for_unit_cell(int threads, bool implicit_gradient) {
   omp_set_max_active_levels(1);
   use_single_threaded_blas();
   if (implicit_gradient) keep_freed_memory();
+}
+
+// libgomp spins this many times (a pause instruction each) at a barrier before it sleeps.
+constexpr const char* kOpenMpSpinCount = "1000";
+
+void use_short_openmp_spin(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
+  // kOpenMpSpinCount spins of a pause instruction: some tens of microseconds, then the waiting
+  // thread sleeps (libgomp's default spins 300 times longer). docs/performance.md, "Busy machines".
+  if (setenv("GOMP_SPINCOUNT", kOpenMpSpinCount, 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  // Could not re-execute (no /proc): go on as started, without the variable in the environment
+  // of the children either, so that they try the same.
+  unsetenv("GOMP_SPINCOUNT");
 }
 
 }  // namespace micpdem

@@ -19,7 +19,6 @@ namespace micpdem {
 
 namespace {
 
-constexpr const char* kOpenMpSpinCount = "1000";
 
 int exit_code_of(int status) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
@@ -154,17 +153,6 @@ int choose_threads_per_job(int jobs, int threads_per_job, const char* option) {
         std::max(1, hardware / std::max(1, jobs))));
   }
   return threads_per_job;
-}
-
-void use_short_openmp_spin(char** argv) {
-  if (std::getenv("OMP_WAIT_POLICY") != nullptr || std::getenv("GOMP_SPINCOUNT") != nullptr) return;
-  // kOpenMpSpinCount spins of a pause instruction: some tens of microseconds, then the waiting
-  // thread sleeps (libgomp's default spins 300 times longer). docs/performance.md, "Busy machines".
-  if (setenv("GOMP_SPINCOUNT", kOpenMpSpinCount, 1) != 0) return;
-  execv("/proc/self/exe", argv);
-  // Could not re-execute (no /proc): go on as started, without the variable in the environment
-  // of the children either, so that they try the same.
-  unsetenv("GOMP_SPINCOUNT");
 }
 
 }  // namespace micpdem

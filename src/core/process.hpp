@@ -50,14 +50,5 @@ int available_hardware_threads();
 // merely take turns.) `option` names the option in the message.
 int choose_threads_per_job(int jobs, int threads_per_job, const char* option = "--threads-per-job");
 
-// libgomp reads its wait policy from the environment once, when it is loaded, before main().
-// Its default lets a thread that reaches a barrier spin for a long time; when another process
-// holds the other core, the spinning thread takes the time the thread it waits for needs, and a
-// 2-thread run becomes several times slower than a 1-thread one. Called first in main(): when the
-// user has set neither OMP_WAIT_POLICY nor GOMP_SPINCOUNT, sets a short spin (waiting threads
-// sleep after a few microseconds) and re-executes the program with the same arguments, so the
-// policy is in place before libgomp starts. Returns only when no re-execution was needed or it
-// failed (then the run goes on with libgomp's default).
-void use_short_openmp_spin(char** argv);
 
 }  // namespace micpdem
