@@ -57,4 +57,34 @@ err=$(bash "$work/thesis/make_stage_scenarios.sh" 36 0.2 8e8 2 1e-3 1 0 0 1 2 -1
 [ $? = 2 ] || fail "11 arguments accepted: $err"
 err=$(bash "$work/thesis/make_stage_scenarios.sh" 36 0.2 8e8 2 1e-3 1 0 0 1 2 -1 -3 2>&1)
 [ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || fail "a negative UCS modulus factor accepted: $err"
+# run_study.sh --dry-run: the commands of the whole study, and every file they name loads. On a
+# copy of the study next to the project's data/, so that the [sweep]-less copies of the files
+# can be written beside them (their paths are relative) without touching the source tree.
+mkdir -p "$work/root/studies"
+cp -r "$study" "$work/root/studies/thesis"
+ln -s "$2/data" "$work/root/data"
+copy="$work/root/studies/thesis"
+commands=$(bash "$copy/run_study.sh" --out "$work/study" --dry-run --calibrate --resume --micpdem "$micpdem" 2>&1) \
+  || fail "run_study.sh --dry-run: $commands"
+[ ! -e "$work/study" ] || fail "run_study.sh --dry-run created its --out folder"
+[ "$(grep -c ' sweep ' <<<"$commands")" = 7 ] || fail "run_study.sh: not 7 sweeps: $commands"
+[ "$(grep -c ' calibrate ' <<<"$commands")" = 4 ] || fail "run_study.sh: not 4 calibrations: $commands"
+grep -q -- "--resume" <<<"$commands" || fail "run_study.sh --resume not passed on"
+tail -1 <<<"$commands" | grep -q " report " || fail "run_study.sh: the report is not the last command"
+loads() {  # $1 a scenario of the copy, [sweep] or not
+  sed '/^\[sweep\]/,$d' "$1" >"$(dirname "$1")/.check.toml"
+  "$micpdem" check "$(dirname "$1")/.check.toml" 2>&1
+}
+while read -r file; do
+  out=$(loads "$file") || fail "run_study.sh sweeps $file, which does not load: $out"
+done < <(sed -n 's/.* sweep \([^ ]*\) --out .*/\1/p' <<<"$commands")
+while read -r file; do
+  [ -f "$file" ] || fail "run_study.sh calibrates $file, which does not exist"
+  while read -r scenario; do
+    out=$(loads "$(dirname "$file")/$scenario") \
+      || fail "$file: experiment scenario $scenario does not load: $out"
+  done < <(sed -n 's/^scenario = "\(.*\)"/\1/p' "$file")
+done < <(sed -n 's/.* calibrate \([^ ]*\) --out .*/\1/p' <<<"$commands")
+err=$(bash "$study/run_study.sh" --out "$work/study" --bogus 2>&1)
+[ $? = 2 ] && [ "$(wc -l <<<"$err")" = 1 ] || fail "run_study.sh --bogus: $err"
 echo PASS
