@@ -31,12 +31,22 @@ if(NOT MICPDEM_GIT_REVISION)
   set(MICPDEM_GIT_REVISION "unknown")
 endif()
 configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp @ONLY)
+# ... and again at every build (cmake/write_version.cmake), so that a rebuild after a commit
+# records that commit.
+add_custom_target(micpdem_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DIN=${CMAKE_SOURCE_DIR}/src/core/version.hpp.in
+          -DOUT=${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp
+  COMMENT "git revision -> version.hpp")
 
 file(GLOB_RECURSE MICPDEM_CORE_SOURCES CONFIGURE_DEPENDS
      src/core/*.cpp src/particles/*.cpp src/materials/*.cpp src/walls/*.cpp src/neighbor/*.cpp
      src/contact/*.cpp src/bonds/*.cpp src/integrate/*.cpp src/sim/*.cpp src/io/*.cpp
      src/clumps/*.cpp src/sample/*.cpp src/lab/*.cpp src/damage/*.cpp src/run/*.cpp)
 add_library(micpdem_core STATIC ${MICPDEM_CORE_SOURCES})
+add_dependencies(micpdem_core micpdem_version)
 target_include_directories(micpdem_core PUBLIC src ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(micpdem_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen tomlplusplus::tomlplusplus
                                           nlohmann_json::nlohmann_json fmt::fmt)
