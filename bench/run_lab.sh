@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# Times the three 10 000-grain laboratory tests (issue 27): triaxial (loose sand, 100 kPa), heap
-# (loose sand) and UCS (cemented column, level 100 %), each run in full by micpdem.
+# Times the laboratory tests of issue 27, each run in full by micpdem: the 10 000-grain triaxial
+# (loose sand, 100 kPa) and heap (loose sand), the UCS example (a 1 666-grain column, level 100 %)
+# and the 10 000-grain well-cemented UCS (the study's UCS template, studies/thesis/predict/ucs.toml,
+# at 88 % on 10 000 grains).
 #
 # Usage (from the repo root):
 #   bench/run_lab.sh [--threads T] [--out DIR] [--max-steps N] [--only NAME]
 #     --threads T     OpenMP threads of each run (default: this machine's hardware threads)
 #     --out DIR       folder for the runs and the table (default build/bench/lab)
 #     --max-steps N   stop every run after N steps (a quick check; the full runs take minutes)
-#     --only NAME     run one test: triaxial, heap or ucs
+#     --only NAME     run one test: triaxial, heap, ucs or ucs_cemented
 #
 # Prints, per test: wall time (whole run, sample generation included), grains, steps,
 # particle-steps/s of the stepping loop, peak RSS, the largest inertial number of the loading
@@ -39,21 +41,24 @@ MICPDEM=build/micpdem
 [[ -x /usr/bin/time ]] || { echo "/usr/bin/time not found (apt-get install time)" >&2; exit 1; }
 mkdir -p "$OUT"
 
-# name  scenario
+# name  scenario  [--set overrides]
 TESTS=(
     "triaxial examples/07_triaxial/triaxial_loose_100kpa.toml"
     "heap examples/03_heap/heap_loose.toml"
     "ucs examples/06_ucs/ucs_level100.toml"
+    "ucs_cemented studies/thesis/predict/ucs.toml --set sample.grains=10000 --set cementation.level=88"
 )
 
 RESULTS="$OUT/lab_results.tsv"
 : > "$RESULTS"
 for entry in "${TESTS[@]}"; do
-    read -r name scenario <<< "$entry"
+    read -r name scenario overrides <<< "$entry"
     [[ -z "$ONLY" || "$ONLY" == "$name" ]] || continue
     run="$OUT/$name"
     rm -rf "$run"
     args=(run "$scenario" --out "$run" --threads "$THREADS" --quiet)
+    # shellcheck disable=SC2206
+    [[ -n "$overrides" ]] && args+=($overrides)
     [[ -n "$MAX_STEPS" ]] && args+=(--max-steps "$MAX_STEPS")
     echo "$name: $scenario, $THREADS thread(s) ..."
     start=$(date +%s.%N)
@@ -70,12 +75,13 @@ try:
 except (OSError, ValueError):
     s = {}
 rss_kib = open(rss_path).read().split()[-1] if open(rss_path).read().strip() else "nan"
-section = {"triaxial": "triaxial", "ucs": "compression", "heap": "heap"}[name]
+section = {"triaxial": "triaxial", "ucs": "compression", "ucs_cemented": "compression",
+           "heap": "heap"}[name]
 t = s.get(section, {})
 if name == "heap" and not t:
     t = s.get("slump", {})
 peak = {"triaxial": ("peak_deviator", 1e-3, "kPa"), "ucs": ("peak_stress", 1e-3, "kPa"),
-        "heap": ("theta_deg", 1.0, "deg")}[name]
+        "ucs_cemented": ("peak_stress", 1e-3, "kPa"), "heap": ("theta_deg", 1.0, "deg")}[name]
 value = t.get(peak[0])
 row = [name, s.get("status", "failed"), "%.1f" % (float(end) - float(start)),
        str(s.get("particles", "")), str(s.get("steps", "")),
