@@ -22,22 +22,16 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 
-# The revision recorded in summary.json.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE MICPDEM_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT MICPDEM_GIT_REVISION)
-  set(MICPDEM_GIT_REVISION "unknown")
-endif()
-configure_file(src/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp @ONLY)
-# ... and again at every build (cmake/write_version.cmake), so that a rebuild after a commit
+# The revision recorded in summary.json: written now, so that the header exists at configure
+# time, and again at every build (cmake/write_version.cmake), so that a rebuild after a commit
 # records that commit.
+set(MICPDEM_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DIN=${CMAKE_SOURCE_DIR}/src/core/version.hpp.in
+    -DOUT=${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp
+    -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${MICPDEM_VERSION_ARGS})
 add_custom_target(micpdem_version
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-          -DIN=${CMAKE_SOURCE_DIR}/src/core/version.hpp.in
-          -DOUT=${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp
-          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  COMMAND ${CMAKE_COMMAND} ${MICPDEM_VERSION_ARGS}
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/micpdem/version.hpp
   COMMENT "git revision -> version.hpp")
 

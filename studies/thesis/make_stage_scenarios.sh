@@ -31,26 +31,21 @@ if [ $# != 3 ] && [ $# != 6 ] && [ $# != 8 ] && [ $# != 9 ] && [ $# != 12 ]; the
   echo "usage: $0 FRICTION_DEG ROLLING_FRICTION CONTACT_MODULUS [COHESION_MULT MODULUS_MULT ROLLING_LIMIT_MULT [COHESION_EXP MODULUS_EXP [STRENGTH_WEIBULL_MODULUS [UCS_COHESION_FACTOR UCS_COHESION_EXP UCS_MODULUS_FACTOR]]]]" >&2
   exit 2
 fi
-for v in "${@:1:6}"; do
-  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>0 else 1)" "$v" 2>/dev/null \
-    || { echo "error: '$v' is not a number > 0" >&2; exit 2; }
-done
-for v in "${@:7:2}"; do
-  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and abs(x)<=10 else 1)" "$v" 2>/dev/null \
-    || { echo "error: level exponent '$v' is not a number from -10 to 10" >&2; exit 2; }
-done
-for v in "${@:10:1}" "${@:12:1}"; do
-  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>0 else 1)" "$v" 2>/dev/null \
-    || { echo "error: UCS factor '$v' is not a number > 0" >&2; exit 2; }
-done
-for v in "${@:11:1}"; do
-  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and abs(x)<=10 else 1)" "$v" 2>/dev/null \
-    || { echo "error: UCS level exponent '$v' is not a number from -10 to 10" >&2; exit 2; }
-done
-for v in "${@:9:1}"; do
-  python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and x>=0 else 1)" "$v" 2>/dev/null \
-    || { echo "error: strength Weibull modulus '$v' is not a number >= 0" >&2; exit 2; }
-done
+# require CONDITION TEXT VALUE...: every VALUE is a finite number x for which CONDITION holds;
+# TEXT says which (the error names it).
+require() {
+  local condition=$1 text=$2 v
+  shift 2
+  for v in "$@"; do
+    python3 -c "import math,sys; x=float(sys.argv[1]); sys.exit(0 if math.isfinite(x) and ($condition) else 1)" "$v" 2>/dev/null \
+      || { echo "error: '$v' is not $text" >&2; exit 2; }
+  done
+}
+require "x > 0" "a number > 0" "${@:1:6}"
+require "abs(x) <= 10" "a level exponent from -10 to 10" "${@:7:2}"
+require "x >= 0" "a strength Weibull modulus >= 0" "${@:9:1}"
+require "x > 0" "a UCS factor > 0" "${@:10:1}" "${@:12:1}"
+require "abs(x) <= 10" "a UCS level exponent from -10 to 10" "${@:11:1}"
 friction=$1 rolling=$2 modulus=$3
 cohesion_mult=${4:-} modulus_mult=${5:-} rolling_mult=${6:-}
 cohesion_exp=${7:-0} modulus_exp=${8:-0} weibull=${9:-0}

@@ -21,18 +21,6 @@ sed -e "s/^friction_angle_deg = .*/friction_angle_deg = $phi/" \
     "$src/studies/thesis/triaxial/triaxial_loose_calibration_sample.toml" >"$work/scenario.toml"
 grep -q "^rolling_friction_coefficient = $roll" "$work/scenario.toml" || fail "scenario not written"
 "$micpdem" run "$work/scenario.toml" --out "$work/out" --quiet -j 2 >/dev/null 2>&1 || fail "run failed"
-python3 - "$work/out/summary.json" "$src/studies/thesis/expected.csv" <<'PY' || exit 1
-import csv, json, sys
-summary = json.load(open(sys.argv[1]))
-rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("#"))
-        if r["stage"] == "triaxial_loose_sample"]
-bad = 0
-for r in rows:
-    section, key = r["feature"].split(".")
-    got, want = summary[section][key], float(r["value"])
-    ok = abs(got - want) <= 1e-6 * abs(want)
-    print(f"{r['feature']}: {got:.10g} (stored {want:.10g}) {'ok' if ok else 'DIFFERS'}")
-    bad += not ok
-sys.exit(1 if bad else 0)
-PY
+python3 "$(dirname "$0")/compare_expected.py" "$work/out/summary.json" \
+  "$src/studies/thesis/expected.csv" triaxial_loose_sample || exit 1
 echo "reproduction: loose triaxial sample matches the stored numbers"

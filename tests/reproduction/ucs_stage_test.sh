@@ -17,20 +17,6 @@ sed -e '/^\[sweep\]/,$d' -e "s|^table = \"\.\./\.\./\.\./data/|table = \"$src/da
 grep -q "^table = \"$src/data/unitcell_bond_params.csv\"" "$work/scenario.toml" || fail "scenario not written"
 "$micpdem" run "$work/scenario.toml" --out "$work/out" --quiet -j 2 \
   --set cementation.level=20 --set simulation.seed=1 >/dev/null 2>&1 || fail "run failed"
-python3 - "$work/out/summary.json" "$src/studies/thesis/expected.csv" <<'PY' || exit 1
-import csv, json, sys
-summary = json.load(open(sys.argv[1]))
-rows = [r for r in csv.DictReader(l for l in open(sys.argv[2]) if not l.startswith("#"))
-        if r["stage"] == "ucs_stage_20"]
-if not rows:
-    sys.exit("FAIL: no stored ucs_stage_20 rows")
-bad = 0
-for r in rows:
-    section, key = r["feature"].split(".")
-    got, want = summary[section][key], float(r["value"])
-    ok = abs(got - want) <= 1e-6 * abs(want)
-    print(f"{r['feature']}: {got:.10g} (stored {want:.10g}) {'ok' if ok else 'DIFFERS'}")
-    bad += not ok
-sys.exit(1 if bad else 0)
-PY
+python3 "$(dirname "$0")/compare_expected.py" "$work/out/summary.json" \
+  "$src/studies/thesis/expected.csv" ucs_stage_20 || exit 1
 echo "reproduction: UCS stage at 20 % matches the stored numbers"
